@@ -1,0 +1,54 @@
+// View modes: one int uniform picks what a pixel shows; switching never recompiles.
+#define VIEW_BEAUTY 0
+#define VIEW_NORMALS 1
+#define VIEW_DIFFUSE 2
+#define VIEW_SPECULAR 3
+#define VIEW_SHADOW 4
+#define VIEW_AO 5
+#define VIEW_FOG 6
+#define VIEW_DEPTH 7
+#define VIEW_STEPS 8
+#define VIEW_MATERIAL 9
+
+// a cold-to-hot ramp for the steps view: black, blue, magenta, orange, yellow-white
+vec3 heatRamp(float x) {
+    x = clamp(x, 0.0, 1.0);
+    return clamp(vec3(1.5 * x, 2.0 * x - 0.75, 0.5 + 1.5 * x - 2.5 * x * x), 0.0, 1.0) * min(1.0, 6.0 * x);
+}
+
+// distinct colours for material ids (golden-ratio hue walk)
+vec3 materialColor(float id) {
+    float hue = fract(id * 0.618034 + 0.1);
+    vec3 k = clamp(abs(fract(vec3(hue) + vec3(0.0, 2.0 / 3.0, 1.0 / 3.0)) * 6.0 - 3.0) - 1.0, 0.0, 1.0);
+    return mix(vec3(1.0), k, 0.7);
+}
+
+vec3 renderPixel(vec2 fragCoord) {
+    vec3 ro = u_camPos;
+    vec3 rd = cameraRay(fragCoord);
+    vec2 hit = march(ro, rd);
+    float t = hit.x;
+    if (u_view == VIEW_STEPS) return heatRamp(hit.y / float(u_maxSteps));
+    bool fogOn = featureOn(FEATURE_FOG);
+    if (t < 0.0) {
+        if (u_view == VIEW_FOG) return vec3(fogOn ? fogAmount(u_maxDist, u_fogDensity) : 0.0);
+        if (u_view == VIEW_DEPTH) return vec3(1.0);
+        if (u_view != VIEW_BEAUTY) return vec3(0.0);
+        vec3 sky = fogOn ? applyFog(u_background, u_fogColor, u_maxDist, u_fogDensity) : u_background;
+        return gammaCorrect(sky);
+    }
+    vec3 p = ro + rd * t;
+    if (u_view == VIEW_DEPTH) return vec3(clamp(t / u_depthMax, 0.0, 1.0));
+    if (u_view == VIEW_FOG) return vec3(fogOn ? fogAmount(t, u_fogDensity) : 0.0);
+    vec3 n = getNormal(p);
+    if (u_view == VIEW_NORMALS) return n * 0.5 + 0.5;
+    Surface s = sceneMaterial(p);
+    if (u_view == VIEW_MATERIAL) return materialColor(s.id);
+    Lighting L = shadeSurface(p, n, rd, s);
+    if (u_view == VIEW_DIFFUSE) return vec3(clamp(L.diffuse, 0.0, 1.0));
+    if (u_view == VIEW_SPECULAR) return vec3(clamp(L.specular, 0.0, 1.0));
+    if (u_view == VIEW_SHADOW) return vec3(L.shadow);
+    if (u_view == VIEW_AO) return vec3(L.ao);
+    vec3 color = fogOn ? applyFog(L.color, u_fogColor, t, u_fogDensity) : L.color;
+    return gammaCorrect(color);
+}

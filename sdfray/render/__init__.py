@@ -1,0 +1,38 @@
+"""Runtimes that turn a Scene into pixels."""
+
+from __future__ import annotations
+
+BACKENDS = ("gl", "gl-compute", "gl-fragment", "numpy", "auto")
+
+
+def render_scene(scene, width: int, height: int, *, view: str = "beauty", backend: str = "gl"):
+    from ..scene.errors import SceneError
+    from ..scene.scene import VIEWS
+
+    if view not in VIEWS:
+        raise SceneError(f"unknown view {view!r} (choose from {', '.join(VIEWS)})", "view")
+    for name, v in (("width", width), ("height", height)):
+        if not isinstance(v, int) or isinstance(v, bool) or not 1 <= v <= 16384:
+            raise SceneError(f"must be a whole number from 1 to 16384, got {v!r}", name)
+    if backend not in BACKENDS:
+        raise SceneError(f"unknown backend {backend!r} (choose from {', '.join(BACKENDS)})",
+                         "backend")
+    if backend == "numpy":
+        from ..reference import render_reference
+
+        return render_reference(scene, width, height, view=view)
+    from .gl import GLRenderer, GLUnavailable
+
+    if backend == "auto":
+        try:
+            renderer = GLRenderer.shared()
+        except GLUnavailable as e:
+            import sys
+
+            from ..reference import render_reference
+
+            print(f"sdfray: {e}; using the NumPy backend", file=sys.stderr)
+            return render_reference(scene, width, height, view=view)
+        return renderer.render(scene, width, height, view=view)
+    mode = {"gl": "auto", "gl-compute": "compute", "gl-fragment": "fragment"}[backend]
+    return GLRenderer.shared().render(scene, width, height, view=view, mode=mode)

@@ -1,0 +1,151 @@
+"""Headless OpenGL runtime: one EGL context per process, a program cache keyed by source hash,
+compute dispatch (GL 4.3) with a fragment fallback, tiled rendering and RGBA8 readback."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import codegen
+from ..scene.errors import SceneError
+
+TILE = 2048          # largest tile edge: bounds GPU memory per dispatch and watchdog time
+LOCAL_SIZE = 8       # main_compute.glsl's local_size_x/y
+
+VERTEX_SHADER = """#version 430
+// full-screen triangle from gl_VertexID; no vertex buffers needed
+void main() {
+    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+"""
+
+NO_GL_HELP = ("no OpenGL context could be created through EGL ({}). Install Mesa's EGL and "
+              "software GL (Debian/Ubuntu: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri), "
+              "or render with --backend numpy")
+
+
+class GLUnavailable(SceneError):
+    """No usable GL context on this machine (a setup problem, reported as one line)."""
+
+
+class ShaderBuildError(RuntimeError):
+    """A generated shader failed to compile: a bug in sdfray, with the driver's log."""
+
+
+class GLRenderer:
+    """Renders scenes with one standalone EGL context, created once and reused."""
+
+    _shared: GLRenderer | None = None
+
+    def __init__(self):
+        try:
+            import moderngl
+        except ImportError as e:  # pragma: no cover - moderngl is a hard dependency
+            raise GLUnavailable(NO_GL_HELP.format(e)) from None
+        try:
+            self.ctx = moderngl.create_context(standalone=True, backend="egl")
+        except Exception as e:
+            raise GLUnavailable(NO_GL_HELP.format(str(e).splitlines()[0] if str(e) else e)) from None
+        self.moderngl = moderngl
+        self.has_compute = self.ctx.version_code >= 430
+        self.programs: dict[str, object] = {}   # source hash -> program
+        self.compile_count = 0
+        self._textures: dict[tuple[int, int], object] = {}
+        self._framebuffers: dict[tuple[int, int], object] = {}
+
+    @classmethod
+    def shared(cls) -> GLRenderer:
+        if cls._shared is None:
+            cls._shared = cls()
+        return cls._shared
+
+    @property
+    def info(self) -> dict:
+        i = self.ctx.info
+        return {"renderer": i["GL_RENDERER"], "version": i["GL_VERSION"],
+                "vendor": i["GL_VENDOR"], "compute": self.has_compute}
+
+    # ---- programs ------------------------------------------------------------------------
+    def program(self, compiled: codegen.CompiledScene, mode: str):
+        entry = "compute" if mode == "compute" else "fragment"
+        source = codegen.compose(compiled, entry)
+        key = codegen.source_hash(source + entry)
+        prog = self.programs.get(key)
+        if prog is None:
+            try:
+                if mode == "compute":
+                    prog = self.ctx.compute_shader(source)
+                else:
+                    prog = self.ctx.program(vertex_shader=VERTEX_SHADER, fragment_shader=source)
+            except Exception as e:
+                raise ShaderBuildError(f"generated {entry} shader failed to compile "
+                                       f"(a bug in sdfray): {e}") from None
+            self.programs[key] = prog
+            self.compile_count += 1
+        return prog
+
+    @staticmethod
+    def set_uniforms(prog, uniforms: dict) -> None:
+        for name, value in uniforms.items():
+            if name not in prog:      # inactive uniforms are optimised away by the driver
+                continue
+            member = prog[name]
+            if isinstance(value, list) and getattr(member, "array_length", 1) == 1:
+                value = value[0]
+            elif isinstance(value, list) and len(value) > member.array_length:
+                value = value[: member.array_length]
+            member.value = value
+
+    # ---- rendering -----------------------------------------------------------------------
+    def resolve_mode(self, mode: str) -> str:
+        if mode == "auto":
+            return "compute" if self.has_compute else "fragment"
+        if mode == "compute" and not self.has_compute:
+            raise GLUnavailable(f"compute shaders need GL 4.3; this context is "
+                                f"{self.info['version']}")
+        return mode
+
+    def render(self, scene, width: int, height: int, *, view: str = "beauty",
+               mode: str = "auto", compiled: codegen.CompiledScene | None = None) -> np.ndarray:
+        """uint8 (height, width, 3), row 0 = top. Large images are rendered in tiles."""
+        mode = self.resolve_mode(mode)
+        compiled = compiled or codegen.compile_sdf(scene.sdf)
+        prog = self.program(compiled, mode)
+        self.set_uniforms(prog, codegen.scene_uniforms(scene, compiled, width, height, view))
+        out = np.empty((height, width, 3), np.uint8)
+        for y0 in range(0, height, TILE):
+            for x0 in range(0, width, TILE):
+                tw, th = min(TILE, width - x0), min(TILE, height - y0)
+                out[y0 : y0 + th, x0 : x0 + tw] = self._render_tile(prog, mode, x0, y0, tw, th)
+        return out
+
+    def _texture(self, w, h):
+        tex = self._textures.get((w, h))
+        if tex is None:
+            tex = self.ctx.texture((w, h), 4, dtype="f1")
+            self._textures[(w, h)] = tex
+        return tex
+
+    def _render_tile(self, prog, mode, x0, y0, w, h) -> np.ndarray:
+        if "u_tileOffset" in prog:
+            prog["u_tileOffset"].value = (x0, y0)
+        if mode == "compute":
+            tex = self._texture(w, h)
+            tex.bind_to_image(0, read=False, write=True)
+            prog.run((w + LOCAL_SIZE - 1) // LOCAL_SIZE, (h + LOCAL_SIZE - 1) // LOCAL_SIZE)
+            self.ctx.memory_barrier()
+            rgba = np.frombuffer(tex.read(), np.uint8).reshape(h, w, 4)
+            return rgba[:, :, :3]
+        if "u_tileSize" in prog:
+            prog["u_tileSize"].value = (w, h)
+        fbo = self._framebuffers.get((w, h))
+        if fbo is None:
+            fbo = self.ctx.framebuffer(color_attachments=[self._texture(w, h)])
+            self._framebuffers[(w, h)] = fbo
+        fbo.use()
+        self.ctx.viewport = (0, 0, w, h)
+        vao = self.ctx.vertex_array(prog, [])
+        vao.render(self.moderngl.TRIANGLES, vertices=3)
+        vao.release()
+        rgba = np.frombuffer(fbo.read(components=4), np.uint8).reshape(h, w, 4)
+        return rgba[::-1, :, :3]   # framebuffers store the bottom row first

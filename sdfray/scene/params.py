@@ -1,0 +1,79 @@
+"""Param: a named number that becomes a uniform (and a slider in the viewer)."""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+from .errors import SceneError
+
+_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+@dataclass(frozen=True)
+class Param:
+    """A live number: ``sr.sphere(sr.Param("radius", 1.0, 0.2, 2.0))``.
+
+    Usable wherever a number is. Inside the SDF tree it becomes the uniform ``prm_<name>``,
+    so changing it re-renders without recompiling; elsewhere its value is used.
+    """
+
+    name: str
+    value: float
+    min: float = 0.0
+    max: float = 1.0
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not _NAME.match(self.name):
+            raise SceneError(f"Param name {self.name!r} must be an identifier (letters, digits, _)")
+        for field in ("value", "min", "max"):
+            v = getattr(self, field)
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+                raise SceneError(f"Param {self.name!r}: {field} must be a finite number, got {v!r}")
+            object.__setattr__(self, field, float(v))
+        if self.min > self.max:
+            raise SceneError(f"Param {self.name!r}: min {self.min} is above max {self.max}")
+
+    @property
+    def uniform(self) -> str:
+        return f"prm_{self.name}"
+
+    def __float__(self) -> float:
+        return self.value
+
+
+def value_of(x):
+    """The plain value of a number, Param or sequence of them."""
+    if isinstance(x, Param):
+        return x.value
+    if isinstance(x, (tuple, list)):
+        return tuple(value_of(v) for v in x)
+    return x
+
+
+def check_number(x, where: str, *, positive=False, nonnegative=False) -> float | Param:
+    """Validate one scalar (a number or a Param); returns it as float or Param."""
+    v = x.value if isinstance(x, Param) else x
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise SceneError(f"expected a number, got {x!r}", where)
+    if not math.isfinite(v):
+        raise SceneError(f"must be finite, got {v!r}", where)
+    if positive and v <= 0:
+        raise SceneError(f"must be positive, got {v!r}", where)
+    if nonnegative and v < 0:
+        raise SceneError(f"must not be negative, got {v!r}", where)
+    return x if isinstance(x, Param) else float(v)
+
+
+def check_vector(x, n: int, where: str, **kw) -> tuple:
+    """Validate a vector of n numbers; a scalar is broadcast."""
+    if isinstance(x, (int, float, Param)) and not isinstance(x, bool):
+        x = (x,) * n
+    try:
+        items = list(x)
+    except TypeError:
+        raise SceneError(f"expected {n} numbers, got {x!r}", where) from None
+    if len(items) != n:
+        raise SceneError(f"expected {n} numbers, got {len(items)}", where)
+    return tuple(check_number(v, f"{where}[{i}]", **kw) for i, v in enumerate(items))

@@ -1,0 +1,257 @@
+"""Scene: the SDF tree plus camera, lights, fog and shading settings."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+from dataclasses import dataclass, field
+
+from .camera import Camera
+from .color import parse_color
+from .errors import SceneError
+from .light import MAX_LIGHTS, DirectionalLight, PointLight
+from .params import Param, check_number, value_of
+from .sdf import SDF, require_sdf
+
+
+@dataclass
+class Fog:
+    """Exponential fog: fogAmount = 1 - exp(-density * distance)."""
+
+    density: float = 0.0
+    color: tuple = (0.6, 0.7, 0.8)
+
+    def validate(self, where="fog"):
+        self.density = float(value_of(check_number(self.density, f"{where}.density",
+                                                   nonnegative=True)))
+        self.color = parse_color(value_of(self.color), f"{where}.color")
+
+
+@dataclass
+class Shading:
+    """Every constant of the chapter (defaults = the chapter's code) and a toggle per feature."""
+
+    # feature toggles
+    diffuse: bool = True
+    specular: bool = True
+    shadows: bool = True
+    hard_shadows: bool = False
+    ao: bool = True
+    fog: bool = True
+    # normals: central differences
+    normal_eps: float = 0.001
+    # soft shadows: res = min(res, k*h/t); t += clamp(h, min_step, max_step)
+    shadow_k: float = 8.0
+    shadow_steps: int = 64
+    shadow_mint: float = 0.02
+    shadow_maxt: float = 20.0        # for directional lights; point lights use their distance
+    shadow_min_step: float = 0.02
+    shadow_max_step: float = 0.1
+    shadow_hit_eps: float = 0.001
+    # ambient occlusion: h = start + step*i, weight *= decay, 1 - strength*occ
+    ao_samples: int = 5
+    ao_start: float = 0.01
+    ao_step: float = 0.12
+    ao_decay: float = 0.95
+    ao_strength: float = 3.0
+    # sphere tracing
+    max_steps: int = 128
+    max_dist: float = 100.0
+    hit_eps: float = 0.001
+    # output
+    gamma: float = 2.2
+    depth_max: float = 20.0          # distance drawn white in the depth view
+
+    TOGGLES = ("diffuse", "specular", "shadows", "hard_shadows", "ao", "fog")
+    POSITIVE = ("normal_eps", "shadow_k", "shadow_steps", "shadow_min_step", "shadow_max_step",
+                "shadow_hit_eps", "shadow_mint", "max_steps", "max_dist", "hit_eps", "gamma", "depth_max")
+
+    def validate(self, where="shading"):
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            w = f"{where}.{f.name}"
+            if f.name in self.TOGGLES:
+                if not isinstance(v, bool):
+                    raise SceneError(f"must be true or false, got {v!r}", w)
+                continue
+            v = value_of(check_number(v, w, positive=f.name in self.POSITIVE, nonnegative=True))
+            if isinstance(f.default, int):
+                if v != int(v):
+                    raise SceneError(f"must be a whole number, got {v}", w)
+                v = int(v)
+                if v > 100000:
+                    raise SceneError(f"must be at most 100000, got {v}", w)
+            setattr(self, f.name, v if isinstance(f.default, int) else float(v))
+
+    @property
+    def features(self) -> int:
+        """The u_features bitmask (FEATURE_* in uniforms.glsl)."""
+        return sum(1 << i for i, name in enumerate(self.TOGGLES) if getattr(self, name))
+
+
+VIEWS = ("beauty", "normals", "diffuse", "specular", "shadow", "ao", "fog", "depth", "steps",
+         "material")
+
+
+@dataclass
+class Scene:
+    """What to render. ``Scene(sdf, camera=..., lights=[...], fog=..., shading=...)``."""
+
+    sdf: SDF
+    camera: Camera = field(default_factory=Camera)
+    lights: list = field(default_factory=lambda: [PointLight()])
+    fog: Fog = field(default_factory=Fog)
+    shading: Shading = field(default_factory=Shading)
+    ambient: tuple | float = 0.15
+    background: tuple | None = None      # None: the fog colour
+    param_values: dict = field(default_factory=dict)   # overrides of Param values by name
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self):
+        require_sdf(self.sdf, "scene.sdf")
+        for name, cls in (("camera", Camera), ("fog", Fog), ("shading", Shading)):
+            if not isinstance(getattr(self, name), cls):
+                raise SceneError(f"expected a {cls.__name__}, got {getattr(self, name)!r}", name)
+        self.camera.validate()
+        self.fog.validate()
+        self.shading.validate()
+        self.lights = list(self.lights)
+        if len(self.lights) > MAX_LIGHTS:
+            raise SceneError(f"at most {MAX_LIGHTS} lights, got {len(self.lights)}", "lights")
+        for i, light in enumerate(self.lights):
+            if not isinstance(light, (PointLight, DirectionalLight)):
+                raise SceneError(f"expected a PointLight or DirectionalLight, got {light!r}",
+                                 f"lights[{i}]")
+            light.validate(f"lights[{i}]")
+        amb = value_of(self.ambient)
+        if isinstance(amb, (int, float)) and not isinstance(amb, bool):
+            amb = (amb, amb, amb)
+        self.ambient = parse_color(amb, "ambient")
+        self.background = (self.fog.color if self.background is None
+                           else parse_color(value_of(self.background), "background"))
+        params = {p.name: p for p in self.sdf.params()}
+        for name, v in self.param_values.items():
+            if name not in params:
+                known = ", ".join(sorted(params)) or "none"
+                raise SceneError(f"no Param named {name!r} (the scene has: {known})",
+                                 f"params.{name}")
+            self.param_values[name] = float(value_of(check_number(v, f"params.{name}")))
+
+    # ---- parameters ---------------------------------------------------------------------
+    def params(self) -> list[Param]:
+        """The scene's Params with their current values."""
+        return [dataclasses.replace(p, value=self.param_values.get(p.name, p.value))
+                for p in self.sdf.params()]
+
+    def set(self, path: str, value) -> None:
+        """Set one value by path, as ``--set`` does: ``lights[0].position``, ``shading.shadow_k``,
+        ``camera.fov``, ``fog.density``, ``ambient``, ``params.radius``. Strings are parsed."""
+        parts = _split_path(path)
+        if parts[0] == "params" and len(parts) == 2:
+            self.param_values[parts[1]] = _parse_value(value, 0.0, path)
+            self.validate()
+            return
+        obj, owner, key = self, None, None
+        for part in parts:
+            owner, key = obj, part
+            try:
+                if isinstance(part, int):
+                    obj = obj[part]
+                elif dataclasses.is_dataclass(obj) and part in {f.name for f in dataclasses.fields(obj)}:
+                    obj = getattr(obj, part)
+                else:
+                    raise KeyError(part)
+            except (KeyError, IndexError, TypeError):
+                raise SceneError(f"no such setting ({_known(owner)})", path) from None
+        new = _parse_value(value, obj, path)
+        if isinstance(key, int):
+            owner[key] = new
+        else:
+            setattr(owner, key, new)
+        self.validate()
+
+    # ---- rendering (delegated to the runtimes) --------------------------------------------
+    def render(self, width: int = 640, height: int = 360, *, view: str = "beauty",
+               backend: str = "gl"):
+        """The picture as a uint8 array (height, width, 3); row 0 is the top row."""
+        from ..render import render_scene
+
+        return render_scene(self, width, height, view=view, backend=backend)
+
+    def save(self, path, width: int = 1280, height: int = 720, *, view: str = "beauty",
+             backend: str = "gl"):
+        """Render and write a PNG atomically (a temporary file, then rename)."""
+        from ..render.image import write_png
+
+        write_png(path, self.render(width, height, view=view, backend=backend))
+
+    def _repr_png_(self):
+        from ..render.image import png_bytes
+
+        return png_bytes(self.render(640, 360))
+
+    def to_json(self) -> str:
+        from .serialize import scene_to_json
+
+        return scene_to_json(self)
+
+    @staticmethod
+    def from_json(text: str) -> Scene:
+        from .serialize import scene_from_json
+
+        return scene_from_json(text)
+
+
+_PATH_PART = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
+
+
+def _split_path(path: str) -> list:
+    parts = []
+    for token in path.split("."):
+        matches = list(_PATH_PART.finditer(token))
+        if not token or "".join(m.group(0) for m in matches) != token:
+            raise SceneError("not a setting path (like lights[0].position or shading.shadow_k)",
+                             path)
+        parts += [m.group(1) if m.group(1) is not None else int(m.group(2)) for m in matches]
+    if not isinstance(parts[0], str):
+        raise SceneError("not a setting path (like lights[0].position or shading.shadow_k)", path)
+    return parts
+
+
+def _known(obj) -> str:
+    if dataclasses.is_dataclass(obj):
+        return "known: " + ", ".join(f.name for f in dataclasses.fields(obj)
+                                     if f.name != "param_values") + (", params" if obj.__class__ is Scene else "")
+    if isinstance(obj, list):
+        return f"there are {len(obj)}"
+    return "it has no fields"
+
+
+def _parse_value(text, current, where):
+    """Parse a --set value to the type of the value it replaces."""
+    if not isinstance(text, str):
+        return text
+    s = text.strip()
+    if isinstance(current, bool):
+        if s.lower() in ("1", "true", "yes", "on"):
+            return True
+        if s.lower() in ("0", "false", "no", "off"):
+            return False
+        raise SceneError(f"expected true or false, got {text!r}", where)
+    if s.startswith("#"):
+        return s
+    try:
+        nums = [float(x) for x in s.split(",")]
+    except ValueError:
+        raise SceneError(f"expected a number or numbers separated by commas, got {text!r}",
+                         where) from None
+    if any(not math.isfinite(x) for x in nums):
+        raise SceneError(f"must be finite, got {text!r}", where)
+    if isinstance(current, (tuple, list)) or len(nums) > 1:
+        return tuple(nums)
+    if isinstance(current, int) and nums[0] == int(nums[0]):
+        return int(nums[0])
+    return nums[0]

@@ -1,4 +1,6 @@
-"""Colours: '#rrggbb', '#rgb', or three numbers in 0..1 (linear)."""
+"""Colours: '#rrggbb' / '#rgb' strings are sRGB, as colour pickers give them, and are turned
+into linear values; three numbers are taken as linear already (the shader works in linear light
+and applies gamma at the end)."""
 
 from __future__ import annotations
 
@@ -14,8 +16,22 @@ def parse_color(c, where: str) -> tuple[float, float, float]:
         try:
             if len(h) != 6:
                 raise ValueError
-            return tuple(int(h[i : i + 2], 16) / 255.0 for i in (0, 2, 4))
+            return tuple(srgb_to_linear(int(h[i : i + 2], 16) / 255.0) for i in (0, 2, 4))
         except ValueError:
             raise SceneError(f"colour {c!r} is not '#rrggbb' or three numbers", where) from None
     rgb = check_vector(c, 3, where, nonnegative=True)
     return tuple(float(v) for v in rgb)
+
+
+def srgb_to_linear(c: float) -> float:
+    """The sRGB transfer curve, inverted (IEC 61966-2-1)."""
+    return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+
+def linear_to_srgb_hex(rgb) -> str:
+    """'#rrggbb' for a linear colour (the inverse of parse_color on strings)."""
+    def enc(c):
+        c = min(max(c, 0.0), 1.0)
+        s = c * 12.92 if c <= 0.0031308 else 1.055 * c ** (1 / 2.4) - 0.055
+        return int(round(s * 255))
+    return "#" + "".join(f"{enc(c):02x}" for c in rgb)

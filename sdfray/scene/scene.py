@@ -56,7 +56,7 @@ class Shading:
     ao_decay: float = 0.95
     ao_strength: float = 3.0
     # sphere tracing
-    max_steps: int = 128
+    max_steps: int = 256
     max_dist: float = 100.0
     hit_eps: float = 0.001
     # output

@@ -131,7 +131,7 @@ def capped_torus(angle=240.0, major=1.0, minor=0.2):
             "minor": _pos(minor, "capped_torus.minor")}
 
 
-@primitive("sdBoxFrame", lambda a: [scaled(a["size"], 0.5), a["thickness"]])
+@primitive("sdBoxFrame", lambda a: [scaled(a["size"], 0.5), scaled(a["thickness"], 0.5)])
 def box_frame(size=1.0, thickness=0.05):
     """The edges of a box, as bars `thickness` thick."""
     return {"size": check_vector(size, 3, "box_frame.size", positive=True),

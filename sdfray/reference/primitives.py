@@ -1,0 +1,284 @@
+"""NumPy twins of sdfray/glsl/primitives.glsl; same names, same order; keep them in step.
+
+Each ``sdXxx`` follows its GLSL namesake line by line, with the same intermediate names, and
+is vectorized over points: ``p`` is an (N, 3) array (any leading shape works), vector
+parameters are length-3 / length-2 sequences or arrays, scalars are floats. Everything is
+computed in float32 and the result is an (N,) float32 array.
+
+GLSL swizzles map to the last axis: ``p.x`` is ``p[..., 0]``, ``p.xz`` is ``p[..., [0, 2]]``.
+The helpers ``length``, ``dot``, ``clamp`` and ``mix`` have GLSL semantics along axis -1.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+F32 = np.float32
+
+__all__ = [
+    "PRIMITIVES",
+    "clamp",
+    "dot",
+    "length",
+    "mix",
+    "sdBox",
+    "sdBoxFrame",
+    "sdCappedCone",
+    "sdCappedCylinder",
+    "sdCappedTorus",
+    "sdCapsule",
+    "sdEllipsoid",
+    "sdHexPrism",
+    "sdLink",
+    "sdOctahedron",
+    "sdPlane",
+    "sdPyramid",
+    "sdRoundBox",
+    "sdSphere",
+    "sdTorus",
+    "sdTriPrism",
+]
+
+
+# --- GLSL helpers (vectorized along axis -1) -------------------------------------------------
+
+
+def _f(x) -> np.ndarray:
+    """Cast anything (scalar, sequence, array) to float32."""
+    return np.asarray(x, dtype=F32)
+
+
+def length(v) -> np.ndarray:
+    """GLSL length(): Euclidean norm along the last axis."""
+    v = _f(v)
+    return np.sqrt(np.sum(v * v, axis=-1))
+
+
+def dot(a, b) -> np.ndarray:
+    """GLSL dot(): sum of products along the last axis (broadcasting)."""
+    return np.sum(_f(a) * _f(b), axis=-1)
+
+
+def clamp(x, lo, hi) -> np.ndarray:
+    """GLSL clamp(): min(max(x, lo), hi), elementwise."""
+    return np.minimum(np.maximum(_f(x), _f(lo)), _f(hi))
+
+
+def mix(x, y, a) -> np.ndarray:
+    """GLSL mix(): x * (1 - a) + y * a, elementwise."""
+    x, y, a = _f(x), _f(y), _f(a)
+    return x * (F32(1.0) - a) + y * a
+
+
+def _vec(*components) -> np.ndarray:
+    """GLSL vecN(...) constructor from per-point components (stacked on a new last axis)."""
+    arrays = np.broadcast_arrays(*[_f(c) for c in components])
+    return np.stack(arrays, axis=-1)
+
+
+# --- primitives (same order as primitives.glsl) ----------------------------------------------
+
+
+def sdSphere(p, r):
+    """Sphere of radius r. Exact."""
+    p, r = _f(p), F32(r)
+    return length(p) - r
+
+
+def sdBox(p, b):
+    """Axis-aligned box, b = half extents. Exact."""
+    p, b = _f(p), _f(b)
+    q = np.abs(p) - b
+    return length(np.maximum(q, 0.0)) + np.minimum(
+        np.maximum(q[..., 0], np.maximum(q[..., 1], q[..., 2])), 0.0
+    )
+
+
+def sdRoundBox(p, b, r):
+    """Rounded box: b = half extents of the outer box, r = corner radius. Exact."""
+    p, b, r = _f(p), _f(b), F32(r)
+    q = np.abs(p) - b + r
+    return (
+        length(np.maximum(q, 0.0))
+        + np.minimum(np.maximum(q[..., 0], np.maximum(q[..., 1], q[..., 2])), 0.0)
+        - r
+    )
+
+
+def sdPlane(p, n, offset):
+    """Plane dot(p, n) = offset, n = unit normal. Exact."""
+    p, n, offset = _f(p), _f(n), F32(offset)
+    return dot(p, n) - offset
+
+
+def sdTorus(p, t):
+    """Torus in the xz plane: t.x = major radius, t.y = minor radius. Exact."""
+    p, t = _f(p), _f(t)
+    q = _vec(length(p[..., [0, 2]]) - t[0], p[..., 1])
+    return length(q) - t[1]
+
+
+def sdCapsule(p, a, b, r):
+    """Capsule: segment a-b, radius r. Exact."""
+    p, a, b, r = _f(p), _f(a), _f(b), F32(r)
+    pa = p - a
+    ba = b - a
+    h = clamp(dot(pa, ba) / np.maximum(dot(ba, ba), F32(1e-12)), 0.0, 1.0)
+    return length(pa - ba * h[..., None]) - r
+
+
+def sdCappedCylinder(p, h, r):
+    """Cylinder, axis y: h = half height, r = radius. Exact."""
+    p, h, r = _f(p), F32(h), F32(r)
+    d = np.abs(_vec(length(p[..., [0, 2]]), p[..., 1])) - _vec(r, h)
+    return np.minimum(np.maximum(d[..., 0], d[..., 1]), 0.0) + length(np.maximum(d, 0.0))
+
+
+def sdCappedCone(p, h, r1, r2):
+    """Cone frustum, axis y: half height h, radius r1 at y = -h, r2 at y = +h. Exact."""
+    p, h, r1, r2 = _f(p), F32(h), F32(r1), F32(r2)
+    q = _vec(length(p[..., [0, 2]]), p[..., 1])
+    k1 = _vec(r2, h)
+    k2 = _vec(r2 - r1, F32(2.0) * h)
+    ca = _vec(
+        q[..., 0] - np.minimum(q[..., 0], np.where(q[..., 1] < 0.0, r1, r2)),
+        np.abs(q[..., 1]) - h,
+    )
+    cb = q - k1 + k2 * clamp(dot(k1 - q, k2) / dot(k2, k2), 0.0, 1.0)[..., None]
+    s = np.where((cb[..., 0] < 0.0) & (ca[..., 1] < 0.0), F32(-1.0), F32(1.0))
+    return s * np.sqrt(np.minimum(dot(ca, ca), dot(cb, cb)))
+
+
+def sdEllipsoid(p, r):
+    """Ellipsoid, r = semi-axes. A bound: (length(p/r) - 1) * min(r); never overestimates."""
+    p, r = _f(p), _f(r)
+    k = length(p / r)
+    return (k - F32(1.0)) * np.minimum(np.minimum(r[0], r[1]), r[2])
+
+
+def sdOctahedron(p, s):
+    """Regular octahedron |x| + |y| + |z| = s. Exact."""
+    p, s = _f(p), F32(s)
+    p = np.abs(p)
+    m = p[..., 0] + p[..., 1] + p[..., 2] - s
+    # The GLSL if / else-if chain, evaluated for every point and selected per point.
+    cx = 3.0 * p[..., 0] < m
+    cy = ~cx & (3.0 * p[..., 1] < m)
+    cz = ~cx & ~cy & (3.0 * p[..., 2] < m)
+    q = np.where(
+        cx[..., None],
+        p[..., [0, 1, 2]],
+        np.where(cy[..., None], p[..., [1, 2, 0]], p[..., [2, 0, 1]]),
+    )
+    k = clamp(0.5 * (q[..., 2] - q[..., 1] + s), 0.0, s)
+    edge = length(_vec(q[..., 0], q[..., 1] - s + k, q[..., 2] - k))
+    return np.where(cx | cy | cz, edge, m * 0.57735027)
+
+
+def sdHexPrism(p, h):
+    """Hexagonal prism, axis z: h.x = apothem, h.y = half length. Exact."""
+    p, h = _f(p), _f(h)
+    k = _f([-0.8660254, 0.5, 0.57735027])
+    p = np.abs(p)
+    p[..., 0:2] -= 2.0 * np.minimum(dot(k[0:2], p[..., 0:2]), 0.0)[..., None] * k[0:2]
+    d = _vec(
+        length(p[..., 0:2] - _vec(clamp(p[..., 0], -k[2] * h[0], k[2] * h[0]), h[0]))
+        * np.sign(p[..., 1] - h[0]),
+        p[..., 2] - h[1],
+    )
+    return np.minimum(np.maximum(d[..., 0], d[..., 1]), 0.0) + length(np.maximum(d, 0.0))
+
+
+def sdTriPrism(p, h):
+    """Triangular prism, axis z: inradius h.x * 0.5 (apex on +y), half length h.y. A bound."""
+    p, h = _f(p), _f(h)
+    q = np.abs(p)
+    return np.maximum(
+        q[..., 2] - h[1],
+        np.maximum(q[..., 0] * 0.8660254 + p[..., 1] * 0.5, -p[..., 1]) - h[0] * 0.5,
+    )
+
+
+def sdLink(p, le, r1, r2):
+    """Chain link in the xy plane: le = half straight length, r1, r2 = centre, tube radii. Exact."""
+    p, le, r1, r2 = _f(p), F32(le), F32(r1), F32(r2)
+    q = _vec(p[..., 0], np.maximum(np.abs(p[..., 1]) - le, 0.0), p[..., 2])
+    return length(_vec(length(q[..., 0:2]) - r1, q[..., 2])) - r2
+
+
+def sdCappedTorus(p, sc, ra, rb):
+    """Torus arc in the xy plane: sc = (sin, cos) of half opening angle, ra, rb radii. Exact."""
+    p, sc, ra, rb = _f(p), _f(sc), F32(ra), F32(rb)
+    p = p.copy()
+    p[..., 0] = np.abs(p[..., 0])
+    k = np.where(
+        sc[1] * p[..., 0] > sc[0] * p[..., 1],
+        length(p - _f([ra * sc[0], ra * sc[1], 0.0])),
+        length(_vec(length(p[..., 0:2]) - ra, p[..., 2])),
+    )
+    return k - rb
+
+
+def sdBoxFrame(p, b, e):
+    """Box edges: b = half extents (outer), e = half thickness of the bars. Exact."""
+    p, b, e = _f(p), _f(b), F32(e)
+    p = np.abs(p) - b
+    q = np.abs(p + e) - e
+    px, py, pz = p[..., 0], p[..., 1], p[..., 2]
+    qx, qy, qz = q[..., 0], q[..., 1], q[..., 2]
+    return np.minimum(
+        np.minimum(
+            length(np.maximum(_vec(px, qy, qz), 0.0))
+            + np.minimum(np.maximum(px, np.maximum(qy, qz)), 0.0),
+            length(np.maximum(_vec(qx, py, qz), 0.0))
+            + np.minimum(np.maximum(qx, np.maximum(py, qz)), 0.0),
+        ),
+        length(np.maximum(_vec(qx, qy, pz), 0.0))
+        + np.minimum(np.maximum(qx, np.maximum(qy, pz)), 0.0),
+    )
+
+
+def sdPyramid(p, h):
+    """Square pyramid: unit square base on y = 0, apex at (0, h, 0). Exact (base included)."""
+    p, h = _f(p), F32(h)
+    # GLSL early return for points below the base plane, selected per point at the end.
+    below = p[..., 1] <= 0.0
+    base = length(np.maximum(np.abs(p) - _f([0.5, 0.0, 0.5]), 0.0))
+    m2 = h * h + 0.25
+    p = p.copy()
+    p[..., [0, 2]] = np.abs(p[..., [0, 2]])
+    p[..., [0, 2]] = np.where((p[..., 2] > p[..., 0])[..., None], p[..., [2, 0]], p[..., [0, 2]])
+    p[..., [0, 2]] -= 0.5
+    q = _vec(p[..., 2], h * p[..., 1] - 0.5 * p[..., 0], h * p[..., 0] + 0.5 * p[..., 1])
+    s = np.maximum(-q[..., 0], 0.0)
+    t = clamp((q[..., 1] - 0.5 * p[..., 2]) / (m2 + 0.25), 0.0, 1.0)
+    a = m2 * (q[..., 0] + s) * (q[..., 0] + s) + q[..., 1] * q[..., 1]
+    b = m2 * (q[..., 0] + 0.5 * t) * (q[..., 0] + 0.5 * t) + (q[..., 1] - m2 * t) * (
+        q[..., 1] - m2 * t
+    )
+    d2 = np.where(
+        np.minimum(q[..., 1], -q[..., 0] * m2 - q[..., 1] * 0.5) > 0.0, F32(0.0), np.minimum(a, b)
+    )
+    d = np.sqrt((d2 + q[..., 2] * q[..., 2]) / m2) * np.sign(np.maximum(q[..., 2], -p[..., 1]))
+    return np.where(below, base, np.maximum(d, -p[..., 1]))
+
+
+#: GLSL function name -> NumPy twin, in primitives.glsl order.
+PRIMITIVES = {
+    "sdSphere": sdSphere,
+    "sdBox": sdBox,
+    "sdRoundBox": sdRoundBox,
+    "sdPlane": sdPlane,
+    "sdTorus": sdTorus,
+    "sdCapsule": sdCapsule,
+    "sdCappedCylinder": sdCappedCylinder,
+    "sdCappedCone": sdCappedCone,
+    "sdEllipsoid": sdEllipsoid,
+    "sdOctahedron": sdOctahedron,
+    "sdHexPrism": sdHexPrism,
+    "sdTriPrism": sdTriPrism,
+    "sdLink": sdLink,
+    "sdCappedTorus": sdCappedTorus,
+    "sdBoxFrame": sdBoxFrame,
+    "sdPyramid": sdPyramid,
+}

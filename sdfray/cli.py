@@ -45,6 +45,9 @@ def add_scene_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("scene", nargs="?", metavar="SCENE",
                    help="a .py file defining `scene`, or a .json scene file "
                         "(default: the built-in still life)")
+    p.add_argument("--params", metavar="FILE",
+                   help="apply values saved by the viewer (<scene>.view.json: camera, lights, "
+                        "materials, params), before --set")
     p.add_argument("--set", action="append", default=[], metavar="PATH=VALUE",
                    help="override a value, e.g. lights[0].position=3,5,-2 or shading.shadow_k=16 "
                         "or params.radius=0.5 (repeatable)")
@@ -59,10 +62,14 @@ def add_scene_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def scene_from_args(args):
-    """Load SCENE and apply --set and the toggles."""
+    """Load SCENE and apply --params, --set and the toggles."""
     from .loader import load_scene
 
     scene = load_scene(args.scene)
+    if getattr(args, "params", None):
+        from .viewer.controls import apply_view_file
+
+        apply_view_file(scene, args.params)
     for item in args.set:
         if "=" not in item:
             raise SceneError(f"--set needs PATH=VALUE, got {item!r}")
@@ -81,6 +88,8 @@ def check_output(path: str) -> Path:
         raise SceneError("is a folder; give a file name like out.png", str(out))
     if not out.parent.exists():
         raise SceneError(f"folder {str(out.parent)!r} does not exist", str(out))
+    if not out.parent.is_dir():
+        raise SceneError(f"{str(out.parent)!r} is not a folder", str(out))
     return out
 
 
@@ -104,7 +113,10 @@ def run_render(args):
     w, h = args.size
     t0 = time.perf_counter()
     image = render_scene(scene, w, h, view=args.view, backend=args.backend)
-    write_png(out, image)
+    try:
+        write_png(out, image)
+    except OSError as e:   # permissions, a full disk: the old file is kept (atomic write)
+        raise SceneError(f"cannot write: {e.strerror or e}", str(out)) from None
     print(f"wrote {out} ({w}x{h}, {args.view}, {time.perf_counter() - t0:.2f} s)")
 
 
@@ -138,9 +150,154 @@ def run_info(args):
     print(f"compute shaders: {'yes' if info['compute'] else 'no (fragment fallback)'}")
 
 
+# ---- sheet and sweep ---------------------------------------------------------------------
+
+def parse_tile(text: str) -> tuple[int, int]:
+    w, h = parse_size(text)
+    if not (16 <= w <= 4096 and 16 <= h <= 4096):
+        raise argparse.ArgumentTypeError(f"tile width and height must be 16..4096, got {text!r}")
+    return w, h
+
+
+def parse_views(text: str) -> list[str]:
+    views = [v.strip() for v in text.split(",")]
+    for v in views:
+        if v not in VIEWS:
+            raise argparse.ArgumentTypeError(f"unknown view {v!r} (choose from "
+                                             f"{', '.join(VIEWS)})")
+    return views
+
+
+def _add_sheet_output(p, default: str, tile: str):
+    p.add_argument("-o", "--output", default=default, help=f"PNG to write (default: {default})")
+    p.add_argument("--tile", type=parse_tile, default=parse_size(tile), metavar="WxH",
+                   help=f"size of each tile in pixels (default: {tile})")
+    p.add_argument("--title", default=None, help="text drawn above the tiles")
+
+
+def configure_sheet(p):
+    add_scene_arguments(p)
+    _add_sheet_output(p, "sheet.png", "320x180")
+    p.add_argument("--columns", type=int, default=4, metavar="N",
+                   help="tiles per row (default: 4)")
+    p.epilog = ("Tiles: every view (" + ", ".join(VIEWS) + "), then the beauty image with each "
+                "feature toggled. One compiled shader draws them all.")
+
+
+def run_sheet(args):
+    from .sheet import contact_sheet
+
+    scene = scene_from_args(args)
+    out = check_output(args.output)
+    if not 1 <= args.columns <= 64:
+        raise SceneError(f"must be 1..64, got {args.columns}", "--columns")
+    t0 = time.perf_counter()
+    title = args.title
+    if title is None:
+        name = Path(args.scene).name if args.scene else "still life"
+        title = f"{name}: every view, each feature toggled"
+    sheet = contact_sheet(scene, args.tile, columns=args.columns, title=title,
+                          backend=args.backend)
+    sheet.save(out)
+    h, w = sheet.image.shape[:2]
+    print(f"wrote {out} ({len(sheet.cells)} tiles, {w}x{h}, {time.perf_counter() - t0:.2f} s)")
+
+
+def configure_sweep(p):
+    add_scene_arguments(p)
+    p.add_argument("--param", required=True, metavar="PATH=V1,V2,...",
+                   help="the setting to sweep and its values, e.g. shading.shadow_k=2,8,32, "
+                        "params.radius=0.5,1, shading.hard_shadows=true,false; separate vector "
+                        "values with ';': 'lights[0].position=1,4,2;4,4,2;-3,4,2'")
+    p.add_argument("--view", type=parse_views, default=["beauty"], metavar="VIEW[,VIEW...]",
+                   help="what each row shows (default: beauty); several views give several rows")
+    _add_sheet_output(p, "sweep.png", "320x180")
+
+
+def run_sweep(args):
+    from .sheet import parse_sweep, sweep
+
+    scene = scene_from_args(args)
+    out = check_output(args.output)
+    path, values = parse_sweep(args.param, scene)
+    t0 = time.perf_counter()
+    title = args.title
+    if title is None:
+        title = f"{Path(args.scene).name if args.scene else 'still life'}: sweep of {path}"
+    sheet = sweep(scene, path, values, args.tile, views=args.view, title=title,
+                  backend=args.backend)
+    sheet.save(out)
+    for note in sheet.notes:
+        print(f"sdfray: note: {note}", file=sys.stderr)
+    h, w = sheet.image.shape[:2]
+    print(f"wrote {out} ({len(sheet.cells)} tiles, {w}x{h}, {time.perf_counter() - t0:.2f} s)")
+
+
+# ---- view / export ----------------------------------------------------------------------
+
+def configure_view(p):
+    add_scene_arguments(p)
+    p.add_argument("--host", default="127.0.0.1",
+                   help="address to listen on (default 127.0.0.1: this machine only)")
+    p.add_argument("--port", type=int, default=8800, help="port (default 8800; 0: any free one)")
+    p.add_argument("--no-browser", action="store_true", help="do not open a browser")
+
+
+def run_view(args):
+    if not 0 <= args.port <= 65535:
+        raise SceneError(f"must be 0..65535, got {args.port}", "--port")
+    try:
+        from .viewer.server import serve
+    except ImportError as e:
+        raise SceneError(f"the viewer needs its extras ({e.name} is missing): "
+                         "pip install 'sdfray[viewer]'") from None
+    serve(args.scene, lambda: scene_from_args(args), host=args.host, port=args.port,
+          open_browser=not args.no_browser)
+
+
+def configure_export(p):
+    add_scene_arguments(p)
+    p.add_argument("--html", metavar="FILE", help="one self-contained HTML viewer (file:// ok)")
+    p.add_argument("--shadertoy", metavar="FILE", help="a Shadertoy image shader (mainImage)")
+    p.add_argument("--glsl", metavar="FILE", help="a GLSL 4.30 fragment shader")
+    p.add_argument("--view", default="beauty", choices=VIEWS,
+                   help="view mode baked into --shadertoy and --glsl")
+    p.add_argument("--size", type=parse_size, default=(1280, 720), metavar="WxH",
+                   help="image size listed in the --glsl header (default: 1280x720)")
+
+
+def run_export(args):
+    from .export import export_files
+
+    scene = scene_from_args(args)
+    name = Path(args.scene).name if args.scene else "default scene"
+    for out in export_files(scene, name, html=args.html, shadertoy=args.shadertoy,
+                            glsl=args.glsl, view=args.view, size=args.size):
+        print(f"wrote {out}")
+
+
+def configure_bench(p):
+    p.add_argument("--repeats", type=int, default=5, help="frames timed per cell (default: 5)")
+
+
+def run_bench(args):
+    from .bench import run_bench as bench
+
+    if not 1 <= args.repeats <= 1000:
+        raise SceneError(f"must be 1..1000, got {args.repeats}", "--repeats")
+    bench(args.repeats)
+
+
 COMMANDS = {
     "render": (configure_render, run_render, "render a scene to a PNG"),
+    "view": (configure_view, run_view, "live viewer in the browser, with a slider for every knob"),
+    "export": (configure_export, run_export, "write an HTML viewer, Shadertoy or GLSL shader"),
     "info": (configure_info, run_info, "GL renderer and version, compute support, packages"),
+    "bench": (configure_bench, run_bench, "quick table of render times on this machine"),
+    "sheet": (configure_sheet, run_sheet,
+              "contact sheet: every view and each feature toggled, labelled, in one PNG"),
+    "sweep": (configure_sweep, run_sweep,
+              "a labelled strip of renders over the values of one setting"),
 }
 
 

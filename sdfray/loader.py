@@ -39,13 +39,15 @@ def load_scene(path: str | None) -> Scene:
 
 def _load_python(p: Path) -> Scene:
     folder = str(p.resolve().parent)
-    sys.path.insert(0, folder)      # let a scene import its neighbours
+    sys.path.insert(0, folder)  # let a scene import its neighbours
     try:
         namespace = runpy.run_path(str(p), run_name="__sdfray_scene__")
     except SceneError as e:
         raise SceneError(str(e), _user_frame(e, p)) from None
-    except SyntaxError as e:
-        raise SceneError(f"SyntaxError: {e.msg}", f"{p}:{e.lineno}") from None
+    except SyntaxError as e:   # in the scene file, or in a module it imports
+        same = e.filename is None or Path(e.filename).resolve() == p.resolve()
+        where = f"{p if same else e.filename}:{e.lineno}"
+        raise SceneError(f"{type(e).__name__}: {e.msg}", where) from None
     except SystemExit:
         raise SceneError("the scene file called exit()", str(p)) from None
     except Exception as e:
@@ -59,7 +61,7 @@ def _load_python(p: Path) -> Scene:
     if not isinstance(scene, Scene):
         from .scene.sdf import SDF
 
-        if isinstance(scene, SDF):   # a bare shape gets the default camera and light
+        if isinstance(scene, SDF):  # a bare shape gets the default camera and light
             return Scene(scene)
         raise SceneError(f"`scene` is a {type(scene).__name__}, expected sdfray.Scene", str(p))
     return scene

@@ -42,8 +42,9 @@ Surface mixSurface(Surface b, Surface a, float h, float d) {
     return Surface(d, mix(b.color, a.color, h), mix(b.shininess, a.shininess, h),
                    mix(b.specular, a.specular, h), h > 0.5 ? a.id : b.id);
 }
-Surface surfUnion(Surface a, Surface b) { return a.d < b.d ? a : b; }
-Surface surfIntersection(Surface a, Surface b) { return a.d > b.d ? a : b; }
+// (if, not ?:, on structs: GLSL ES 3.00 as WebGL2 runs it forbids ?: on structures)
+Surface surfUnion(Surface a, Surface b) { if (a.d < b.d) return a; return b; }
+Surface surfIntersection(Surface a, Surface b) { if (a.d > b.d) return a; return b; }
 Surface surfDifference(Surface a, Surface b) { a.d = max(a.d, -b.d); return a; }
 Surface surfSmoothUnion(Surface a, Surface b, float k) {
     float h = smoothUnionWeight(a.d, b.d, k);

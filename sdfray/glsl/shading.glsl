@@ -1,6 +1,8 @@
 // The chapter's six techniques, one function each, with the chapter's names and defaults.
 
 // Normals from the SDF gradient: central differences, six taps, eps = 0.001.
+#if UNROLL_NORMALS
+// Small scenes: the chapter's code as written (the compiler inlines sceneSDF six times).
 vec3 getNormal(vec3 p) {
     float eps = u_normalEps;
     return normalize(vec3(
@@ -9,6 +11,23 @@ vec3 getNormal(vec3 p) {
         sceneSDF(p + vec3(0.0, 0.0, eps)).x - sceneSDF(p - vec3(0.0, 0.0, eps)).x
     ));
 }
+#else
+// Large scenes: the same six taps as one loop (axis i/2, sign + then -), so sceneSDF is
+// inlined once, not six times; ZERO keeps the compiler from unrolling it. Same sums:
+// n.x = sceneSDF(p + eps*x) - sceneSDF(p - eps*x), and so on.
+vec3 getNormal(vec3 p) {
+    float eps = u_normalEps;
+    vec3 n = vec3(0.0);
+    for (int i = ZERO; i < 6; i++) {
+        int axis = i / 2;
+        float s = (i % 2 == 0) ? 1.0 : -1.0;
+        vec3 offset = vec3(0.0);
+        offset[axis] = s * eps;
+        n[axis] += s * sceneSDF(p + offset).x;
+    }
+    return normalize(n);
+}
+#endif
 
 // Lambert: brightness depends only on the angle between normal and light.
 float diffuseLambert(vec3 n, vec3 lightDir) {
@@ -88,30 +107,39 @@ float shadowFactor(int i, vec3 p, vec3 n, vec4 light) {
 }
 
 // Every term of the lighting at a hit, kept apart so the view modes can show each alone.
+// diffuse and specular are weighted by each light's colour * intensity (so a dim fill light
+// counts for less than the key light); shadow is averaged with the same weights.
 struct Lighting {
     vec3 color;      // linear colour before fog
-    float diffuse;   // sum over lights of the Lambert term (light colour ignored)
-    float specular;  // sum over lights of the Blinn-Phong term
-    float shadow;    // mean shadow factor over lights
+    vec3 diffuse;    // sum over lights of lightColor * Lambert term (no albedo, no shadow)
+    vec3 specular;   // sum over lights of lightColor * material specular * Blinn-Phong term
+    float shadow;    // mean shadow factor over lights, weighted by light luminance
     float ao;
 };
 
+float luminance(vec3 c) {
+    return dot(c, vec3(0.2126, 0.7152, 0.0722));
+}
+
 Lighting shadeSurface(vec3 p, vec3 n, vec3 rd, Surface s) {
-    Lighting r = Lighting(vec3(0.0), 0.0, 0.0, 0.0, 1.0);
+    Lighting r = Lighting(vec3(0.0), vec3(0.0), vec3(0.0), 0.0, 1.0);
     vec3 viewDir = -rd;
     if (featureOn(FEATURE_AO)) r.ao = ambientOcclusion(p, n);
     r.color = s.color * u_ambient * r.ao;
+    float shadowWeight = 0.0;
     for (int i = 0; i < u_lightCount; i++) {
         vec4 light = lightDirection(i, p);
         float sh = shadowFactor(i, p, n, light);
         float dif = featureOn(FEATURE_DIFFUSE) ? diffuseLambert(n, light.xyz) : 0.0;
         float spe = featureOn(FEATURE_SPECULAR) ? specularBlinnPhong(n, light.xyz, viewDir, s.shininess) : 0.0;
         r.color += u_lightColor[i] * sh * (s.color * dif + s.specular * spe);
-        r.diffuse += dif;
-        r.specular += spe;
-        r.shadow += sh;
+        r.diffuse += u_lightColor[i] * dif;
+        r.specular += u_lightColor[i] * (s.specular * spe);
+        float w = luminance(u_lightColor[i]);
+        r.shadow += w * sh;
+        shadowWeight += w;
     }
-    r.shadow = u_lightCount > 0 ? r.shadow / float(u_lightCount) : 1.0;
+    r.shadow = shadowWeight > 0.0 ? r.shadow / shadowWeight : 1.0;
     return r;
 }
 

@@ -53,4 +53,8 @@ uniform float u_depthMax;       // distance shown as white in the depth view
 #define FEATURE_AO 16
 #define FEATURE_FOG 32
 
+// A zero the compiler cannot see through: loops that start at ZERO are not unrolled, so
+// sceneSDF is inlined once per loop rather than once per iteration (large scenes compile fast).
+#define ZERO min(u_maxSteps, 0)
+
 bool featureOn(int bit) { return (u_features & bit) != 0; }

@@ -1,4 +1,12 @@
 // View modes: one int uniform picks what a pixel shows; switching never recompiles.
+// Every view but beauty writes its value linearly (no gamma), so a pixel reads back as the number:
+//   beauty    the lit picture (gamma-corrected)     normals   n*0.5+0.5 (red +X, green +Y, blue +Z)
+//   diffuse   sum of lightColor*max(dot(n,l),0)     specular  sum of lightColor*specular*pow(...)
+//   shadow    shadow factor (1 = lit), mean over lights weighted by their luminance
+//   ao        ambient occlusion factor (1 = open)   fog       fog amount 1-exp(-density*t)
+//   depth     t / u_depthMax (misses: 1)            steps     march iterations, log scale, heat ramp
+//   material  a distinct colour per material id (misses: black)
+// A view of a feature that is toggled off shows that feature's neutral value (0 or 1).
 #define VIEW_BEAUTY 0
 #define VIEW_NORMALS 1
 #define VIEW_DIFFUSE 2
@@ -10,7 +18,7 @@
 #define VIEW_STEPS 8
 #define VIEW_MATERIAL 9
 
-// a cold-to-hot ramp for the steps view: black, blue, magenta, orange, yellow-white
+// a cold-to-hot ramp for the steps view: black, blue, magenta, orange, yellow
 vec3 heatRamp(float x) {
     x = clamp(x, 0.0, 1.0);
     return clamp(vec3(1.5 * x, 2.0 * x - 0.75, 0.5 + 1.5 * x - 2.5 * x * x), 0.0, 1.0) * min(1.0, 6.0 * x);
@@ -23,12 +31,18 @@ vec3 materialColor(float id) {
     return mix(vec3(1.0), k, 0.7);
 }
 
+// March steps on a log scale: 1 step -> 0, u_maxSteps -> 1, so the few steps of a ray that
+// hits head-on and the many of one that grazes a silhouette are both visible.
+float stepsScale(float steps) {
+    return log(max(steps, 1.0)) / log(max(float(u_maxSteps), 2.0));
+}
+
 vec3 renderPixel(vec2 fragCoord) {
     vec3 ro = u_camPos;
     vec3 rd = cameraRay(fragCoord);
     vec2 hit = march(ro, rd);
     float t = hit.x;
-    if (u_view == VIEW_STEPS) return heatRamp(hit.y / float(u_maxSteps));
+    if (u_view == VIEW_STEPS) return heatRamp(stepsScale(hit.y));
     bool fogOn = featureOn(FEATURE_FOG);
     if (t < 0.0) {
         if (u_view == VIEW_FOG) return vec3(fogOn ? fogAmount(u_maxDist, u_fogDensity) : 0.0);
@@ -45,8 +59,8 @@ vec3 renderPixel(vec2 fragCoord) {
     Surface s = sceneMaterial(p);
     if (u_view == VIEW_MATERIAL) return materialColor(s.id);
     Lighting L = shadeSurface(p, n, rd, s);
-    if (u_view == VIEW_DIFFUSE) return vec3(clamp(L.diffuse, 0.0, 1.0));
-    if (u_view == VIEW_SPECULAR) return vec3(clamp(L.specular, 0.0, 1.0));
+    if (u_view == VIEW_DIFFUSE) return clamp(L.diffuse, 0.0, 1.0);
+    if (u_view == VIEW_SPECULAR) return clamp(L.specular, 0.0, 1.0);
     if (u_view == VIEW_SHADOW) return vec3(L.shadow);
     if (u_view == VIEW_AO) return vec3(L.ao);
     vec3 color = fogOn ? applyFog(L.color, u_fogColor, t, u_fogDensity) : L.color;

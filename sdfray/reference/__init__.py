@@ -1,0 +1,106 @@
+"""The NumPy oracle: a float32 twin of every function of the GLSL library (sdfray/glsl/), with
+the same names and constants, following the GLSL line by line. It is the test oracle of the
+GL runtimes, the engine of ``Scene.distance`` / ``Scene.material_at``, and the no-GL backend
+(``backend="numpy"``).
+
+    glsl/uniforms.glsl    reference/uniforms.py    Globals (the uniforms as g.u_xxx), featureOn
+    glsl/primitives.glsl  reference/primitives.py  sdSphere, sdBox, ...
+    glsl/operators.glsl   reference/operators.py   opUnion, opSmoothUnion, opTwist, surfUnion, ...
+    (generated)           reference/evaluate.py    sceneSDF, sceneMaterial, surfaceOf
+    glsl/march.glsl       reference/march.py       cameraRay, march
+    glsl/shading.glsl     reference/shading.py     getNormal, softShadow, ambientOcclusion, ...
+    glsl/views.glsl       reference/views.py       renderPixel, heatRamp, materialColor
+    glsl/main_compute.glsl  render_reference below: one renderPixel per pixel, RGBA8 output
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from . import evaluate, march, operators, primitives, shading, uniforms, views
+
+F32 = np.float32
+
+#: rays per batch: bounds the memory of a render (a few dozen MB at most)
+TILE_RAYS = 65536
+
+
+def _twins() -> dict[str, Callable]:
+    out: dict[str, Callable] = {}
+    for module in (uniforms, primitives, operators, evaluate, march, shading, views):
+        for name, obj in vars(module).items():
+            if callable(obj) and getattr(obj, "__module__", None) == module.__name__ \
+                    and not name.startswith("_") and name[0].islower():  # fmt: skip
+                out.setdefault(name, obj)
+    return out
+
+
+#: every twin by its GLSL name (functions defined in the reference modules)
+TWINS: dict[str, Callable] = _twins()
+
+
+def quantize(color) -> np.ndarray:
+    """float colours -> uint8 as GL stores a float into an RGBA8 image:
+    round(clamp(x, 0, 1) * 255); NaN stores 0."""
+    x = np.nan_to_num(np.asarray(color, F32), nan=0.0)
+    return np.floor(np.clip(x, 0.0, 1.0) * F32(255.0) + F32(0.5)).astype(np.uint8)
+
+
+def render_reference(scene, width: int, height: int, view: str = "beauty") -> np.ndarray:
+    """The picture as uint8 (height, width, 3), row 0 = top: main_compute.glsl's twin.
+    Every knob is read from codegen.scene_uniforms, the dict the GL backend consumes."""
+    from .. import codegen
+
+    compiled = codegen.compile_sdf(scene.sdf)
+    u = codegen.scene_uniforms(scene, compiled, width, height, view)
+    g = evaluate.scene_globals(scene, compiled, u)
+    out = np.empty((height, width, 3), np.uint8)
+    xs = np.arange(width, dtype=F32)
+    rows = max(1, TILE_RAYS // width)
+    for y0 in range(0, height, rows):
+        ys = np.arange(y0, min(height, y0 + rows), dtype=F32)
+        px, py = np.meshgrid(xs, ys)
+        # row 0 of the image is the top row; fragCoord counts from the bottom as gl_FragCoord
+        fragCoord = np.stack([px + 0.5, g.u_resolution[1] - py - 0.5], axis=-1).reshape(-1, 2)
+        color = views.renderPixel(g, fragCoord)
+        out[y0 : y0 + len(ys)] = quantize(color).reshape(len(ys), width, 3)
+    return out
+
+
+def _points(points, where: str) -> np.ndarray:
+    from ..scene.errors import SceneError
+
+    try:
+        p = np.asarray(points, dtype=F32)
+    except (TypeError, ValueError):
+        raise SceneError(f"points must be numbers, got {type(points).__name__}", where) from None
+    if p.ndim == 0 or p.shape[-1] != 3:
+        raise SceneError(f"points must be an array of shape (..., 3), got shape {p.shape}",
+                         where)  # fmt: skip
+    return p
+
+
+def _scene_sdf(scene, points, where: str) -> tuple[np.ndarray, np.ndarray]:
+    p = _points(points, where)
+    g = evaluate.scene_globals(scene)
+    flat = p.reshape(-1, 3)
+    out = np.empty((flat.shape[0], 2), F32)
+    for i in range(0, flat.shape[0], TILE_RAYS):
+        out[i : i + TILE_RAYS] = g.sceneSDF(flat[i : i + TILE_RAYS])
+    return p, out.reshape(p.shape[:-1] + (2,))
+
+
+def scene_distance(scene, points) -> np.ndarray:
+    """sceneSDF(p).x at points (..., 3): signed distances, float32, shape (...)."""
+    return _scene_sdf(scene, points, "distance")[1][..., 0]
+
+
+def scene_material_at(scene, points) -> np.ndarray:
+    """sceneSDF(p).y at points (..., 3): material ids (indices into the compiled material
+    table; 0 = the default material), int32, shape (...)."""
+    return _scene_sdf(scene, points, "material_at")[1][..., 1].astype(np.int32)
+
+
+__all__ = ["TWINS", "quantize", "render_reference", "scene_distance", "scene_material_at"]

@@ -51,12 +51,17 @@ def _f(x) -> np.ndarray:
 def length(v) -> np.ndarray:
     """GLSL length(): Euclidean norm along the last axis."""
     v = _f(v)
-    return np.sqrt(np.sum(v * v, axis=-1))
+    return np.sqrt(dot(v, v))
 
 
 def dot(a, b) -> np.ndarray:
     """GLSL dot(): sum of products along the last axis (broadcasting)."""
-    return np.sum(_f(a) * _f(b), axis=-1)
+    a, b = _f(a), _f(b)
+    # x*x + y*y + z*z in GLSL's order, unrolled: np.sum over a short last axis is slow
+    out = a[..., 0] * b[..., 0]
+    for i in range(1, max(a.shape[-1], b.shape[-1])):
+        out = out + a[..., i if a.shape[-1] > 1 else 0] * b[..., i if b.shape[-1] > 1 else 0]
+    return out
 
 
 def clamp(x, lo, hi) -> np.ndarray:
@@ -72,8 +77,14 @@ def mix(x, y, a) -> np.ndarray:
 
 def _vec(*components) -> np.ndarray:
     """GLSL vecN(...) constructor from per-point components (stacked on a new last axis)."""
-    arrays = np.broadcast_arrays(*[_f(c) for c in components])
-    return np.stack(arrays, axis=-1)
+    arrays = [_f(c) for c in components]
+    shape = np.broadcast_shapes(*(a.shape for a in arrays))
+    # stored component-major (each component contiguous) and viewed as (..., N): elementwise
+    # work on the result then runs along the points, not along a short last axis
+    out = np.empty((len(arrays),) + shape, dtype=F32)
+    for i, a in enumerate(arrays):
+        out[i] = a
+    return out.transpose(tuple(range(1, len(shape) + 1)) + (0,))
 
 
 # --- primitives (same order as primitives.glsl) ----------------------------------------------

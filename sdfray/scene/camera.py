@@ -18,8 +18,9 @@ class Camera:
 
     def validate(self, where: str = "camera"):
         for name in ("position", "target", "up"):
-            v = tuple(float(x) for x in value_of(check_vector(getattr(self, name), 3,
-                                                                f"{where}.{name}")))
+            v = tuple(
+                float(x) for x in value_of(check_vector(getattr(self, name), 3, f"{where}.{name}"))
+            )
             setattr(self, name, v)
         self.fov = float(value_of(check_number(self.fov, f"{where}.fov")))
         if not 0.0 < self.fov < 180.0:
@@ -27,7 +28,10 @@ class Camera:
         f = [t - p for t, p in zip(self.target, self.position)]
         if math.sqrt(sum(c * c for c in f)) < 1e-9:
             raise SceneError("target must differ from position", where)
-        cross = (f[1] * self.up[2] - f[2] * self.up[1], f[2] * self.up[0] - f[0] * self.up[2],
-                 f[0] * self.up[1] - f[1] * self.up[0])
+        cross = (
+            f[1] * self.up[2] - f[2] * self.up[1],
+            f[2] * self.up[0] - f[0] * self.up[2],
+            f[0] * self.up[1] - f[1] * self.up[0],
+        )
         if math.sqrt(sum(c * c for c in cross)) < 1e-9 * math.sqrt(sum(c * c for c in f)):
             raise SceneError("up must not be parallel to the view direction", f"{where}.up")

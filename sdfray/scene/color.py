@@ -30,8 +30,10 @@ def srgb_to_linear(c: float) -> float:
 
 def linear_to_srgb_hex(rgb) -> str:
     """'#rrggbb' for a linear colour (the inverse of parse_color on strings)."""
+
     def enc(c):
         c = min(max(c, 0.0), 1.0)
         s = c * 12.92 if c <= 0.0031308 else 1.055 * c ** (1 / 2.4) - 0.055
         return int(round(s * 255))
+
     return "#" + "".join(f"{enc(c):02x}" for c in rgb)

@@ -20,23 +20,25 @@ class PointLight:
     position: tuple = (4.0, 6.0, 3.0)
     color: tuple = (1.0, 1.0, 1.0)
     intensity: float = 1.0
-    shadow_k: float | None = None   # soft shadow k; None = shading.shadow_k
+    shadow_k: float | None = None  # soft shadow k; None = shading.shadow_k
 
     kind = "point"
 
     def validate(self, where: str):
         self.position = _vec(self.position, f"{where}.position")
         self.color = parse_color(value_of(self.color), f"{where}.color")
-        self.intensity = float(value_of(check_number(self.intensity, f"{where}.intensity",
-                                                     nonnegative=True)))
+        self.intensity = float(
+            value_of(check_number(self.intensity, f"{where}.intensity", nonnegative=True))
+        )
         if self.shadow_k is not None:
-            self.shadow_k = float(value_of(check_number(self.shadow_k, f"{where}.shadow_k",
-                                                        positive=True)))
+            self.shadow_k = float(
+                value_of(check_number(self.shadow_k, f"{where}.shadow_k", positive=True))
+            )
 
 
 @dataclass
 class DirectionalLight:
-    direction: tuple = (-0.5, -1.0, -0.3)   # the way the light travels (sun: pointing down)
+    direction: tuple = (-0.5, -1.0, -0.3)  # the way the light travels (sun: pointing down)
     color: tuple = (1.0, 1.0, 1.0)
     intensity: float = 1.0
     shadow_k: float | None = None
@@ -48,11 +50,13 @@ class DirectionalLight:
         if sum(c * c for c in self.direction) < 1e-12:
             raise SceneError("must not be zero", f"{where}.direction")
         self.color = parse_color(value_of(self.color), f"{where}.color")
-        self.intensity = float(value_of(check_number(self.intensity, f"{where}.intensity",
-                                                     nonnegative=True)))
+        self.intensity = float(
+            value_of(check_number(self.intensity, f"{where}.intensity", nonnegative=True))
+        )
         if self.shadow_k is not None:
-            self.shadow_k = float(value_of(check_number(self.shadow_k, f"{where}.shadow_k",
-                                                        positive=True)))
+            self.shadow_k = float(
+                value_of(check_number(self.shadow_k, f"{where}.shadow_k", positive=True))
+            )
 
 
 LIGHT_TYPES = {"point": PointLight, "directional": DirectionalLight}

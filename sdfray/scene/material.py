@@ -12,25 +12,32 @@ from .sdf import register_material
 @dataclass(frozen=True)
 class Material:
     color: tuple[float, float, float] = (0.8, 0.8, 0.8)
-    shininess: float = 32.0   # Blinn-Phong exponent: low = broad highlight, high = tight
-    specular: float = 0.5     # strength of the highlight
+    shininess: float = 32.0  # Blinn-Phong exponent: low = broad highlight, high = tight
+    specular: float = 0.5  # strength of the highlight
 
     def __post_init__(self):
         object.__setattr__(self, "color", parse_color(value_of(self.color), "material.color"))
-        object.__setattr__(self, "shininess",
-                           float(value_of(check_number(self.shininess, "material.shininess",
-                                                       positive=True))))
-        object.__setattr__(self, "specular",
-                           float(value_of(check_number(self.specular, "material.specular",
-                                                       nonnegative=True))))
+        object.__setattr__(
+            self,
+            "shininess",
+            float(value_of(check_number(self.shininess, "material.shininess", positive=True))),
+        )
+        object.__setattr__(
+            self,
+            "specular",
+            float(value_of(check_number(self.specular, "material.specular", nonnegative=True))),
+        )
 
 
 DEFAULT_MATERIAL = Material()
 
 
 @register_material
-def material(color=DEFAULT_MATERIAL.color, shininess=DEFAULT_MATERIAL.shininess,
-             specular=DEFAULT_MATERIAL.specular):
+def material(
+    color=DEFAULT_MATERIAL.color,
+    shininess=DEFAULT_MATERIAL.shininess,
+    specular=DEFAULT_MATERIAL.specular,
+):
     """``shape.material(color="#cc8040", shininess=32, specular=0.5)``"""
     if isinstance(color, Material):
         return color

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 import re
 from dataclasses import dataclass
 
@@ -29,7 +30,7 @@ class Param:
             raise SceneError(f"Param name {self.name!r} must be an identifier (letters, digits, _)")
         for field in ("value", "min", "max"):
             v = getattr(self, field)
-            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+            if not isinstance(v, numbers.Real) or isinstance(v, bool) or not math.isfinite(v):
                 raise SceneError(f"Param {self.name!r}: {field} must be a finite number, got {v!r}")
             object.__setattr__(self, field, float(v))
         if self.min > self.max:
@@ -55,7 +56,7 @@ def value_of(x):
 def check_number(x, where: str, *, positive=False, nonnegative=False) -> float | Param:
     """Validate one scalar (a number or a Param); returns it as float or Param."""
     v = x.value if isinstance(x, Param) else x
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
+    if isinstance(v, bool) or not isinstance(v, numbers.Real):
         raise SceneError(f"expected a number, got {x!r}", where)
     if not math.isfinite(v):
         raise SceneError(f"must be finite, got {v!r}", where)
@@ -68,7 +69,7 @@ def check_number(x, where: str, *, positive=False, nonnegative=False) -> float |
 
 def check_vector(x, n: int, where: str, **kw) -> tuple:
     """Validate a vector of n numbers; a scalar is broadcast."""
-    if isinstance(x, (int, float, Param)) and not isinstance(x, bool):
+    if isinstance(x, (numbers.Real, Param)) and not isinstance(x, bool):
         x = (x,) * n
     try:
         items = list(x)

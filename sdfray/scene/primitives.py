@@ -30,7 +30,9 @@ def _rounded_box_args(size, radius, where):
     smallest = min(float(s.value if isinstance(s, Param) else s) for s in size)
     r = radius.value if isinstance(radius, Param) else radius
     if r > 0.5 * smallest:
-        raise SceneError(f"radius {r} is more than half the smallest size {smallest}", f"{where}.radius")
+        raise SceneError(
+            f"radius {r} is more than half the smallest size {smallest}", f"{where}.radius"
+        )
     return {"size": size, "radius": radius}
 
 
@@ -50,12 +52,18 @@ def plane(normal=(0.0, 1.0, 0.0), offset=0.0, *, x=None, y=None, z=None):
         normal = tuple(1.0 if i == axis else 0.0 for i in range(3))
     normal = check_vector(normal, 3, "plane.normal")
     if any(isinstance(v, Param) for v in normal):
-        raise SceneError("the normal cannot be a Param (use rotate with a Param angle)", "plane.normal")
+        raise SceneError(
+            "the normal cannot be a Param (use rotate with a Param angle)", "plane.normal"
+        )
     length = math.sqrt(sum(v * v for v in normal))
     if length < 1e-9:
         raise SceneError("normal must not be zero", "plane.normal")
-    return {"normal": tuple(v / length for v in normal),
-            "offset": check_number(offset, "plane.offset")}
+    if abs(length - 1.0) >= 1e-12:   # already unit: keep it bit for bit (JSON round trips)
+        normal = tuple(v / length for v in normal)
+    return {
+        "normal": normal,
+        "offset": check_number(offset, "plane.offset"),
+    }
 
 
 @primitive("sdTorus", lambda a: [(a["major"], a["minor"])])
@@ -66,8 +74,11 @@ def torus(major=1.0, minor=0.25):
 
 @primitive("sdCapsule", lambda a: [a["a"], a["b"], a["radius"]])
 def capsule(a=(0.0, -0.5, 0.0), b=(0.0, 0.5, 0.0), radius=0.25):
-    return {"a": check_vector(a, 3, "capsule.a"), "b": check_vector(b, 3, "capsule.b"),
-            "radius": _pos(radius, "capsule.radius")}
+    return {
+        "a": check_vector(a, 3, "capsule.a"),
+        "b": check_vector(b, 3, "capsule.b"),
+        "radius": _pos(radius, "capsule.radius"),
+    }
 
 
 @primitive("sdCappedCylinder", lambda a: [scaled(a["height"], 0.5), a["radius"]])
@@ -79,9 +90,11 @@ def cylinder(radius=0.5, height=1.0):
 @primitive("sdCappedCone", lambda a: [scaled(a["height"], 0.5), a["radius1"], a["radius2"]])
 def cone(height=1.0, radius1=0.5, radius2=0.0):
     """A capped cone along y: radius1 at the bottom, radius2 at the top (0 = pointed)."""
-    return {"height": _pos(height, "cone.height"),
-            "radius1": check_number(radius1, "cone.radius1", nonnegative=True),
-            "radius2": check_number(radius2, "cone.radius2", nonnegative=True)}
+    return {
+        "height": _pos(height, "cone.height"),
+        "radius1": check_number(radius1, "cone.radius1", nonnegative=True),
+        "radius2": check_number(radius2, "cone.radius2", nonnegative=True),
+    }
 
 
 @primitive("sdEllipsoid", lambda a: [a["radii"]])
@@ -110,8 +123,11 @@ def tri_prism(radius=0.5, height=1.0):
 @primitive("sdLink", lambda a: [scaled(a["length"], 0.5), a["major"], a["minor"]])
 def link(length=0.5, major=0.4, minor=0.1):
     """A chain link: a torus of radius `major` stretched by `length` along y."""
-    return {"length": check_number(length, "link.length", nonnegative=True),
-            "major": _pos(major, "link.major"), "minor": _pos(minor, "link.minor")}
+    return {
+        "length": check_number(length, "link.length", nonnegative=True),
+        "major": _pos(major, "link.major"),
+        "minor": _pos(minor, "link.minor"),
+    }
 
 
 def _half_angle_sincos(a):
@@ -127,15 +143,20 @@ def capped_torus(angle=240.0, major=1.0, minor=0.2):
     angle = check_number(angle, "capped_torus.angle", positive=True)
     if angle > 360.0:
         raise SceneError(f"must be at most 360 degrees, got {angle}", "capped_torus.angle")
-    return {"angle": angle, "major": _pos(major, "capped_torus.major"),
-            "minor": _pos(minor, "capped_torus.minor")}
+    return {
+        "angle": angle,
+        "major": _pos(major, "capped_torus.major"),
+        "minor": _pos(minor, "capped_torus.minor"),
+    }
 
 
 @primitive("sdBoxFrame", lambda a: [scaled(a["size"], 0.5), scaled(a["thickness"], 0.5)])
 def box_frame(size=1.0, thickness=0.05):
     """The edges of a box, as bars `thickness` thick."""
-    return {"size": check_vector(size, 3, "box_frame.size", positive=True),
-            "thickness": _pos(thickness, "box_frame.thickness")}
+    return {
+        "size": check_vector(size, 3, "box_frame.size", positive=True),
+        "thickness": _pos(thickness, "box_frame.thickness"),
+    }
 
 
 @primitive("sdPyramid", lambda a: [a["height"]])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import math
 import re
@@ -65,7 +66,8 @@ class Shading:
 
     TOGGLES = ("diffuse", "specular", "shadows", "hard_shadows", "ao", "fog")
     POSITIVE = ("normal_eps", "shadow_k", "shadow_steps", "shadow_min_step", "shadow_max_step",
-                "shadow_hit_eps", "shadow_mint", "max_steps", "max_dist", "hit_eps", "gamma", "depth_max")
+                "shadow_hit_eps", "shadow_mint", "max_steps", "max_dist", "hit_eps", "gamma",
+                "depth_max")
 
     def validate(self, where="shading"):
         for f in dataclasses.fields(self):
@@ -148,7 +150,15 @@ class Scene:
 
     def set(self, path: str, value) -> None:
         """Set one value by path, as ``--set`` does: ``lights[0].position``, ``shading.shadow_k``,
-        ``camera.fov``, ``fog.density``, ``ambient``, ``params.radius``. Strings are parsed."""
+        ``camera.fov``, ``fog.density``, ``ambient``, ``params.radius``. Strings are parsed.
+        A value that fails validation raises SceneError and leaves the scene as it was."""
+        trial = copy.copy(self)   # try it on a copy first: validate() may reject it
+        for name in ("camera", "lights", "fog", "shading", "param_values"):
+            setattr(trial, name, copy.deepcopy(getattr(self, name)))
+        trial._set(path, value)
+        self._set(path, value)
+
+    def _set(self, path: str, value) -> None:
         parts = _split_path(path)
         if parts[0] == "params" and len(parts) == 2:
             self.param_values[parts[1]] = _parse_value(value, 0.0, path)
@@ -160,13 +170,16 @@ class Scene:
             try:
                 if isinstance(part, int):
                     obj = obj[part]
-                elif dataclasses.is_dataclass(obj) and part in {f.name for f in dataclasses.fields(obj)}:
+                elif dataclasses.is_dataclass(obj) and part in _field_names(obj):
                     obj = getattr(obj, part)
                 else:
                     raise KeyError(part)
             except (KeyError, IndexError, TypeError):
                 raise SceneError(f"no such setting ({_known(owner)})", path) from None
         new = _parse_value(value, obj, path)
+        if isinstance(key, int) and not isinstance(owner, list):
+            raise SceneError("set the whole value (like ambient=0.1,0.1,0.1), not one component",
+                             path)
         if isinstance(key, int):
             owner[key] = new
         else:
@@ -187,6 +200,19 @@ class Scene:
         from ..render.image import write_png
 
         write_png(path, self.render(width, height, view=view, backend=backend))
+
+    # ---- queries (NumPy, no GL) --------------------------------------------------------------
+    def distance(self, points):
+        """Signed distances at points, an array of shape (..., 3): float32, shape (...)."""
+        from ..reference import scene_distance
+
+        return scene_distance(self, points)
+
+    def material_at(self, points):
+        """Material ids at points (..., 3): int32, shape (...); 0 is the default material."""
+        from ..reference import scene_material_at
+
+        return scene_material_at(self, points)
 
     def _repr_png_(self):
         from ..render.image import png_bytes
@@ -221,10 +247,14 @@ def _split_path(path: str) -> list:
     return parts
 
 
+def _field_names(obj) -> list[str]:
+    return [f.name for f in dataclasses.fields(obj) if f.name != "param_values"]
+
+
 def _known(obj) -> str:
     if dataclasses.is_dataclass(obj):
-        return "known: " + ", ".join(f.name for f in dataclasses.fields(obj)
-                                     if f.name != "param_values") + (", params" if obj.__class__ is Scene else "")
+        extra = ", params" if isinstance(obj, Scene) else ""
+        return "known: " + ", ".join(_field_names(obj)) + extra
     if isinstance(obj, list):
         return f"there are {len(obj)}"
     return "it has no fields"
@@ -250,7 +280,7 @@ def _parse_value(text, current, where):
                          where) from None
     if any(not math.isfinite(x) for x in nums):
         raise SceneError(f"must be finite, got {text!r}", where)
-    if isinstance(current, (tuple, list)) or len(nums) > 1:
+    if len(nums) > 1:   # one number stays a scalar: vectors broadcast it (ambient=0.2)
         return tuple(nums)
     if isinstance(current, int) and nums[0] == int(nums[0]):
         return int(nums[0])

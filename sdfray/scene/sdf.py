@@ -7,8 +7,10 @@ and every operation is also a method: ``sphere(1).translate(x=1)``, ``a | b``.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -18,7 +20,7 @@ from .params import Param
 
 @dataclass(frozen=True)
 class Scaled:
-    """``factor * param``: a GLSL argument derived from a Param (a full size becomes a half size)."""
+    """``factor * param``: a GLSL argument derived from a Param (full size -> half size)."""
 
     param: Param
     factor: float
@@ -93,13 +95,16 @@ class SDF:
         return functools.partial(spec.factory, self)
 
     def __eq__(self, other):
-        return (
-            isinstance(other, SDF)
-            and (self.op, self.args, self.children) == (other.op, other.args, other.children)
+        return isinstance(other, SDF) and (self.op, self.args, self.children) == (
+            other.op,
+            other.args,
+            other.children,
         )
 
     def __hash__(self):
-        return hash((self.op, tuple(sorted(self.args.items(), key=lambda kv: kv[0])), self.children))
+        return hash(
+            (self.op, tuple(sorted(self.args.items(), key=lambda kv: kv[0])), self.children)
+        )
 
     def __repr__(self):
         inner = ", ".join(f"{k}={v!r}" for k, v in self.args.items())
@@ -107,10 +112,12 @@ class SDF:
         return f"{self.op}({inner}{kids})"
 
     def walk(self):
-        """Every node, parents before children."""
-        yield self
-        for c in self.children:
-            yield from c.walk()
+        """Every node, parents before children (iterative: `a | b | c ...` trees are deep)."""
+        stack = [self]
+        while stack:
+            node = stack.pop()
+            yield node
+            stack.extend(reversed(node.children))
 
     def params(self) -> list[Param]:
         """The Params in this tree, in first-use order, each name once."""
@@ -122,6 +129,17 @@ class SDF:
                     if old != prm:
                         raise SceneError(f"two different Params are named {prm.name!r}")
         return list(seen.values())
+
+
+@contextlib.contextmanager
+def deep_recursion(limit: int = 20000):
+    """Allow recursive walks over deep trees (a chain of 1000 unions is 1000 levels deep)."""
+    old = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(old, limit))
+    try:
+        yield
+    finally:
+        sys.setrecursionlimit(old)
 
 
 def _params_in(v):
@@ -164,9 +182,14 @@ def primitive(glsl: str, pack: Callable):
     return deco
 
 
-def domain(point: str | None = None, pack: Callable | None = None, bound: str | None = None,
-           bound_pack: Callable | None = None, bound_uses_p: bool = False,
-           extra: dict | None = None):
+def domain(
+    point: str | None = None,
+    pack: Callable | None = None,
+    bound: str | None = None,
+    bound_pack: Callable | None = None,
+    bound_uses_p: bool = False,
+    extra: dict | None = None,
+):
     """Register a domain operator/transform: fn(child, ...) returns its validated arguments
     (or an already built tree, as rotate(euler=...) does)."""
 
@@ -177,8 +200,19 @@ def domain(point: str | None = None, pack: Callable | None = None, bound: str | 
             out = fn(child, *a, **kw)
             return out if isinstance(out, SDF) else SDF(fn.__name__, out, (child,))
 
-        _register(OpSpec(fn.__name__, "domain", factory, point=point, pack=pack, bound=bound,
-                         bound_pack=bound_pack, bound_uses_p=bound_uses_p, extra=extra or {}))
+        _register(
+            OpSpec(
+                fn.__name__,
+                "domain",
+                factory,
+                point=point,
+                pack=pack,
+                bound=bound,
+                bound_pack=bound_pack,
+                bound_uses_p=bound_uses_p,
+                extra=extra or {},
+            )
+        )
         return factory
 
     return deco
@@ -209,8 +243,7 @@ def combine(glsl: str, smooth_glsl: str):
                 node = SDF(fn.__name__, args, (node, require_sdf(b, f"{fn.__name__}[{i + 1}]")))
             return node
 
-        _register(OpSpec(fn.__name__, "combine", factory, glsl=glsl,
-                         extra={"smooth": smooth_glsl}))
+        _register(OpSpec(fn.__name__, "combine", factory, glsl=glsl, extra={"smooth": smooth_glsl}))
         return factory
 
     return deco
@@ -238,7 +271,11 @@ def rotation_to(src, dst) -> tuple[tuple[float, float, float], float]:
             return (0.0, 0.0, 1.0), 0.0
         # opposite: any axis perpendicular to src
         perp = (1.0, 0.0, 0.0) if abs(sx) < 0.9 else (0.0, 1.0, 0.0)
-        ax, ay, az = sy * perp[2] - sz * perp[1], sz * perp[0] - sx * perp[2], sx * perp[1] - sy * perp[0]
+        ax, ay, az = (
+            sy * perp[2] - sz * perp[1],
+            sz * perp[0] - sx * perp[2],
+            sx * perp[1] - sy * perp[0],
+        )
         s = math.sqrt(ax * ax + ay * ay + az * az)
         return (ax / s, ay / s, az / s), 180.0
     return (ax / s, ay / s, az / s), math.degrees(math.atan2(s, c))

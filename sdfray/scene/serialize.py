@@ -53,7 +53,7 @@ def node_to_json(node: SDF) -> dict:
 
 def node_from_json(d, where="sdf") -> SDF:
     if not isinstance(d, dict) or "op" not in d:
-        raise SceneError("expected a node {\"op\": ..., \"args\": {...}}", where)
+        raise SceneError('expected a node {"op": ..., "args": {...}}', where)
     spec = OPS.get(d["op"])
     if spec is None or spec.kind == "method":
         raise SceneError(f"unknown operation {d['op']!r}", where)
@@ -61,7 +61,9 @@ def node_from_json(d, where="sdf") -> SDF:
     if not isinstance(args, dict):
         raise SceneError("args must be an object", where)
     args = {k: _value_from_json(v, f"{where}.{k}") for k, v in args.items()}
-    kids = [node_from_json(c, f"{where}.children[{i}]") for i, c in enumerate(d.get("children", []))]
+    kids = [
+        node_from_json(c, f"{where}.children[{i}]") for i, c in enumerate(d.get("children", []))
+    ]
     expected = {"primitive": 0, "domain": 1, "material": 1, "combine": 2}[spec.kind]
     if len(kids) != expected:
         raise SceneError(f"{d['op']} takes {expected} children, got {len(kids)}", where)
@@ -104,10 +106,12 @@ def scene_from_dict(d):
     from .scene import Fog, Scene, Shading
 
     if not isinstance(d, dict) or d.get("schema") != SCHEMA:
-        raise SceneError(f"not an sdfray scene (expected \"schema\": \"{SCHEMA}\")")
+        raise SceneError(f'not an sdfray scene (expected "schema": "{SCHEMA}")')
     if d.get("version") != VERSION:
-        raise SceneError(f"scene version {d.get('version')!r} is not supported (this sdfray "
-                         f"reads version {VERSION})")
+        raise SceneError(
+            f"scene version {d.get('version')!r} is not supported (this sdfray "
+            f"reads version {VERSION})"
+        )
     lights = []
     for i, ld in enumerate(d.get("lights", [])):
         ld = dict(ld) if isinstance(ld, dict) else {}
@@ -115,6 +119,11 @@ def scene_from_dict(d):
         if cls is None:
             raise SceneError(f"type must be one of {', '.join(LIGHT_TYPES)}", f"lights[{i}]")
         lights.append(_build(cls, ld, f"lights[{i}]"))
+    if "lights" not in d:  # as in Python: Scene(sdf) has one default point light
+        lights = [LIGHT_TYPES["point"]()]
+    params = d.get("params", {})
+    if not isinstance(params, dict):
+        raise SceneError('expected an object {"name": value, ...}', "params")
     return Scene(
         node_from_json(d.get("sdf")),
         camera=_build(Camera, d.get("camera", {}), "camera"),
@@ -123,7 +132,7 @@ def scene_from_dict(d):
         shading=_build(Shading, d.get("shading", {}), "shading"),
         ambient=d.get("ambient", 0.15),
         background=d.get("background"),
-        param_values=dict(d.get("params", {})),
+        param_values=dict(params),
     )
 
 

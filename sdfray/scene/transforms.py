@@ -31,6 +31,8 @@ def _unit_axis(axis, where):
     n = math.sqrt(sum(c * c for c in v))
     if n < 1e-9:
         raise SceneError("axis must not be zero", where)
+    if abs(n - 1.0) < 1e-12:   # already unit: keep it bit for bit (JSON round trips)
+        return v
     return tuple(c / n for c in v)
 
 
@@ -58,8 +60,12 @@ def orient(child, axis):
     return child if angle == 0.0 else child.rotate(angle, ax)
 
 
-@domain(point="opScale", pack=lambda a: [a["factor"]], bound="opScaleBound",
-        bound_pack=lambda a: [a["factor"]])
+@domain(
+    point="opScale",
+    pack=lambda a: [a["factor"]],
+    bound="opScaleBound",
+    bound_pack=lambda a: [a["factor"]],
+)
 def scale(child, factor):
     """Uniform scale; the distance is scaled back so it stays a true distance."""
     return {"factor": check_number(factor, "scale.factor", positive=True)}
@@ -83,10 +89,16 @@ def repeat(child, spacing, count=None):
 
 
 @domain(point="opMirror", pack=lambda a: [a["axes"]])
-def mirror(child, x=True, y=False, z=False):
+def mirror(child, x=True, y=False, z=False, *, axes=None):
     """Reflect the positive side onto the negative side of each chosen axis:
-    ``mirror()`` mirrors x; ``mirror("xz")`` or ``mirror(x=True, z=True)``."""
-    if isinstance(x, str):
+    ``mirror()`` mirrors x; ``mirror("xz")`` or ``mirror(x=True, z=True)``;
+    ``mirror(axes=(1, 0, 1))`` is the stored form (JSON)."""
+    if axes is not None:
+        axes = check_vector(axes, 3, "mirror.axes")
+        if any(isinstance(a, Param) or a not in (0.0, 1.0) for a in axes):
+            raise SceneError(f"axes must be three 0s or 1s, got {axes!r}", "mirror.axes")
+        x, y, z = axes
+    elif isinstance(x, str):
         letters = x.lower()
         if not letters or set(letters) - set("xyz"):
             raise SceneError(f"axes must be letters from 'xyz', got {x!r}", "mirror")
@@ -94,15 +106,25 @@ def mirror(child, x=True, y=False, z=False):
     return {"axes": tuple(1.0 if bool(v) else 0.0 for v in (x, y, z))}
 
 
-@domain(point="opTwist", pack=lambda a: [a["k"]], bound="opTwistBound",
-        bound_pack=lambda a: [a["k"]], bound_uses_p=True)
+@domain(
+    point="opTwist",
+    pack=lambda a: [a["k"]],
+    bound="opTwistBound",
+    bound_pack=lambda a: [a["k"]],
+    bound_uses_p=True,
+)
 def twist(child, k):
     """Twist about y by k radians per unit of height."""
     return {"k": check_number(k, "twist.k")}
 
 
-@domain(point="opBend", pack=lambda a: [a["k"]], bound="opBendBound",
-        bound_pack=lambda a: [a["k"]], bound_uses_p=True)
+@domain(
+    point="opBend",
+    pack=lambda a: [a["k"]],
+    bound="opBendBound",
+    bound_pack=lambda a: [a["k"]],
+    bound_uses_p=True,
+)
 def bend(child, k):
     """Bend in the xy plane by k radians per unit along x."""
     return {"k": check_number(k, "bend.k")}

@@ -1,0 +1,1 @@
+"""Peers that sdfray is measured against: the chapter scene written by hand."""

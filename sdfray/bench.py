@@ -1,0 +1,62 @@
+"""`sdfray bench`: a quick table of render times on this machine (the default scene, three
+sizes, GL compute and fragment, plain and specialised). The full comparison against the
+hand-written shader and the Python peers is `python -m benchmarks --full` in the repository."""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+from .default_scene import default_scene
+from .render.gl import GLRenderer
+
+SIZES = ((640, 360), (1280, 720), (1920, 1080))
+
+
+def _median_ms(renderer: GLRenderer, frame, repeats: int) -> tuple[float, float]:
+    ctx = renderer.ctx
+    timer = "llvmpipe" not in renderer.info["renderer"].lower()
+    draws, reads = [], []
+    for _ in range(repeats):
+        ctx.finish()
+        if timer:   # GL timer queries on real GPUs; llvmpipe's read ~0
+            q = ctx.query(time=True)
+            with q:
+                frame.draw(0)
+            ctx.finish()
+            draws.append(q.elapsed / 1e6)
+        else:
+            t0 = time.perf_counter()
+            frame.draw(0)
+            ctx.finish()
+            draws.append((time.perf_counter() - t0) * 1e3)
+        t0 = time.perf_counter()
+        frame.read(0)
+        reads.append((time.perf_counter() - t0) * 1e3)
+    return statistics.median(draws), statistics.median(reads)
+
+
+def run_bench(repeats: int = 5, out=print) -> list[dict]:
+    renderer = GLRenderer.shared()
+    scene = default_scene()
+    modes = (("compute", False), ("compute", True), ("fragment", False))
+    if not renderer.has_compute:
+        modes = (("fragment", False),)
+    out(f"sdfray bench: default scene on {renderer.info['renderer']}; median of {repeats} "
+        "(ms, GPU time; read = frame to host)")
+    names = [f"{m}{' baked' if s else ''}" for m, s in modes]
+    out(f"{'size':>10} " + " ".join(f"{n:>15}" for n in names) + f" {'read':>7}")
+    rows = []
+    for w, h in SIZES:
+        row = {"size": f"{w}x{h}"}
+        read = 0.0
+        for (mode, specialize), name in zip(modes, names):
+            frame = renderer.prepare(scene, w, h, mode=mode, specialize=specialize)
+            frame.draw(0)   # warm-up (and compile)
+            row[name], r = _median_ms(renderer, frame, repeats)
+            read = read or r
+        row["read"] = read
+        rows.append(row)
+        out(f"{row['size']:>10} " + " ".join(f"{row[n]:>15.2f}" for n in names)
+            + f" {read:>7.2f}")
+    return rows

@@ -1,0 +1,62 @@
+"""NumPy twin of sdfray/glsl/uniforms.glsl: the GLSL globals every twin reads.
+
+GLSL functions read uniforms (``u_maxSteps``) and call the generated ``sceneSDF`` as globals.
+Their twins take one explicit first argument ``g`` instead, a :class:`Globals` holding the same
+names: ``u_maxSteps`` in GLSL is ``g.u_maxSteps`` in NumPy, ``sceneSDF(p)`` is
+``g.sceneSDF(p)``. The values come from :func:`sdfray.codegen.scene_uniforms`, the one dict both
+backends consume; each is converted as the GL driver stores it (int uniforms as Python ints,
+everything else as float32 scalars or arrays).
+"""
+
+from __future__ import annotations
+
+import re
+from importlib import resources
+
+import numpy as np
+
+F32 = np.float32
+
+MAX_LIGHTS = 4
+
+FEATURE_DIFFUSE = 1
+FEATURE_SPECULAR = 2
+FEATURE_SHADOWS = 4
+FEATURE_HARD_SHADOWS = 8
+FEATURE_AO = 16
+FEATURE_FOG = 32
+
+# A zero the compiler cannot see through (GLSL: min(u_maxSteps, 0)); here simply 0.
+ZERO = 0
+
+
+def _glsl_int_uniforms() -> frozenset[str]:
+    text = resources.files("sdfray.glsl").joinpath("uniforms.glsl").read_text()
+    return frozenset(re.findall(r"^\s*uniform\s+int\s+(\w+)", text, re.MULTILINE))
+
+
+#: uniforms declared ``int`` in uniforms.glsl (all others are float, vecN or arrays of them)
+INT_UNIFORMS = _glsl_int_uniforms()
+
+
+class Globals:
+    """The uniforms of one frame as attributes, plus what codegen generates: the scene
+    functions (``sceneSDF``, ``sceneMaterial``) and the ``#define``s of the scene code
+    (``MATERIAL_COUNT``, ``UNROLL_NORMALS``), set by
+    :func:`sdfray.reference.evaluate.scene_globals`."""
+
+    UNROLL_NORMALS = 1
+
+    def __init__(self, uniforms: dict):
+        for name, value in uniforms.items():
+            if name in INT_UNIFORMS:
+                setattr(self, name, int(value))
+            else:
+                v = np.asarray(value, dtype=F32)
+                setattr(self, name, v[()] if v.ndim == 0 else v)
+        self.sceneSDF = None
+        self.sceneMaterial = None
+
+
+def featureOn(g: Globals, bit: int) -> bool:
+    return (g.u_features & bit) != 0

@@ -1,0 +1,402 @@
+"""The viewer's controls panel, described from the scene and its uniform layout, so it always
+matches the scene.
+
+Every control names
+- its ``path``: the ``Scene.set`` path it edits (``lights[0].position``, ``shading.shadow_k``,
+  ``params.radius``; materials, which live in the SDF tree, are ``materials[i].shininess`` and are
+  applied by `apply_values`), so the browser's state maps back onto the Scene exactly;
+- its ``uniform``: the GLSL uniform it drives (for people and tests);
+- its ``bind``: how the page turns the state into that uniform's value. The ops mirror
+  `sdfray.codegen.scene_uniforms` line by line:
+
+  ``set``      u[name] (or u[name][i]) = value
+  ``vec4``     u[name][i] = [*value, w]                  (light position/direction + kind)
+  ``product``  u[name][i] = value(paths[0]) * value(paths[1])   (light colour * intensity)
+  ``fallback`` u[name][i] = value(paths[0]) ?? value(paths[1])  (light k, else shading.shadow_k)
+  ``bit``      set or clear `bit` of u[name]                    (feature toggles)
+  ``index``    u[name] = options.index(value)                   (view mode)
+
+The same module reads and writes ``<scene>.view.json`` (the viewer's Save) and applies it to a
+Scene (``sdfray render --params``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from pathlib import Path
+
+from ..codegen import MAX_LIGHTS, CompiledScene, compile_sdf
+from ..scene.camera import Camera
+from ..scene.color import linear_to_srgb_hex
+from ..scene.errors import SceneError
+from ..scene.material import Material
+from ..scene.scene import VIEWS, Scene, Shading
+from ..scene.sdf import SDF
+
+VIEW_SCHEMA = "sdfray.view"
+VIEW_VERSION = 1
+
+TOGGLE_LABELS = {
+    "diffuse": ("diffuse", "Lambert: max(dot(n, l), 0)"),
+    "specular": ("specular", "Blinn-Phong: pow(max(dot(n, h), 0), shininess)"),
+    "shadows": ("shadows", "march toward each light; soft unless 'hard shadows' is on"),
+    "hard_shadows": ("hard shadows", "any hit on the way to the light is full shadow"),
+    "ao": ("ambient occlusion", "5 samples along the normal, 1 - strength * occ"),
+    "fog": ("fog", "mix toward the fog colour by 1 - exp(-density * distance)"),
+}
+VIEW_LABELS = {
+    "beauty": "beauty", "normals": "normals", "diffuse": "diffuse only",
+    "specular": "specular only", "shadow": "shadow", "ao": "ambient occlusion",
+    "fog": "fog amount", "depth": "depth", "steps": "march steps", "material": "material id",
+}
+# advanced: (field, label, min, max, log scale)
+ADVANCED = (
+    ("max_steps", "march steps", 8, 1024, False),
+    ("max_dist", "max distance", 1.0, 500.0, True),
+    ("hit_eps", "hit epsilon", 1e-5, 0.05, True),
+    ("normal_eps", "normal epsilon", 1e-5, 0.05, True),
+    ("shadow_steps", "shadow steps", 1, 256, False),
+    ("shadow_mint", "shadow start (mint)", 0.001, 0.5, True),
+    ("shadow_maxt", "shadow max t (directional)", 1.0, 200.0, True),
+    ("shadow_min_step", "shadow min step", 0.001, 0.5, True),
+    ("shadow_max_step", "shadow max step", 0.01, 2.0, True),
+    ("shadow_hit_eps", "shadow hit epsilon", 1e-5, 0.05, True),
+    ("ao_samples", "AO samples", 1, 16, False),
+    ("ao_start", "AO start", 0.0, 0.2, False),
+    ("ao_step", "AO step", 0.005, 0.5, False),
+    ("ao_decay", "AO decay", 0.5, 1.0, False),
+    ("gamma", "gamma", 1.0, 3.0, False),
+    ("depth_max", "depth view white at", 1.0, 200.0, True),
+)
+ADVANCED_UNIFORMS = {
+    "max_steps": "u_maxSteps", "max_dist": "u_maxDist", "hit_eps": "u_hitEps",
+    "normal_eps": "u_normalEps", "shadow_steps": "u_shadowSteps", "shadow_mint": "u_shadowMint",
+    "shadow_maxt": "u_shadowMaxDist", "shadow_min_step": "u_shadowMinStep",
+    "shadow_max_step": "u_shadowMaxStep", "shadow_hit_eps": "u_shadowHitEps",
+    "ao_samples": "u_aoSamples", "ao_start": "u_aoStart", "ao_step": "u_aoStep",
+    "ao_decay": "u_aoDecay", "gamma": "u_gamma", "depth_max": "u_depthMax",
+}
+
+
+def _nice_max(v: float, floor: float) -> float:
+    """A slider end that leaves room around v: at least `floor`, else a round number > 2|v|."""
+    need = max(floor, 2.0 * abs(v))
+    if need <= floor:
+        return float(floor)
+    mag = 10 ** math.floor(math.log10(need))
+    return float(math.ceil(need / mag) * mag)
+
+
+def _range(path, label, value, lo, hi, uniform, bind, *, step=None, log=False, help="",
+           kind="range", **extra):
+    c = {"path": path, "label": label, "kind": kind, "value": value, "min": lo, "max": hi,
+         "step": step if step is not None else (1 if kind == "int" else _step(lo, hi)),
+         "log": log, "uniform": uniform, "bind": bind, "help": help}
+    c.update(extra)
+    return c
+
+
+def _step(lo, hi) -> float:
+    span = hi - lo
+    return float(10 ** (math.floor(math.log10(span)) - 3)) if span > 0 else 0.001
+
+
+def _set(u, i=None):
+    return {"op": "set", "u": u, "i": i}
+
+
+def used_materials(sdf: SDF, compiled: CompiledScene) -> list[int]:
+    """Material ids that some surface of the tree actually uses (0 = the default material)."""
+    used: set[int] = set()
+
+    def visit(node, mat_id):
+        if node.spec.kind == "primitive":
+            used.add(mat_id)
+        elif node.spec.kind == "material":
+            visit(node.children[0], compiled.materials.index(node.args["material"]))
+        else:
+            for c in node.children:
+                visit(c, mat_id)
+
+    visit(sdf, 0)
+    return sorted(used)
+
+
+def build_controls(scene: Scene, compiled: CompiledScene | None = None) -> dict:
+    """The panel: {"sections": [{"id", "title", "open", "controls": [...]}]}."""
+    compiled = compiled or compile_sdf(scene.sdf)
+    sh, fog = scene.shading, scene.fog
+    sections = []
+
+    view = [{"path": "view", "label": "view mode", "kind": "select", "value": "beauty",
+             "options": list(VIEWS), "labels": [VIEW_LABELS.get(v, v) for v in VIEWS],
+             "uniform": "u_view", "bind": [{"op": "index", "u": "u_view", "options": list(VIEWS)}],
+             "scene": False, "help": "keys 1-9 and 0 pick a view mode"}]
+    sections.append({"id": "view", "title": "View", "open": True, "controls": view})
+
+    toggles = []
+    for i, name in enumerate(Shading.TOGGLES):
+        label, help_text = TOGGLE_LABELS[name]
+        toggles.append({"path": f"shading.{name}", "label": label, "kind": "toggle",
+                        "value": bool(getattr(sh, name)), "uniform": f"u_features & {1 << i}",
+                        "bind": [{"op": "bit", "u": "u_features", "bit": 1 << i}],
+                        "help": help_text})
+    sections.append({"id": "features", "title": "Features", "open": True, "controls": toggles})
+
+    params = [_range(f"params.{prm.name}", prm.name, prm.value, prm.min, prm.max, prm.uniform,
+                     [_set(prm.uniform)], help=f"Param {prm.name!r} ({prm.min} .. {prm.max})")
+              for prm in scene.params()]
+    if params:
+        sections.append({"id": "params", "title": "Parameters", "open": True,
+                         "controls": params})
+
+    lights = []
+    for i, light in enumerate(scene.lights):
+        group = f"Light {i + 1} · {light.kind}"
+        p = f"lights[{i}]"
+        if light.kind == "point":
+            hi = _nice_max(max(abs(c) for c in light.position), 10.0)
+            lights.append(_range(f"{p}.position", "position", list(light.position), -hi, hi,
+                                 f"u_lightPos[{i}].xyz",
+                                 [{"op": "vec4", "u": "u_lightPos", "i": i, "w": 1.0}],
+                                 kind="vec3", group=group, help="where the point light is"))
+        else:
+            lights.append(_range(f"{p}.direction", "direction", list(light.direction), -1.0, 1.0,
+                                 f"u_lightPos[{i}].xyz",
+                                 [{"op": "vec4", "u": "u_lightPos", "i": i, "w": 0.0}],
+                                 kind="vec3", group=group, help="the way the light travels"))
+        colour_bind = [{"op": "product", "u": "u_lightColor", "i": i,
+                        "paths": [f"{p}.color", f"{p}.intensity"]}]
+        lights.append({"path": f"{p}.color", "label": "colour", "kind": "color",
+                       "value": list(light.color), "uniform": f"u_lightColor[{i}]",
+                       "bind": colour_bind, "group": group, "help": "linear RGB"})
+        lights.append(_range(f"{p}.intensity", "intensity", light.intensity, 0.0,
+                             _nice_max(light.intensity, 3.0), f"u_lightColor[{i}]", colour_bind,
+                             group=group, help="u_lightColor = colour * intensity"))
+        lights.append(_range(f"{p}.shadow_k", "shadow k", light.shadow_k, 1.0, 64.0,
+                             f"u_lightK[{i}]",
+                             [{"op": "fallback", "u": "u_lightK", "i": i,
+                               "paths": [f"{p}.shadow_k", "shading.shadow_k"]}],
+                             nullable=True, fallback="shading.shadow_k", group=group,
+                             help="res = min(res, k*h/t): small k = soft penumbra, "
+                                  "large k = sharp edge"))
+    sections.append({"id": "lights", "title": "Lights", "open": True, "controls": lights})
+
+    mats = []
+    for i in used_materials(scene.sdf, compiled):
+        m = compiled.materials[i]
+        group = f"Material {i} · {linear_to_srgb_hex(m.color)}" if i else "Default material"
+        p = f"materials[{i}]"
+        mats.append({"path": f"{p}.color", "label": "colour", "kind": "color",
+                     "value": list(m.color), "uniform": f"u_matColor[{i}]",
+                     "bind": [_set("u_matColor", i)], "group": group, "help": "albedo"})
+        mats.append(_range(f"{p}.shininess", "shininess", m.shininess, 1.0,
+                           _nice_max(m.shininess, 256.0), f"u_matShininess[{i}]",
+                           [_set("u_matShininess", i)], log=True, group=group,
+                           help="Blinn-Phong exponent: low = broad highlight, high = tight"))
+        mats.append(_range(f"{p}.specular", "specular", m.specular, 0.0,
+                           _nice_max(m.specular, 2.0), f"u_matSpecular[{i}]",
+                           [_set("u_matSpecular", i)], group=group,
+                           help="strength of the highlight"))
+    sections.append({"id": "materials", "title": "Materials", "open": False, "controls": mats})
+
+    shadow_bind = [{"op": "fallback", "u": "u_lightK", "i": j,
+                    "paths": [f"lights[{j}].shadow_k", "shading.shadow_k"]}
+                   for j in range(MAX_LIGHTS)]
+    sections.append({"id": "shadows", "title": "Shadows", "open": True, "controls": [
+        _range("shading.shadow_k", "default k", sh.shadow_k, 1.0, 64.0, "u_lightK[*]",
+               shadow_bind, help="soft shadow k of the lights set to 'auto' (no k of their "
+                                 "own): res = min(res, k*h/t)"),
+    ]})
+    sections.append({"id": "ao", "title": "Ambient occlusion", "open": True, "controls": [
+        _range("shading.ao_strength", "strength", sh.ao_strength, 0.0,
+               _nice_max(sh.ao_strength, 10.0), "u_aoStrength", [_set("u_aoStrength")],
+               help="ao = 1 - strength * occ"),
+        {"path": "ambient", "label": "ambient colour", "kind": "color",
+         "value": list(scene.ambient), "uniform": "u_ambient", "bind": [_set("u_ambient")],
+         "help": "ambient light (scaled by AO)"},
+    ]})
+    sections.append({"id": "fog", "title": "Fog", "open": True, "controls": [
+        _range("fog.density", "density", fog.density, 0.0, _nice_max(fog.density, 0.3),
+               "u_fogDensity", [_set("u_fogDensity")], step=0.001,
+               help="fogAmount = 1 - exp(-density * distance)"),
+        {"path": "fog.color", "label": "colour", "kind": "color", "value": list(fog.color),
+         "uniform": "u_fogColor", "bind": [_set("u_fogColor")], "help": "the fog's colour"},
+        {"path": "background", "label": "background", "kind": "color",
+         "value": list(scene.background), "uniform": "u_background",
+         "bind": [_set("u_background")], "help": "what a ray that hits nothing sees"},
+    ]})
+
+    advanced = []
+    for name, label, lo, hi, log in ADVANCED:
+        v = getattr(sh, name)
+        is_int = isinstance(Shading.__dataclass_fields__[name].default, int)
+        hi = max(hi, v)
+        lo = min(lo, v)
+        advanced.append(_range(f"shading.{name}", label, v, lo, hi, ADVANCED_UNIFORMS[name],
+                               [_set(ADVANCED_UNIFORMS[name])], log=log and lo > 0,
+                               kind="int" if is_int else "range"))
+    sections.append({"id": "advanced", "title": "Advanced", "open": False,
+                     "controls": advanced})
+    return {"sections": sections}
+
+
+def iter_controls(desc: dict):
+    for section in desc["sections"]:
+        yield from section["controls"]
+
+
+def control_values(desc: dict) -> dict:
+    """{path: value} of every control that edits the Scene (not the view mode)."""
+    return {c["path"]: c["value"] for c in iter_controls(desc) if c.get("scene", True)}
+
+
+# ---- applying values to a Scene ----------------------------------------------------------
+
+def apply_values(scene: Scene, values: dict, where: str | None = None) -> None:
+    """Apply a {Scene.set path: value} mapping in place. ``materials[i].field`` paths replace
+    the materials of the SDF tree (ids as `compile_sdf` numbers them); all other paths go
+    through `Scene.set`. Errors name the file (`where`) and the path."""
+    if not isinstance(values, dict):
+        raise SceneError("values must be an object of path: value", where)
+    material_changes: dict[int, dict] = {}
+    try:
+        for path, value in values.items():
+            if not isinstance(path, str):
+                raise SceneError("paths must be strings", where)
+            if path.startswith("materials["):
+                index, fld = _material_path(path)
+                material_changes.setdefault(index, {})[fld] = (path, value)
+            else:
+                scene.set(path, value)
+        if material_changes:
+            _apply_materials(scene, material_changes)
+    except SceneError as e:
+        if where:
+            raise SceneError(str(e), where) from None
+        raise
+
+
+def _material_path(path: str) -> tuple[int, str]:
+    head, _, fld = path.partition("].")
+    try:
+        index = int(head[len("materials["):])
+    except ValueError:
+        raise SceneError("not a material path (like materials[1].shininess)", path) from None
+    names = [f.name for f in dataclasses.fields(Material)]
+    if fld not in names or index < 0:
+        raise SceneError(f"no such setting (known: {', '.join(names)})", path)
+    return index, fld
+
+
+def _apply_materials(scene: Scene, changes: dict[int, dict]) -> None:
+    compiled = compile_sdf(scene.sdf)
+    old = list(compiled.materials)
+    new = list(old)
+    for index, fields in changes.items():
+        if index >= len(old):
+            path = next(iter(fields.values()))[0]
+            raise SceneError(f"no such material (the scene has {len(old)}: 0..{len(old) - 1})",
+                             path)
+        kw = {}
+        for fld, (path, value) in fields.items():
+            if isinstance(value, list):
+                value = tuple(value)
+            kw[fld] = value
+            try:
+                Material(**{fld: value})
+            except SceneError as e:
+                raise SceneError(str(e).split(": ", 1)[-1], path) from None
+        new[index] = dataclasses.replace(old[index], **kw)
+
+    def rebuild(node: SDF) -> SDF:
+        kids = tuple(rebuild(c) for c in node.children)
+        args = node.args
+        if node.op == "material":
+            args = {"material": new[old.index(node.args["material"])]}
+        if kids == node.children and args is node.args:
+            return node
+        return SDF(node.op, args, kids)
+
+    sdf = rebuild(scene.sdf)
+    if new[0] != old[0]:     # the default material: give unmaterialed shapes the new one
+        sdf = SDF("material", {"material": new[0]}, (sdf,))
+    scene.sdf = sdf
+    scene.validate()
+
+
+# ---- <scene>.view.json --------------------------------------------------------------------
+
+def view_file_for(scene_path: str | Path | None) -> Path:
+    """Where Save writes: beside the scene (``still_life.py`` -> ``still_life.view.json``)."""
+    if scene_path is None:
+        return Path("default_scene.view.json")
+    p = Path(scene_path)
+    return p.with_name(p.stem + ".view.json")
+
+
+def view_document(values: dict, camera: dict, view: str = "beauty",
+                  scene_name: str | None = None) -> dict:
+    doc = {"schema": VIEW_SCHEMA, "version": VIEW_VERSION}
+    if scene_name:
+        doc["scene"] = scene_name
+    doc.update({"view": view, "camera": camera, "values": values})
+    return doc
+
+
+def view_json(doc: dict) -> str:
+    return json.dumps(doc, indent=2) + "\n"
+
+
+def camera_dict(camera: Camera) -> dict:
+    return {k: list(v) if isinstance(v, tuple) else v
+            for k, v in dataclasses.asdict(camera).items()}
+
+
+def apply_view_document(scene: Scene, doc, where: str | None = None) -> None:
+    """Apply a parsed view document (camera + values) to the scene in place."""
+    if not isinstance(doc, dict) or doc.get("schema") != VIEW_SCHEMA:
+        raise SceneError(f'not an sdfray view file (expected "schema": "{VIEW_SCHEMA}")', where)
+    if doc.get("version") != VIEW_VERSION:
+        raise SceneError(f"view file version {doc.get('version')!r} is not supported "
+                         f"(this sdfray reads version {VIEW_VERSION})", where)
+    cam = doc.get("camera")
+    if cam is not None:
+        if not isinstance(cam, dict):
+            raise SceneError("camera must be an object", where)
+        names = {f.name for f in dataclasses.fields(Camera)}
+        unknown = sorted(set(cam) - names)
+        if unknown:
+            raise SceneError(f"camera: unknown field {unknown[0]!r}", where)
+        fields = dataclasses.asdict(scene.camera)
+        fields.update({k: tuple(v) if isinstance(v, list) else v for k, v in cam.items()})
+        try:
+            camera = Camera(**fields)
+            camera.validate()
+        except SceneError as e:
+            raise SceneError(str(e), where) from None
+        except TypeError as e:
+            raise SceneError(f"camera: {e}", where) from None
+        scene.camera = camera
+    apply_values(scene, doc.get("values", {}), where)
+
+
+def load_view_file(path) -> dict:
+    p = Path(path)
+    try:
+        text = p.read_text()
+    except FileNotFoundError:
+        raise SceneError("no such file", str(path)) from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise SceneError(f"cannot read: {e}", str(path)) from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as e:
+        raise SceneError(f"invalid JSON: {e.msg}", f"{path}:{e.lineno}") from None
+
+
+def apply_view_file(scene: Scene, path) -> None:
+    """``sdfray render --params FILE``: the browser's saved camera and values."""
+    apply_view_document(scene, load_view_file(path), str(path))

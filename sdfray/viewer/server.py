@@ -1,0 +1,483 @@
+"""`sdfray view`: a small starlette app served by uvicorn.
+
+- GET /             the page (static/index.html)
+- GET /static/NAME  the page's own files, from a fixed list (anything else, traversal included: 404)
+- GET /api/scene    the current scene payload (shader, controls, uniforms) as JSON
+- WS  /ws           pushes {"type": "scene"} on connect and on every reload, {"type": "error"}
+                    when the scene file is broken; takes {"type": "save"} and {"type": "ping"}.
+
+watchfiles watches the scene file and the local modules it imported; a change reloads the scene
+in a worker thread (the loader's SceneError carries file:line), and the new payload goes to every
+page. The server binds 127.0.0.1 unless told otherwise, checks the Host header (DNS rebinding) and
+the websocket Origin, and validates every message.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import copy
+import dataclasses
+import ipaddress
+import json
+import logging
+import math
+import socket
+import sys
+import threading
+import traceback
+from collections.abc import Callable
+from importlib import resources
+from pathlib import Path
+from urllib.parse import urlsplit
+
+from .. import codegen
+from ..render.image import atomic_write_bytes
+from ..scene.errors import SceneError
+from ..scene.scene import VIEWS, Scene
+from . import controls as ctl
+
+log = logging.getLogger("sdfray.viewer")
+
+STATIC_FILES = {"index.html": "text/html; charset=utf-8",
+                "viewer.js": "text/javascript; charset=utf-8",
+                "style.css": "text/css; charset=utf-8"}
+MAX_MESSAGE = 64 * 1024        # bytes of one websocket message from the page
+MAX_VALUES = 1024              # entries of a save message's values
+MAX_PATH = 200                 # characters of one path
+CSP = ("default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
+       "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'")
+
+
+def static_text(name: str) -> str:
+    return resources.files("sdfray.viewer").joinpath("static", name).read_text()
+
+
+def scene_payload(scene: Scene, name: str, version: int = 1,
+                  compiled: codegen.CompiledScene | None = None) -> dict:
+    """Everything the page needs to draw the scene: the composed WebGL2 shader, the controls
+    panel, the uniforms for the scene's values, the camera."""
+    compiled = compiled or codegen.compile_sdf(scene.sdf)
+    shader = codegen.compose(compiled, "webgl")
+    return {
+        "type": "scene",
+        "version": version,
+        "name": name,
+        "shader": shader,
+        "hash": codegen.source_hash(shader),
+        "controls": ctl.build_controls(scene, compiled),
+        "uniforms": codegen.scene_uniforms(scene, compiled, 1, 1),
+        "camera": ctl.camera_dict(scene.camera),
+        "views": list(VIEWS),
+    }
+
+
+class Viewer:
+    """The state behind the server: the last good scene and payload, the current error, the
+    connected pages and the files to watch. Thread-safe loading; async broadcasting."""
+
+    def __init__(self, scene_path: str | None, load: Callable[[], Scene] | None = None):
+        from ..loader import load_scene
+
+        self.scene_path = Path(scene_path) if scene_path else None
+        self._load = load or (lambda: load_scene(scene_path))
+        self.name = self.scene_path.name if self.scene_path else "default scene"
+        self.version = 0
+        self.scene: Scene | None = None
+        self.payload: dict | None = None
+        self.error: str | None = None
+        self.clients: set = set()
+        self.watched: set[str] = set()
+        self._local_modules: set[str] = set()
+        self._lock = threading.Lock()
+        self.reloads = 0
+        if self.scene_path:
+            self.watched.add(str(self.scene_path.resolve()))
+
+    # ---- loading -------------------------------------------------------------------------
+    def load(self) -> bool:
+        """(Re)load the scene; True on success. A failure keeps the last good payload."""
+        with self._lock:
+            for mod in self._local_modules:     # a scene's helpers are re-imported fresh
+                sys.modules.pop(mod, None)
+            before = set(sys.modules)
+            try:
+                scene = self._load()
+                compiled = codegen.compile_sdf(scene.sdf)
+                payload = scene_payload(scene, self.name, self.version + 1, compiled)
+            except SceneError as e:
+                self.error = str(e)
+                return False
+            except Exception as e:  # a bug, or a scene mistake the loader let through
+                log.error("reloading %s failed:\n%s", self.name, traceback.format_exc())
+                self.error = f"{self.name}: {type(e).__name__}: {e}"
+                return False
+            finally:
+                self._track_modules(set(sys.modules) - before)
+            self.version += 1
+            self.reloads += 1
+            payload["version"] = self.version
+            payload["watching"] = self.scene_path is not None
+            self.scene, self.payload, self.error = scene, payload, None
+            return True
+
+    def _track_modules(self, new: set[str]) -> None:
+        """Remember modules the scene imported from its own folder; watch their files."""
+        if not self.scene_path:
+            return
+        folder = self.scene_path.resolve().parent
+        package = Path(__file__).resolve().parents[1]
+        for name in new:
+            f = getattr(sys.modules.get(name), "__file__", None)
+            if not f:
+                continue
+            path = Path(f).resolve()
+            if path.suffix != ".py" or package in path.parents:
+                continue
+            if folder == path.parent or folder in path.parents:
+                if "site-packages" in path.parts:
+                    continue
+                self._local_modules.add(name)
+                self.watched.add(str(path))
+
+    def close(self) -> None:
+        """Forget the scene's modules, so that another scene's imports of the same names
+        find their own files."""
+        with self._lock:
+            for mod in self._local_modules:
+                sys.modules.pop(mod, None)
+            self._local_modules.clear()
+
+    def current_messages(self) -> list[dict]:
+        msgs = []
+        if self.payload:
+            msgs.append(self.payload)
+        if self.error:
+            msgs.append({"type": "error", "message": self.error})
+        return msgs
+
+    # ---- pushing -------------------------------------------------------------------------
+    async def broadcast(self, messages: list[dict]) -> None:
+        texts = [json.dumps(m) for m in messages]
+        for ws in list(self.clients):
+            try:
+                for t in texts:
+                    await ws.send_text(t)
+            except Exception:
+                self.clients.discard(ws)
+
+    async def reload(self) -> None:
+        ok = await asyncio.to_thread(self.load)
+        if ok:
+            await self.broadcast([self.payload, {"type": "ok"}])
+        else:
+            await self.broadcast([{"type": "error", "message": self.error}])
+
+    async def watch(self, stop: asyncio.Event) -> None:
+        """Reload on every change of a watched file until `stop` is set."""
+        from watchfiles import awatch
+
+        while not stop.is_set() and self.watched:
+            dirs = sorted({str(Path(p).parent) for p in self.watched})
+            restart = asyncio.Event()
+            watching = set(dirs)
+
+            def only_watched(_change, path: str) -> bool:
+                return str(Path(path).resolve()) in self.watched
+
+            async def stop_or_restart(restart=restart):
+                await stop.wait()
+                restart.set()
+
+            waiter = asyncio.ensure_future(stop_or_restart())
+            try:
+                async for _changes in awatch(*dirs, watch_filter=only_watched, debounce=400,
+                                             step=40, stop_event=restart, recursive=False):
+                    await self.reload()
+                    if {str(Path(p).parent) for p in self.watched} != watching:
+                        break      # a new local module in another folder: watch it too
+            finally:
+                waiter.cancel()
+
+    # ---- saving --------------------------------------------------------------------------
+    def save(self, values: dict, camera: dict, view: str) -> Path:
+        """Validate the page's state against the scene, then write <scene>.view.json."""
+        if self.scene is None:
+            raise SceneError("the scene has not loaded yet; nothing to save")
+        doc = ctl.view_document(values, camera, view, self.scene_path.name
+                                if self.scene_path else None)
+        ctl.apply_view_document(copy_scene(self.scene), doc)
+        out = ctl.view_file_for(self.scene_path)
+        atomic_write_bytes(out, ctl.view_json(doc).encode())
+        return out
+
+
+def copy_scene(scene: Scene) -> Scene:
+    """A copy whose settings can change without touching `scene` (the SDF tree is shared:
+    applying values builds new nodes, it never edits them)."""
+    return dataclasses.replace(
+        scene, camera=copy.copy(scene.camera), lights=[copy.copy(x) for x in scene.lights],
+        fog=copy.copy(scene.fog), shading=copy.copy(scene.shading),
+        param_values=dict(scene.param_values))
+
+
+# ---- message validation -------------------------------------------------------------------
+
+class BadMessage(ValueError):
+    pass
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _check_value(path, v):
+    if v is None or isinstance(v, bool) or _is_number(v):
+        return
+    if isinstance(v, list) and 1 <= len(v) <= 4 and all(_is_number(x) for x in v):
+        return
+    raise BadMessage(f"{path}: a value must be a number, true/false, null or 1-4 numbers")
+
+
+def parse_message(text) -> dict:
+    """The page's message as a dict, or BadMessage saying what is wrong with it."""
+    if not isinstance(text, str):
+        raise BadMessage("messages must be text (JSON)")
+    if len(text.encode()) > MAX_MESSAGE:
+        raise BadMessage(f"message over {MAX_MESSAGE} bytes")
+    try:
+        msg = json.loads(text)
+    except (json.JSONDecodeError, RecursionError):
+        raise BadMessage("not valid JSON") from None
+    if not isinstance(msg, dict) or not isinstance(msg.get("type"), str):
+        raise BadMessage('expected an object with a "type"')
+    kind = msg["type"]
+    if kind == "ping":
+        return msg
+    if kind != "save":
+        raise BadMessage(f"unknown message type {kind[:40]!r}")
+    allowed = {"type", "values", "camera", "view"}
+    extra = sorted(set(msg) - allowed)
+    if extra:
+        raise BadMessage(f"unexpected field {extra[0][:40]!r}")
+    values = msg.get("values")
+    if not isinstance(values, dict) or len(values) > MAX_VALUES:
+        raise BadMessage(f'"values" must be an object of at most {MAX_VALUES} paths')
+    for path, v in values.items():
+        if len(path) > MAX_PATH:
+            raise BadMessage("path too long")
+        _check_value(path, v)
+    cam = msg.get("camera")
+    if not isinstance(cam, dict) or set(cam) - {"position", "target", "up", "fov"}:
+        raise BadMessage('"camera" must be an object of position, target, up, fov')
+    for k in ("position", "target", "up"):
+        if k in cam and not (isinstance(cam[k], list) and len(cam[k]) == 3
+                             and all(_is_number(x) for x in cam[k])):
+            raise BadMessage(f"camera.{k} must be 3 numbers")
+    if "fov" in cam and not _is_number(cam["fov"]):
+        raise BadMessage("camera.fov must be a number")
+    view = msg.get("view", "beauty")
+    if view not in VIEWS:
+        raise BadMessage(f"view must be one of {', '.join(VIEWS)}")
+    msg["view"] = view
+    return msg
+
+
+# ---- the app --------------------------------------------------------------------------------
+
+def _is_loopback(host: str) -> bool:
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host.strip("[]")).is_loopback
+    except ValueError:
+        return False
+
+
+def create_app(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True):
+    from starlette.applications import Starlette
+    from starlette.middleware import Middleware
+    from starlette.middleware.trustedhost import TrustedHostMiddleware
+    from starlette.responses import JSONResponse, PlainTextResponse, Response
+    from starlette.routing import Route, WebSocketRoute
+    from starlette.websockets import WebSocket, WebSocketDisconnect
+
+    loopback = _is_loopback(host)
+    allowed_hosts = ["127.0.0.1", "localhost", "::1", "[::1]"] if loopback else ["*"]
+    headers = {"Content-Security-Policy": CSP, "X-Content-Type-Options": "nosniff",
+               "Cache-Control": "no-store", "Referrer-Policy": "no-referrer"}
+
+    def not_found():
+        return PlainTextResponse("not found", status_code=404, headers=headers)
+
+    async def index(request):
+        return Response(static_text("index.html"), media_type=STATIC_FILES["index.html"],
+                        headers=headers)
+
+    async def static(request):
+        name = request.path_params["name"]
+        if name not in STATIC_FILES or name == "index.html":
+            return not_found()
+        return Response(static_text(name), media_type=STATIC_FILES[name], headers=headers)
+
+    async def api_scene(request):
+        if viewer.payload is None:
+            return JSONResponse({"type": "error", "message": viewer.error}, status_code=503,
+                                headers=headers)
+        return JSONResponse(viewer.payload, headers=headers)
+
+    async def fallback(request):
+        return not_found()
+
+    def origin_ok(ws) -> bool:
+        origin = ws.headers.get("origin")
+        host_header = ws.headers.get("host")
+        if not origin or not host_header:
+            return False
+        parts = urlsplit(origin)
+        return parts.scheme in ("http", "https") and parts.netloc.lower() == host_header.lower()
+
+    async def ws_endpoint(ws: WebSocket):
+        if not origin_ok(ws):
+            await ws.close(code=1008, reason="origin not allowed")
+            return
+        await ws.accept()
+        viewer.clients.add(ws)
+        try:
+            for m in viewer.current_messages():
+                await ws.send_text(json.dumps(m))
+            while True:
+                message = await ws.receive()
+                if message["type"] == "websocket.disconnect":
+                    break
+                text = message.get("text")
+                if text is None:
+                    text = message.get("bytes")
+                await ws.send_text(json.dumps(await handle(text)))
+        except WebSocketDisconnect:
+            pass
+        finally:
+            viewer.clients.discard(ws)
+
+    async def handle(text) -> dict:
+        try:
+            msg = parse_message(text)
+        except BadMessage as e:
+            return {"type": "rejected", "message": str(e)}
+        if msg["type"] == "ping":
+            return {"type": "pong"}
+        try:
+            out = await asyncio.to_thread(viewer.save, msg["values"], msg["camera"],
+                                          msg["view"])
+        except SceneError as e:
+            return {"type": "save_failed", "message": str(e)}
+        except OSError as e:
+            return {"type": "save_failed", "message": f"cannot write: {e}"}
+        return {"type": "saved", "path": str(out), "name": out.name}
+
+    @contextlib.asynccontextmanager
+    async def lifespan(app):
+        stop = asyncio.Event()
+        if viewer.payload is None and viewer.error is None:
+            await asyncio.to_thread(viewer.load)
+        task = asyncio.ensure_future(viewer.watch(stop)) if watch else None
+        try:
+            yield
+        finally:
+            stop.set()
+            if task:
+                with contextlib.suppress(asyncio.CancelledError, Exception):
+                    await asyncio.wait_for(task, 3)
+
+    routes = [Route("/", index), Route("/index.html", index),
+              Route("/static/{name}", static), Route("/api/scene", api_scene),
+              WebSocketRoute("/ws", ws_endpoint),
+              Route("/{rest:path}", fallback)]
+    return Starlette(routes=routes, lifespan=lifespan,
+                     middleware=[Middleware(TrustedHostMiddleware, allowed_hosts=allowed_hosts)])
+
+
+# ---- running ----------------------------------------------------------------------------------
+
+def bind_socket(host: str, port: int) -> socket.socket:
+    """A listening socket, so 'port in use' is a clear error before anything starts."""
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    sock = socket.socket(family, socket.SOCK_STREAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        sock.bind((host.strip("[]"), port))
+    except OSError as e:
+        sock.close()
+        hint = f"; try --port {port + 1}" if e.errno == 98 else ""
+        raise SceneError(f"cannot listen on {host}:{port}: {e.strerror}{hint}", "--port") from None
+    sock.listen(128)
+    sock.set_inheritable(True)
+    return sock
+
+
+def make_server(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True):
+    import uvicorn
+
+    config = uvicorn.Config(create_app(viewer, host, watch), log_level="warning",
+                            ws_max_size=4 * MAX_MESSAGE, ws_ping_interval=None,
+                            lifespan="on", timeout_graceful_shutdown=2, access_log=False)
+    return uvicorn.Server(config)
+
+
+@dataclasses.dataclass
+class RunningServer:
+    """A server on a background thread (tests, the screenshot script)."""
+
+    viewer: Viewer
+    server: object
+    thread: threading.Thread
+    port: int
+    host: str = "127.0.0.1"
+
+    @property
+    def url(self) -> str:
+        return f"http://{self.host}:{self.port}/"
+
+    def stop(self) -> None:
+        self.server.should_exit = True
+        self.thread.join(10)
+        self.viewer.close()
+
+
+def start_in_thread(viewer: Viewer, host: str = "127.0.0.1", port: int = 0,
+                    watch: bool = True) -> RunningServer:
+    sock = bind_socket(host, port)
+    server = make_server(viewer, host, watch)
+    thread = threading.Thread(target=lambda: asyncio.run(server.serve(sockets=[sock])),
+                              name="sdfray-view", daemon=True)
+    thread.start()
+    while not server.started and thread.is_alive():
+        threading.Event().wait(0.01)
+    if not thread.is_alive():
+        raise RuntimeError("the viewer server did not start")
+    return RunningServer(viewer, server, thread, sock.getsockname()[1], host)
+
+
+def serve(scene_path: str | None, load: Callable[[], Scene], *, host: str = "127.0.0.1",
+          port: int = 8800, open_browser: bool = True) -> None:
+    """`sdfray view`: serve until Ctrl-C."""
+    viewer = Viewer(scene_path, load)
+    if not viewer.load():
+        print(f"sdfray view: {viewer.error} (fix the file; the page will update)",
+              file=sys.stderr)
+    if not _is_loopback(host):
+        print(f"sdfray view: warning: listening on {host}: anyone who can reach this machine "
+              f"can see the scene and save {ctl.view_file_for(scene_path).name}",
+              file=sys.stderr)
+    sock = bind_socket(host, port)
+    shown = host if ":" not in host else f"[{host}]"
+    if host in ("0.0.0.0", "::"):
+        shown = "127.0.0.1"
+    url = f"http://{shown}:{sock.getsockname()[1]}/"
+    print(f"sdfray view: {viewer.name} at {url} (Ctrl-C to stop)")
+    server = make_server(viewer, host)
+    if open_browser:
+        import webbrowser
+
+        threading.Timer(0.3, webbrowser.open, args=(url,)).start()
+    server.run(sockets=[sock])

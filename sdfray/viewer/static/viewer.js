@@ -1,0 +1,699 @@
+// sdfray viewer: draws the scene's WebGL2 shader (the same GLSL library and uniforms as the
+// headless renderer) on a full-screen triangle and builds the controls panel from the scene's
+// controls description. One plain ES module, no build step. Served by `sdfray view` (live
+// reload over a websocket) or inlined by `sdfray export --html` (no server).
+
+const VERTEX = `#version 300 es
+void main() {
+    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+`;
+const SCALES = [1, 0.5, 0.25];
+const $ = (sel) => document.querySelector(sel);
+
+// ---- state ------------------------------------------------------------------------------
+const S = {
+  payload: null,        // the last good scene payload
+  controls: new Map(),  // path -> control description
+  defaults: {},         // path -> the scene file's value
+  values: {},           // path -> current value (the view mode is the "view" path)
+  camera: null,         // {position, target, up, fov}
+  cameraDefault: null,
+  scale: 1,
+  fixedSize: null,      // [w, h] from the hash (size=WxH), else the stage's size
+  dragging: false,
+  interactUntil: 0,
+  error: null,
+  hashApplied: false,
+  frames: 0,
+  lastMs: 0,
+};
+let P = null;           // {prog, uniforms}
+let ws = null;
+const embedded = document.getElementById('sdfray-embed');
+
+const canvas = $('#canvas');
+const gl = canvas.getContext('webgl2', {
+  alpha: false, antialias: false, depth: false, stencil: false, premultipliedAlpha: false,
+  preserveDrawingBuffer: false, powerPreference: 'high-performance',
+});
+
+// ---- small helpers ----------------------------------------------------------------------
+const sub = (a, b) => a.map((x, i) => x - b[i]);
+const add = (a, b) => a.map((x, i) => x + b[i]);
+const mul = (a, s) => a.map((x) => x * s);
+const dot = (a, b) => a.reduce((s, x, i) => s + x * b[i], 0);
+const len = (a) => Math.sqrt(dot(a, a));
+const norm = (a) => mul(a, 1 / len(a));
+const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+const clamp = (x, lo, hi) => Math.min(hi, Math.max(lo, x));
+const same = (a, b) => JSON.stringify(a) === JSON.stringify(b);
+const clone = (x) => JSON.parse(JSON.stringify(x));
+
+function el(tag, attrs = {}, ...kids) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (v === undefined || v === null || v === false) continue;
+    if (k === 'class') e.className = v;
+    else if (k === 'text') e.textContent = v;
+    else e.setAttribute(k, v === true ? '' : v);
+  }
+  for (const k of kids) if (k) e.append(k);
+  return e;
+}
+
+// sRGB <-> linear, as sdfray/scene/color.py (colour pickers speak sRGB, the shader linear)
+const srgbToLinear = (c) => (c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4);
+function linearToHex(rgb) {
+  return '#' + rgb.map((c) => {
+    c = clamp(c, 0, 1);
+    const s = c <= 0.0031308 ? c * 12.92 : 1.055 * c ** (1 / 2.4) - 0.055;
+    return Math.round(s * 255).toString(16).padStart(2, '0');
+  }).join('');
+}
+const hexToLinear = (hex) => [1, 3, 5].map((i) => srgbToLinear(parseInt(hex.slice(i, i + 2), 16) / 255));
+
+function fmt(v, c) {
+  if (v === null || v === undefined) return '';
+  if (c && c.kind === 'int') return String(Math.round(v));
+  const a = Math.abs(v);
+  if (a !== 0 && (a < 1e-3 || a >= 1e5)) return v.toExponential(2);
+  return String(Number(v.toPrecision(4)));
+}
+
+// ---- GL ---------------------------------------------------------------------------------
+function compileShader(type, src) {
+  const sh = gl.createShader(type);
+  gl.shaderSource(sh, src);
+  gl.compileShader(sh);
+  if (!gl.getShaderParameter(sh, gl.COMPILE_STATUS)) {
+    const logText = gl.getShaderInfoLog(sh) || 'unknown error';
+    gl.deleteShader(sh);
+    throw new Error(withSourceLines(logText, src));
+  }
+  return sh;
+}
+
+function withSourceLines(logText, src) {
+  const lines = src.split('\n');
+  const out = [logText.trim()];
+  const m = /0:(\d+)/.exec(logText);
+  if (m) {
+    const n = +m[1];
+    for (let i = Math.max(1, n - 2); i <= Math.min(lines.length, n + 2); i++) {
+      out.push(`${String(i).padStart(5)}${i === n ? ' > ' : '   '}${lines[i - 1]}`);
+    }
+  }
+  return out.join('\n');
+}
+
+function buildProgram(src) {
+  const vs = compileShader(gl.VERTEX_SHADER, VERTEX);
+  const fs = compileShader(gl.FRAGMENT_SHADER, src);
+  const prog = gl.createProgram();
+  gl.attachShader(prog, vs);
+  gl.attachShader(prog, fs);
+  gl.linkProgram(prog);
+  gl.deleteShader(vs);
+  gl.deleteShader(fs);
+  if (!gl.getProgramParameter(prog, gl.LINK_STATUS)) {
+    const logText = gl.getProgramInfoLog(prog);
+    gl.deleteProgram(prog);
+    throw new Error(logText || 'link failed');
+  }
+  const uniforms = {};
+  const n = gl.getProgramParameter(prog, gl.ACTIVE_UNIFORMS);
+  for (let i = 0; i < n; i++) {
+    const info = gl.getActiveUniform(prog, i);
+    uniforms[info.name.replace(/\[0\]$/, '')] = {
+      loc: gl.getUniformLocation(prog, info.name), type: info.type, size: info.size,
+    };
+  }
+  return { prog, uniforms };
+}
+
+function setUniform(info, value) {
+  const flat = Array.isArray(value) ? value.flat(2) : [value];
+  const f = (n) => new Float32Array(flat.slice(0, n * info.size));
+  const i = (n) => new Int32Array(flat.slice(0, n * info.size).map((x) => Math.round(+x)));
+  switch (info.type) {
+    case gl.FLOAT: gl.uniform1fv(info.loc, f(1)); break;
+    case gl.FLOAT_VEC2: gl.uniform2fv(info.loc, f(2)); break;
+    case gl.FLOAT_VEC3: gl.uniform3fv(info.loc, f(3)); break;
+    case gl.FLOAT_VEC4: gl.uniform4fv(info.loc, f(4)); break;
+    case gl.INT: case gl.BOOL: gl.uniform1iv(info.loc, i(1)); break;
+    case gl.INT_VEC2: gl.uniform2iv(info.loc, i(2)); break;
+    default: break;
+  }
+}
+
+// The uniforms for the current state: the scene's own values, then every control's binding
+// (the ops mirror sdfray.codegen.scene_uniforms; see sdfray/viewer/controls.py).
+const val = (path) => S.values[path];
+function applyBind(u, b, c) {
+  const v = val(c.path);
+  const put = (x) => { if (b.i === null || b.i === undefined) u[b.u] = x; else u[b.u][b.i] = x; };
+  switch (b.op) {
+    case 'set': put(v); break;
+    case 'vec4': put([...v, b.w]); break;
+    case 'product': { const a = val(b.paths[0]); const s = val(b.paths[1]); put(a.map((x) => x * s)); break; }
+    case 'fallback': { let x = val(b.paths[0]); if (x === null || x === undefined) x = val(b.paths[1]); put(x); break; }
+    case 'bit': u[b.u] = v ? (u[b.u] | b.bit) : (u[b.u] & ~b.bit); break;
+    case 'index': u[b.u] = b.options.indexOf(v); break;
+    default: throw new Error(`unknown binding ${b.op}`);
+  }
+}
+
+function computeUniforms(w, h) {
+  const u = clone(S.payload.uniforms);
+  for (const c of S.controls.values()) for (const b of c.bind) applyBind(u, b, c);
+  const cam = S.camera;
+  Object.assign(u, {
+    u_resolution: [w, h], u_tileOffset: [0, 0], u_tileSize: [w, h],
+    u_camPos: cam.position, u_camTarget: cam.target, u_camUp: cam.up, u_fov: cam.fov,
+  });
+  return u;
+}
+
+function currentScale() {
+  const interacting = S.dragging || performance.now() < S.interactUntil;
+  return interacting ? Math.max(S.scale / 2, 0.125) : S.scale;
+}
+
+function bufferSize(scale) {
+  if (S.fixedSize) return S.fixedSize.map((x) => Math.max(1, Math.round(x * scale)));
+  const r = $('#stage').getBoundingClientRect();
+  const dpr = window.devicePixelRatio || 1;
+  return [Math.max(1, Math.round(r.width * dpr * scale)), Math.max(1, Math.round(r.height * dpr * scale))];
+}
+
+const px1 = new Uint8Array(4);
+function draw(scale = currentScale()) {
+  const [w, h] = bufferSize(scale);
+  if (canvas.width !== w || canvas.height !== h) { canvas.width = w; canvas.height = h; }
+  gl.viewport(0, 0, w, h);
+  gl.useProgram(P.prog);
+  const u = computeUniforms(w, h);
+  for (const [name, info] of Object.entries(P.uniforms)) if (name in u) setUniform(info, u[name]);
+  const t0 = performance.now();
+  gl.drawArrays(gl.TRIANGLES, 0, 3);
+  gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px1);   // waits for the frame
+  S.lastMs = performance.now() - t0;
+  S.frames += 1;
+  const frac = scale === 1 ? '' : ` @${scale === 0.5 ? '½' : scale === 0.25 ? '¼' : scale}`;
+  $('#fps').textContent = `${S.lastMs.toFixed(1)} ms · ${Math.min(999, 1000 / Math.max(S.lastMs, 1e-3)).toFixed(0)} fps · ${w}×${h}${frac}`;
+  return [w, h];
+}
+
+let pending = false;
+let settleTimer = 0;
+function requestRender() {
+  if (pending || !P) return;
+  pending = true;
+  requestAnimationFrame(() => {
+    pending = false;
+    if (!P) return;
+    const scale = currentScale();
+    draw(scale);
+    if (scale !== S.scale) {          // a fast frame while interacting: sharpen afterwards
+      clearTimeout(settleTimer);
+      settleTimer = setTimeout(requestRender, Math.max(30, S.interactUntil - performance.now() + 10));
+    }
+  });
+}
+
+// ---- scenes and state -------------------------------------------------------------------
+function loadScene(payload) {
+  let program;
+  try {
+    program = buildProgram(payload.shader);
+  } catch (err) {
+    showOverlay('Shader error', `The generated WebGL2 shader failed to compile (a bug in sdfray):\n${err.message}`);
+    return;
+  }
+  if (P) gl.deleteProgram(P.prog);
+  P = program;
+  const controls = new Map();
+  for (const s of payload.controls.sections) for (const c of s.controls) controls.set(c.path, c);
+  const defaults = {};
+  for (const [p, c] of controls) defaults[p] = clone(c.value);
+  const old = S.payload;
+  const values = {};
+  for (const [p, v] of Object.entries(defaults)) {
+    // keep what the user set unless the file changed that value
+    values[p] = old && p in S.values && p in S.defaults && same(S.defaults[p], v) ? S.values[p] : clone(v);
+  }
+  const camDefault = clone(payload.camera);
+  if (!old || !same(S.cameraDefault, camDefault)) S.camera = clone(camDefault);
+  Object.assign(S, { payload, controls, defaults, values, cameraDefault: camDefault });
+  $('#scene-name').textContent = payload.name;
+  if (!embedded) setStatus(payload.watching ? 'live · reloads when the file is saved' : 'live · built-in scene', 'live');
+  document.title = `${payload.name} · sdfray view`;
+  buildPanel(payload.controls);
+  if (!S.hashApplied) { applyHash(); S.hashApplied = true; }
+  hideOverlay();
+  api.version = payload.version;
+  requestRender();
+}
+
+function setValue(path, v, source) {
+  if (!S.controls.has(path)) throw new Error(`no control ${path}`);
+  S.values[path] = v;
+  syncControl(path, source);
+  requestRender();
+  writeHashSoon();
+}
+
+function sceneValues() {
+  const out = {};
+  for (const [p, c] of S.controls) if (c.scene !== false) out[p] = clone(S.values[p]);
+  return out;
+}
+
+// ---- the panel --------------------------------------------------------------------------
+const rows = new Map();   // path -> {sync(source)}
+
+function buildPanel(desc) {
+  const root = $('#sections');
+  const open = {};
+  for (const d of root.querySelectorAll('details')) open[d.dataset.section] = d.open;
+  root.replaceChildren();
+  rows.clear();
+  for (const section of desc.sections) {
+    if (!section.controls.length) continue;
+    const body = el('div', { class: `section-body section-${section.id}` });
+    const details = el('details', { class: 'section', 'data-section': section.id,
+      open: section.id in open ? open[section.id] : section.open },
+    el('summary', { text: section.title }), body);
+    let group = null;
+    let groupBody = body;
+    for (const c of section.controls) {
+      if (c.group && c.group !== group) {
+        group = c.group;
+        groupBody = el('div', { class: 'group' }, el('div', { class: 'group-title', text: group }));
+        body.append(groupBody);
+      }
+      groupBody.append(buildControl(c));
+    }
+    root.append(details);
+  }
+}
+
+function sliderPos(c, v) {
+  if (!c.log) return v;
+  return (1000 * Math.log(v / c.min)) / Math.log(c.max / c.min);
+}
+function sliderValue(c, pos) {
+  if (!c.log) return c.kind === 'int' ? Math.round(pos) : pos;
+  const v = c.min * (c.max / c.min) ** (pos / 1000);
+  return c.kind === 'int' ? Math.round(v) : Number(v.toPrecision(4));
+}
+function rangeAttrs(c) {
+  return c.log ? { min: 0, max: 1000, step: 1 } : { min: c.min, max: c.max, step: c.step };
+}
+
+function numberPair(c, get, set, axis) {
+  const range = el('input', { type: 'range', ...rangeAttrs(c), 'aria-label': `${c.label}${axis ? ' ' + axis : ''}`, 'data-axis': axis });
+  const num = el('input', { type: 'number', class: 'num', step: 'any', 'aria-label': `${c.label}${axis ? ' ' + axis : ''} value`, 'data-axis': axis });
+  range.addEventListener('input', () => set(sliderValue(c, +range.value), 'range'));
+  range.addEventListener('pointerdown', () => { S.dragging = true; });
+  num.addEventListener('change', () => {
+    let v = parseFloat(num.value);
+    if (!Number.isFinite(v)) { sync(); return; }
+    v = clamp(c.kind === 'int' ? Math.round(v) : v, c.min, c.max);
+    set(v, 'number');
+  });
+  function sync(source) {
+    const v = get();
+    if (source !== 'range') range.value = String(sliderPos(c, v));
+    if (source !== 'number' || +num.value !== v) num.value = fmt(v, c);
+  }
+  return { range, num, sync };
+}
+
+function buildControl(c) {
+  const path = c.path;
+  const title = [c.help, c.uniform ? `uniform ${c.uniform}` : '', c.scene === false ? '' : path].filter(Boolean).join('\n');
+  if (c.kind === 'toggle') {
+    const box = el('input', { type: 'checkbox' });
+    box.addEventListener('change', () => setValue(path, box.checked, 'input'));
+    const row = el('label', { class: 'row toggle', 'data-path': path, title }, box, el('span', { text: c.label }));
+    rows.set(path, { sync: () => { box.checked = !!S.values[path]; } });
+    rows.get(path).sync();
+    return row;
+  }
+  if (c.kind === 'select') {
+    const sel = el('select', { 'aria-label': c.label });
+    c.options.forEach((o, i) => sel.append(el('option', { value: o, text: `${(i + 1) % 10}  ${c.labels ? c.labels[i] : o}` })));
+    sel.addEventListener('change', () => setValue(path, sel.value, 'input'));
+    const row = el('div', { class: 'row select', 'data-path': path, title }, el('label', { text: c.label }), sel);
+    rows.set(path, { sync: () => { sel.value = S.values[path]; } });
+    rows.get(path).sync();
+    return row;
+  }
+  if (c.kind === 'color') {
+    const pick = el('input', { type: 'color', 'aria-label': c.label });
+    const hex = el('span', { class: 'hex' });
+    pick.addEventListener('input', () => setValue(path, hexToLinear(pick.value), 'input'));
+    const row = el('div', { class: 'row color', 'data-path': path, title }, el('label', { text: c.label }), pick, hex);
+    rows.set(path, { sync: () => { const h = linearToHex(S.values[path]); pick.value = h; hex.textContent = h; } });
+    rows.get(path).sync();
+    return row;
+  }
+  if (c.kind === 'vec3') {
+    const row = el('div', { class: 'row vec3', 'data-path': path, title }, el('label', { class: 'vec-label', text: c.label }));
+    const pairs = ['x', 'y', 'z'].map((axis, k) => {
+      const pair = numberPair(c, () => S.values[path][k], (v, source) => {
+        const next = S.values[path].slice();
+        next[k] = v;
+        setValue(path, next, source);
+      }, axis);
+      row.append(el('div', { class: `axis axis-${axis}` }, el('span', { class: 'axis-name', text: axis }), pair.range, pair.num));
+      return pair;
+    });
+    rows.set(path, { sync: (source) => pairs.forEach((p) => p.sync(source)) });
+    rows.get(path).sync();
+    return row;
+  }
+  // range / int, maybe nullable (a light's shadow k that follows shading.shadow_k)
+  const effective = () => {
+    const v = S.values[path];
+    return v === null || v === undefined ? S.values[c.fallback] : v;
+  };
+  const pair = numberPair(c, effective, (v, source) => setValue(path, v, source));
+  const row = el('div', { class: 'row range', 'data-path': path, title }, el('label', { text: c.label }), pair.range, pair.num);
+  let auto = null;
+  if (c.nullable) {
+    auto = el('button', { type: 'button', class: 'auto', title: `follow ${c.fallback}` , text: 'auto' });
+    auto.addEventListener('click', () => setValue(path, null, 'input'));
+    row.append(auto);
+    row.classList.add('nullable');
+  }
+  rows.set(path, { sync: (source) => {
+    pair.sync(source);
+    if (auto) auto.classList.toggle('on', S.values[path] === null || S.values[path] === undefined);
+  } });
+  rows.get(path).sync();
+  return row;
+}
+
+function syncControl(path, source) {
+  rows.get(path)?.sync(source);
+  // light k sliders showing the shared value follow it
+  for (const [p, c] of S.controls) if (c.fallback === path) rows.get(p)?.sync();
+}
+
+function syncAll() { for (const p of S.controls.keys()) rows.get(p)?.sync(); syncScale(); }
+
+function syncScale() {
+  for (const b of document.querySelectorAll('#scale button')) b.classList.toggle('on', +b.dataset.scale === S.scale);
+}
+
+// ---- overlay and status -----------------------------------------------------------------
+function showOverlay(title, text) {
+  S.error = text;
+  api.error = text;
+  $('#overlay-title').textContent = title;
+  $('#overlay-text').textContent = text;
+  $('#overlay').hidden = false;
+}
+function hideOverlay() {
+  S.error = null;
+  api.error = null;
+  $('#overlay').hidden = true;
+}
+function setStatus(text, kind) {
+  const s = $('#status');
+  s.textContent = text;
+  s.className = `status ${kind || ''}`;
+}
+function setSaveStatus(text, kind) {
+  const s = $('#save-status');
+  s.textContent = text;
+  s.className = `save-status ${kind || ''}`;
+}
+
+// ---- camera -----------------------------------------------------------------------------
+function orbit(dx, dy) {
+  const c = S.camera;
+  const off = sub(c.position, c.target);
+  const r = len(off);
+  let yaw = Math.atan2(off[0], off[2]);
+  let pitch = Math.asin(clamp(off[1] / r, -1, 1));
+  yaw -= dx * 0.008;
+  pitch = clamp(pitch + dy * 0.008, -1.55, 1.55);
+  c.position = add(c.target, [r * Math.cos(pitch) * Math.sin(yaw), r * Math.sin(pitch), r * Math.cos(pitch) * Math.cos(yaw)]);
+}
+function pan(dx, dy) {
+  const c = S.camera;
+  const fwd = norm(sub(c.target, c.position));
+  const right = norm(cross(fwd, c.up));
+  const up = cross(right, fwd);
+  const r = len(sub(c.position, c.target));
+  const k = (2 * r * Math.tan((c.fov * Math.PI) / 360)) / Math.max(1, canvas.clientHeight);
+  const d = add(mul(right, -dx * k), mul(up, dy * k));
+  c.position = add(c.position, d);
+  c.target = add(c.target, d);
+}
+function zoom(delta) {
+  const c = S.camera;
+  const off = sub(c.position, c.target);
+  const r = len(off);
+  const nr = clamp(r * Math.exp(delta * 0.0015), 0.05, 1e4);
+  c.position = add(c.target, mul(off, nr / r));
+}
+function resetCamera() {
+  if (!S.cameraDefault) return;
+  S.camera = clone(S.cameraDefault);
+  requestRender();
+  writeHashSoon();
+}
+
+let drag = null;
+canvas.addEventListener('pointerdown', (e) => {
+  if (!S.camera) return;
+  canvas.setPointerCapture(e.pointerId);
+  canvas.focus();
+  drag = { x: e.clientX, y: e.clientY, mode: e.button === 2 || e.button === 1 || e.shiftKey ? 'pan' : 'orbit' };
+  S.dragging = true;
+});
+canvas.addEventListener('pointermove', (e) => {
+  if (!drag) return;
+  const dx = e.clientX - drag.x;
+  const dy = e.clientY - drag.y;
+  drag.x = e.clientX;
+  drag.y = e.clientY;
+  if (drag.mode === 'pan') pan(dx, dy); else orbit(dx, dy);
+  requestRender();
+});
+// a slider or the picture being dragged renders at a lower scale until the pointer lets go
+window.addEventListener('pointerup', () => { if (S.dragging && !drag) { S.dragging = false; requestRender(); } });
+window.addEventListener('pointercancel', () => { if (S.dragging && !drag) { S.dragging = false; requestRender(); } });
+const endDrag = () => {
+  if (!drag) return;
+  drag = null;
+  S.dragging = false;
+  requestRender();
+  writeHashSoon();
+};
+canvas.addEventListener('pointerup', endDrag);
+canvas.addEventListener('pointercancel', endDrag);
+canvas.addEventListener('contextmenu', (e) => e.preventDefault());
+canvas.addEventListener('dblclick', resetCamera);
+canvas.addEventListener('wheel', (e) => {
+  e.preventDefault();
+  if (!S.camera) return;
+  zoom(e.deltaMode === 1 ? e.deltaY * 33 : e.deltaY);
+  S.interactUntil = performance.now() + 250;
+  requestRender();
+  writeHashSoon();
+}, { passive: false });
+
+document.addEventListener('keydown', (e) => {
+  const t = e.target;
+  if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA')) return;
+  if (e.ctrlKey || e.metaKey || e.altKey || !S.payload) return;
+  if (/^[0-9]$/.test(e.key)) {
+    const views = S.payload.views;
+    const i = e.key === '0' ? 9 : +e.key - 1;
+    if (i < views.length) setValue('view', views[i], 'key');
+  }
+});
+
+// ---- the URL hash: a shareable link to this state ----------------------------------------
+function encodeValue(v) {
+  if (v === null) return 'auto';
+  if (typeof v === 'boolean') return v ? '1' : '0';
+  if (Array.isArray(v)) return v.join(',');
+  return String(v);
+}
+function decodeValue(c, text) {
+  if (c.kind === 'toggle') return text === '1' || text === 'true';
+  if (c.kind === 'select') return c.options.includes(text) ? text : undefined;
+  if (text === 'auto' && c.nullable) return null;
+  const nums = text.split(',').map(Number);
+  if (!nums.every(Number.isFinite)) return undefined;
+  if (Array.isArray(c.value)) return nums.length === c.value.length ? nums : undefined;
+  return nums.length === 1 ? nums[0] : undefined;
+}
+
+function readHashBasics() {
+  const p = new URLSearchParams(location.hash.slice(1));
+  const size = /^(\d+)x(\d+)$/.exec(p.get('size') || '');
+  S.fixedSize = size ? [clamp(+size[1], 1, 8192), clamp(+size[2], 1, 8192)] : null;
+  document.body.classList.toggle('fixed-size', !!S.fixedSize);
+  const scale = +p.get('scale');
+  if (SCALES.includes(scale)) S.scale = scale;
+  if (p.get('panel') === '0') document.body.classList.add('no-panel');
+  syncScale();
+  return p;
+}
+
+function applyHash() {
+  const p = readHashBasics();
+  for (const [key, text] of p) {
+    const c = S.controls.get(key);
+    if (!c) continue;
+    const v = decodeValue(c, text);
+    if (v !== undefined) S.values[key] = v;
+  }
+  const cam = (p.get('cam') || '').split(',').map(Number);
+  if (cam.length === 6 && cam.every(Number.isFinite) && S.camera) {
+    S.camera.position = cam.slice(0, 3);
+    S.camera.target = cam.slice(3, 6);
+  }
+  const fov = +p.get('fov');
+  if (fov > 0 && fov < 180 && S.camera) S.camera.fov = fov;
+  syncAll();
+}
+
+let hashTimer = 0;
+function writeHashSoon() { clearTimeout(hashTimer); hashTimer = setTimeout(writeHash, 150); }
+function writeHash() {
+  if (!S.payload) return;
+  const p = new URLSearchParams();
+  if (S.fixedSize) p.set('size', S.fixedSize.join('x'));
+  if (S.scale !== 1) p.set('scale', String(S.scale));
+  if (document.body.classList.contains('no-panel')) p.set('panel', '0');
+  for (const [path, v] of Object.entries(S.values)) if (!same(v, S.defaults[path])) p.set(path, encodeValue(v));
+  const c = S.camera;
+  const d = S.cameraDefault;
+  if (!same(c.position, d.position) || !same(c.target, d.target)) p.set('cam', [...c.position, ...c.target].join(','));
+  if (c.fov !== d.fov) p.set('fov', String(c.fov));
+  const text = p.toString();
+  if (location.hash.slice(1) !== text) history.replaceState(null, '', text ? `#${text}` : location.pathname + location.search);
+}
+window.addEventListener('hashchange', () => { applyHash(); requestRender(); });
+
+// ---- toolbar ----------------------------------------------------------------------------
+for (const b of document.querySelectorAll('#scale button')) {
+  b.addEventListener('click', () => { S.scale = +b.dataset.scale; syncScale(); requestRender(); writeHashSoon(); });
+}
+$('#reset-camera').addEventListener('click', resetCamera);
+$('#save').addEventListener('click', save);
+
+function saveMessage() {
+  return { type: 'save', values: sceneValues(), camera: clone(S.camera), view: S.values.view };
+}
+
+function save() {
+  if (!S.payload) return;
+  const msg = saveMessage();
+  if (embedded) {          // no server: download the same file
+    const doc = { schema: 'sdfray.view', version: 1, scene: S.payload.name, view: msg.view, camera: msg.camera, values: msg.values };
+    const blob = new Blob([JSON.stringify(doc, null, 2) + '\n'], { type: 'application/json' });
+    const a = el('a', { href: URL.createObjectURL(blob), download: `${S.payload.name.replace(/\.[^.]*$/, '')}.view.json` });
+    a.click();
+    setSaveStatus(`downloaded ${a.download}`, 'ok');
+    return;
+  }
+  if (!ws || ws.readyState !== WebSocket.OPEN) { setSaveStatus('not connected: cannot save', 'bad'); return; }
+  setSaveStatus('saving…');
+  ws.send(JSON.stringify(msg));
+}
+
+// ---- the server connection ----------------------------------------------------------------
+function onMessage(m) {
+  switch (m.type) {
+    case 'scene': loadScene(m); break;
+    case 'error': showOverlay('Scene error', m.message); break;
+    case 'ok': if (S.error) hideOverlay(); break;
+    case 'saved': api.saved += 1; setSaveStatus(`saved ${m.name}`, 'ok'); break;
+    case 'save_failed': case 'rejected': setSaveStatus(m.message, 'bad'); break;
+    default: break;
+  }
+}
+
+let backoff = 250;
+function connect() {
+  const proto = location.protocol === 'https:' ? 'wss' : 'ws';
+  ws = new WebSocket(`${proto}://${location.host}/ws`);
+  ws.addEventListener('open', () => { backoff = 250; setStatus('live', 'live'); });
+  ws.addEventListener('message', (ev) => { try { onMessage(JSON.parse(ev.data)); } catch (err) { console.warn('sdfray: bad message', err); } });
+  ws.addEventListener('close', () => {
+    setStatus('disconnected · retrying', 'bad');
+    setTimeout(connect, backoff);
+    backoff = Math.min(backoff * 2, 5000);
+  });
+}
+
+// ---- test and scripting hooks -------------------------------------------------------------
+function toBase64(bytes) {
+  let s = '';
+  for (let i = 0; i < bytes.length; i += 0x8000) s += String.fromCharCode.apply(null, bytes.subarray(i, i + 0x8000));
+  return btoa(s);
+}
+
+const api = {
+  webgl2: !!gl,
+  version: 0,
+  saved: 0,
+  error: null,
+  get frames() { return S.frames; },
+  get lastFrameMs() { return S.lastMs; },
+  state: () => ({ values: clone(S.values), camera: clone(S.camera), scale: S.scale, view: S.values.view }),
+  saveMessage,
+  setValue: (path, v) => setValue(path, v, 'api'),
+  // back to the scene file's values and camera (tests; the hash follows)
+  reset() {
+    S.values = clone(S.defaults);
+    S.camera = clone(S.cameraDefault);
+    syncAll();
+    writeHash();
+    requestRender();
+  },
+  uniforms: () => computeUniforms(canvas.width, canvas.height),
+  // Draw now at the chosen scale and read every pixel back (gl.readPixels), rows flipped so
+  // row 0 is the top, as sdfray's images: {width, height, rgb: base64}.
+  capture() {
+    const [w, h] = draw(S.scale);
+    const rgba = new Uint8Array(w * h * 4);
+    gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, rgba);
+    const rgb = new Uint8Array(w * h * 3);
+    for (let y = 0; y < h; y++) {
+      const src = (h - 1 - y) * w * 4;
+      const dst = y * w * 3;
+      for (let x = 0; x < w; x++) {
+        rgb[dst + 3 * x] = rgba[src + 4 * x];
+        rgb[dst + 3 * x + 1] = rgba[src + 4 * x + 1];
+        rgb[dst + 3 * x + 2] = rgba[src + 4 * x + 2];
+      }
+    }
+    return { width: w, height: h, rgb: toBase64(rgb) };
+  },
+};
+window.sdfray = api;
+
+// ---- start ------------------------------------------------------------------------------
+readHashBasics();
+new ResizeObserver(() => requestRender()).observe($('#stage'));
+if (!gl) {
+  showOverlay('No WebGL2', 'This browser gave no WebGL2 context, which the viewer needs.');
+  setStatus('no WebGL2', 'bad');
+} else if (embedded) {
+  setStatus('exported · no server', 'live');
+  onMessage(JSON.parse(embedded.textContent));
+} else {
+  connect();
+}

@@ -1,0 +1,349 @@
+"""The `sdfray` command: exit codes, outputs, options, and one-line errors for bad input
+(DESIGN.md contract 5: `scene.py:12: ...`, exit 2, no traceback; outputs written atomically).
+
+Most cases call `sdfray.cli.main([...])` in-process (fast, shares the GL context); a few run the
+real entry points in a subprocess."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import sdfray as sr
+from sdfray import cli
+from sdfray.render.gl import GLRenderer
+from sdfray.render.image import read_png
+
+SMALL = ["--size", "48x27"]
+
+SCENE_PY = """import sdfray as sr
+
+scene = sr.Scene(
+    sr.sphere(1).material(color="#cc8040") | sr.plane(y=-1),
+    camera=sr.Camera(position=(0, 1, 5), target=(0, 0, 0), fov=45),
+    lights=[sr.PointLight(position=(3, 4, 2))],
+)
+"""
+
+
+def run(argv, capsys):
+    """main(argv) -> (exit code, stdout, stderr); argparse's exits count as exit codes."""
+    try:
+        code = cli.main(argv)
+    except SystemExit as e:
+        code = e.code
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def one_line_error(err: str) -> str:
+    lines = err.splitlines()
+    assert len(lines) == 1, f"expected one line on stderr, got:\n{err}"
+    assert "Traceback" not in err
+    return lines[0]
+
+
+@pytest.fixture
+def folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "scene.py").write_text(SCENE_PY)
+    return tmp_path
+
+
+# ---- rendering ---------------------------------------------------------------------------------
+
+def test_render_a_python_scene(folder, capsys, gl):
+    code, out, err = run(["render", "scene.py", "-o", "a.png", *SMALL], capsys)
+    assert (code, err) == (0, "")
+    assert out.startswith("wrote a.png (48x27, beauty, ")
+    img = read_png(folder / "a.png")
+    assert img.shape == (27, 48, 3)
+    from sdfray.loader import load_scene
+
+    assert np.array_equal(img, load_scene("scene.py").render(48, 27))   # the scene, exactly
+
+
+def test_render_the_default_scene(folder, capsys, gl):
+    code, out, _ = run(["render", "-o", "d.png", "--size", "64x36"], capsys)
+    assert code == 0
+    from sdfray.default_scene import default_scene
+
+    assert np.array_equal(read_png(folder / "d.png"), default_scene().render(64, 36))
+
+
+def test_render_a_json_scene(folder, capsys, gl):
+    from sdfray.loader import load_scene
+
+    (folder / "scene.json").write_text(load_scene("scene.py").to_json())
+    assert run(["render", "scene.json", "-o", "j.png", *SMALL], capsys)[0] == 0
+    assert run(["render", "scene.py", "-o", "p.png", *SMALL], capsys)[0] == 0
+    assert np.array_equal(read_png(folder / "j.png"), read_png(folder / "p.png"))
+
+
+def test_a_bare_shape_is_a_scene(folder, capsys, gl):
+    (folder / "shape.py").write_text("import sdfray as sr\nscene = sr.sphere(1)\n")
+    assert run(["render", "shape.py", "-o", "s.png", *SMALL], capsys)[0] == 0
+    assert read_png(folder / "s.png").shape == (27, 48, 3)
+
+
+def test_size_sets_the_image_size(folder, capsys, gl):
+    for size, shape in (("17x9", (9, 17, 3)), ("9X17", (17, 9, 3))):
+        assert run(["render", "scene.py", "-o", "s.png", "--size", size], capsys)[0] == 0
+        assert read_png(folder / "s.png").shape == shape
+
+
+def test_views(folder, capsys, gl):
+    images = {}
+    for view in ("beauty", "normals", "depth"):
+        assert run(["render", "scene.py", "-o", f"{view}.png", "--view", view, *SMALL],
+                   capsys)[0] == 0
+        images[view] = read_png(folder / f"{view}.png")
+    assert not np.array_equal(images["beauty"], images["normals"])
+    assert not np.array_equal(images["normals"], images["depth"])
+
+
+def test_set_changes_the_image(folder, capsys, gl):
+    assert run(["render", "scene.py", "-o", "base.png", *SMALL], capsys)[0] == 0
+    base = read_png(folder / "base.png")
+    for setting in ("lights[0].position=-3,4,2", "camera.fov=30", "shading.shadow_k=2",
+                    "fog.density=0.3"):
+        code, _, err = run(["render", "scene.py", "-o", "set.png", "--set", setting, *SMALL],
+                           capsys)
+        assert (code, err) == (0, "")
+        assert not np.array_equal(read_png(folder / "set.png"), base), setting
+    # repeatable, and the same as setting the values in Python
+    code, _, _ = run(["render", "scene.py", "-o", "two.png", "--set", "camera.fov=30",
+                      "--set", "ambient=0.4", *SMALL], capsys)
+    assert code == 0
+    from sdfray.loader import load_scene
+
+    scene = load_scene("scene.py")
+    scene.camera.fov = 30.0
+    scene.ambient = 0.4
+    scene.validate()
+    assert np.array_equal(read_png(folder / "two.png"), scene.render(48, 27))
+
+
+@pytest.mark.parametrize("flag", list(cli.TOGGLE_FLAGS))
+def test_each_toggle_changes_the_image(folder, capsys, gl, flag):
+    """On the default scene, which uses every technique."""
+    size = ["--size", "96x54"]
+    assert run(["render", "-o", "base.png", *size], capsys)[0] == 0
+    assert run(["render", "-o", "toggled.png", flag, *size], capsys)[0] == 0
+    base, toggled = read_png(folder / "base.png"), read_png(folder / "toggled.png")
+    changed = np.any(base != toggled, axis=-1).mean()
+    assert changed > 0.02, f"{flag} changed only {changed:.1%} of the pixels"
+
+
+def test_toggle_flags_map_to_shading():
+    args = cli.build_parser().parse_args(["render", "--no-ao", "--hard-shadows"])
+    scene = cli.scene_from_args(args)
+    assert scene.shading.ao is False and scene.shading.hard_shadows is True
+    assert scene.shading.fog is True and scene.shading.shadows is True
+
+
+def test_info_prints_the_gl_renderer(capsys, gl):
+    code, out, err = run(["info"], capsys)
+    assert (code, err) == (0, "")
+    assert f"GL renderer: {GLRenderer.shared().info['renderer']}\n" in out
+    assert "GL version:  " in out and "compute shaders: " in out
+    assert out.startswith(f"sdfray {sr.__version__}, Python ")
+
+
+@pytest.mark.parametrize("argv", [["--help"], ["render", "--help"], ["info", "--help"]])
+def test_help(capsys, argv):
+    code, out, err = run(argv, capsys)
+    assert code == 0 and err == "" and out.startswith("usage: sdfray")
+    if "render" in argv:
+        for option in ("--size", "--set", "-o", *cli.TOGGLE_FLAGS):
+            assert option in out
+
+
+# ---- bad input: exit 2, one line ---------------------------------------------------------------
+
+FILES = {
+    "name.py": "import sdfray as sr\n\nscene = sr.Scene(sphre(1))\n",
+    "syntax.py": "import sdfray as sr\nscene = sr.Scene(\n    sr.sphere(1)\n",
+    "indent.py": "import sdfray as sr\n  scene = 1\n",
+    "noscene.py": "import sdfray as sr\nshape = sr.sphere(1)\n",
+    "wrongtype.py": "scene = 42\n",
+    "bad_radius.py": "import sdfray as sr\n\n\ndef make():\n    return sr.sphere(-2)\n\n\n"
+                     "scene = sr.Scene(make())\n",
+    "bad_import.py": "import sdfray as sr\nimport no_such_module_here\n",
+    "zero.py": "x = 1 / 0\n",
+    "exits.py": "raise SystemExit(3)\n",
+    "bad.json": "{\"schema\": \"sdfray.scene\",\n  \"version\": 1,\n  oops}\n",
+    "other.json": "{\"schema\": \"sdfray.scene\", \"version\": 1, \"sdf\": {\"op\": \"spere\"}}",
+    "scene.txt": "hello\n",
+}
+
+BAD_INPUT = [
+    ("missing file", ["render", "missing.py"], "sdfray: missing.py: no such file"),
+    ("name error", ["render", "name.py"],
+     "sdfray: name.py:3: NameError: name 'sphre' is not defined"),
+    ("syntax error", ["render", "syntax.py"], "sdfray: syntax.py:2: SyntaxError: "),
+    ("indentation", ["render", "indent.py"], "sdfray: indent.py:2: IndentationError: "),
+    ("no scene", ["render", "noscene.py"], "sdfray: noscene.py: defines no module-level `scene`"),
+    ("wrong type", ["render", "wrongtype.py"],
+     "sdfray: wrongtype.py: `scene` is a int, expected sdfray.Scene"),
+    ("scene error in the file", ["render", "bad_radius.py"],
+     "sdfray: bad_radius.py:5: sphere.radius: must be positive"),
+    ("import error", ["render", "bad_import.py"],
+     "sdfray: bad_import.py:2: ModuleNotFoundError: No module named 'no_such_module_here'"),
+    ("zero division", ["render", "zero.py"], "sdfray: zero.py:1: ZeroDivisionError: "),
+    ("exit in the file", ["render", "exits.py"], "sdfray: exits.py: the scene file called exit()"),
+    ("bad json", ["render", "bad.json"], "sdfray: bad.json: line 3: invalid JSON: "),
+    ("bad json node", ["render", "other.json"],
+     "sdfray: other.json: sdf: unknown operation 'spere'"),
+    ("not a scene file", ["render", "scene.txt"],
+     "sdfray: scene.txt: expected a .py or .json scene file"),
+    ("a folder as scene", ["render", "."], "sdfray: .: is a folder"),
+    ("bad --set path", ["render", "--set", "camera.fovv=3"],
+     "sdfray: camera.fovv: no such setting (known: position, target, up, fov)"),
+    ("bad --set value", ["render", "--set", "shading.shadow_k=soft"],
+     "sdfray: shading.shadow_k: expected a number"),
+    ("bad --set range", ["render", "--set", "camera.fov=180"],
+     "sdfray: camera.fov: must be between 0 and 180"),
+    ("--set without =", ["render", "--set", "camera.fov"],
+     "sdfray: --set needs PATH=VALUE, got 'camera.fov'"),
+    ("--set too many lights", ["render", "--set", "lights[3].position=1,2,3"],
+     "sdfray: lights[3].position: no such setting (there are 2)"),
+    ("bad --size", ["render", "--size", "12"], "argument --size: size must look like 1280x720"),
+    ("bad --size letters", ["render", "--size", "axb"], "argument --size: size must look like"),
+    ("zero --size", ["render", "--size", "0x5"], "argument --size: width and height must be"),
+    ("huge --size", ["render", "--size", "20000x10"], "argument --size: width and height must"),
+    ("unknown option", ["render", "--shadows-off"], "unrecognized arguments: --shadows-off"),
+    ("unknown view", ["render", "--view", "xray"], "argument --view: invalid choice: 'xray'"),
+    ("unknown command", ["paint"], "argument COMMAND: invalid choice: 'paint'"),
+    ("missing folder", ["render", "-o", "nowhere/out.png"],
+     "sdfray: nowhere/out.png: folder 'nowhere' does not exist"),
+    ("output is a folder", ["render", "-o", "."], "sdfray: .: is a folder"),
+    ("output under a file", ["render", "-o", "scene.txt/out.png"],
+     "sdfray: scene.txt/out.png: 'scene.txt' is not a folder"),
+]
+
+
+@pytest.mark.parametrize(("argv", "message"), [(a, m) for _, a, m in BAD_INPUT],
+                         ids=[name for name, _, _ in BAD_INPUT])
+def test_bad_input_exits_2_with_one_line(folder, capsys, argv, message):
+    for name, text in FILES.items():
+        (folder / name).write_text(text)
+    (folder / "out.png").write_bytes(b"the old picture")
+    before = sorted(os.listdir(folder))
+    code, out, err = run(argv + SMALL, capsys)
+    line = one_line_error(err)
+    assert code == 2
+    assert message in line, line
+    if message.startswith("sdfray: "):
+        assert line.startswith(message)
+    assert out == ""
+    # nothing written, nothing destroyed
+    assert sorted(os.listdir(folder)) == before
+    assert (folder / "out.png").read_bytes() == b"the old picture"
+
+
+def test_the_file_position_is_the_deepest_frame_in_the_scene_file(folder, capsys):
+    (folder / "helper.py").write_text("def broken():\n    return undefined_name\n")
+    (folder / "deep.py").write_text("import helper\n\nscene = helper.broken()\n")
+    code, _, err = run(["render", "deep.py"], capsys)
+    assert code == 2
+    assert one_line_error(err) == "sdfray: deep.py:3: NameError: name 'undefined_name' is " \
+                                  "not defined"
+
+
+def test_a_failed_write_keeps_the_old_file(folder, capsys, gl, monkeypatch):
+    """An error while writing (here: the encoder fails) leaves the old output and no
+    temporary file behind."""
+    from sdfray.render import image
+
+    (folder / "out.png").write_bytes(b"the old picture")
+
+    def broken(_image):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(image, "png_bytes", broken)
+    code, _, err = run(["render", "scene.py", *SMALL], capsys)
+    assert code == 2
+    assert one_line_error(err) == "sdfray: out.png: cannot write: No space left on device"
+    assert (folder / "out.png").read_bytes() == b"the old picture"
+    assert sorted(os.listdir(folder)) == ["out.png", "scene.py"]
+
+
+def test_an_interrupted_write_removes_its_temporary_file(folder, capsys, gl, monkeypatch):
+    from sdfray.render import image
+
+    (folder / "out.png").write_bytes(b"the old picture")
+
+    def interrupted(src, dst):
+        assert Path(src).read_bytes().startswith(b"\x89PNG")     # the complete new file
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(image.os, "replace", interrupted)
+    code, _, err = run(["render", "scene.py", *SMALL], capsys)
+    assert code == 130 and one_line_error(err) == "sdfray: interrupted"
+    assert (folder / "out.png").read_bytes() == b"the old picture"
+    assert sorted(os.listdir(folder)) == ["out.png", "scene.py"]
+
+
+def test_a_successful_render_replaces_the_old_file(folder, capsys, gl):
+    (folder / "out.png").write_bytes(b"the old picture")
+    assert run(["render", "scene.py", *SMALL], capsys)[0] == 0
+    assert read_png(folder / "out.png").shape == (27, 48, 3)
+    assert sorted(os.listdir(folder)) == ["out.png", "scene.py"]
+
+
+# ---- the real entry points -------------------------------------------------------------------
+
+def sdfray_script() -> str:
+    script = Path(sys.executable).with_name("sdfray")
+    assert script.exists(), f"the console script is not installed next to {sys.executable}"
+    return str(script)
+
+
+def test_console_script_renders_the_default_scene_to_out_png(tmp_path):
+    p = subprocess.run([sdfray_script(), "render", "--size", "40x24"], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.startswith("wrote out.png (40x24, beauty, ")
+    assert read_png(tmp_path / "out.png").shape == (24, 40, 3)
+
+
+def test_python_m_sdfray_reports_a_name_error_in_one_line(tmp_path):
+    (tmp_path / "broken.py").write_text(FILES["name.py"])
+    (tmp_path / "out.png").write_bytes(b"the old picture")
+    p = subprocess.run([sys.executable, "-m", "sdfray", "render", "broken.py"], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and p.stdout == ""
+    assert p.stderr == "sdfray: broken.py:3: NameError: name 'sphre' is not defined\n"
+    assert (tmp_path / "out.png").read_bytes() == b"the old picture"
+
+
+def test_python_m_sdfray_bad_option(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "sdfray", "render", "--size", "big"],
+                       cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and p.stdout == ""
+    assert len(p.stderr.splitlines()) == 1 and "--size" in p.stderr
+    assert not (tmp_path / "out.png").exists()
+
+
+def test_json_output_of_the_api_is_a_cli_input(folder, capsys, gl):
+    scene = sr.Scene(sr.box(1).rotate(30, "y") | sr.plane(y=-0.5))
+    (folder / "box.json").write_text(scene.to_json())
+    assert json.loads((folder / "box.json").read_text())["schema"] == "sdfray.scene"
+    assert run(["render", "box.json", "-o", "box.png", *SMALL], capsys)[0] == 0
+    assert np.array_equal(read_png(folder / "box.png"), scene.render(48, 27))
+
+
+def test_a_syntax_error_in_an_imported_module_names_that_module(folder, capsys):
+    (folder / "helper2.py").write_text("def f(:\n    pass\n")
+    (folder / "uses.py").write_text("import sdfray as sr\n\nimport helper2\n")
+    code, _, err = run(["render", "uses.py"], capsys)
+    line = one_line_error(err)
+    assert code == 2
+    assert line.startswith(f"sdfray: {folder / 'helper2.py'}:1: SyntaxError: "), line

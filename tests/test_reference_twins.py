@@ -1,0 +1,263 @@
+"""The NumPy twin (sdfray/reference) without GL: every GLSL function has a twin of the same
+name, every operation the registry can emit has its twins, the constants agree with the GLSL,
+the vectorized loops agree with the GLSL loops written out one ray at a time, and the public
+queries (Scene.distance, Scene.material_at, backend="numpy") behave."""
+
+from __future__ import annotations
+
+import re
+from importlib import resources
+
+import numpy as np
+import pytest
+
+import sdfray as sr
+from sdfray import codegen
+from sdfray.reference import TWINS, evaluate, quantize, render_reference, uniforms, views
+from sdfray.reference import march as M
+from sdfray.reference import shading as S
+from sdfray.scene.scene import VIEWS, Shading
+from sdfray.scene.sdf import OPS
+
+F32 = np.float32
+
+# GLSL functions without a twin of the same name, each for a reason:
+NO_TWIN = {
+    # entry points: main_compute's pixel loop is render_reference, main_points' is
+    # scene_distance / scene_material_at, main_fragment is the same picture as main_compute
+    "main",
+}
+
+
+def _glsl_files() -> dict[str, str]:
+    folder = resources.files("sdfray.glsl")
+    return {f.name: f.read_text() for f in folder.iterdir() if f.name.endswith(".glsl")}
+
+
+def glsl_functions() -> dict[str, str]:
+    """Every function defined in sdfray/glsl/*.glsl -> the file that defines it."""
+    files = _glsl_files()
+    structs = {s for text in files.values() for s in re.findall(r"\bstruct\s+(\w+)", text)}
+    types = r"void|bool|int|uint|float|[biu]?vec[234]|mat[234]|" + "|".join(sorted(structs))
+    pattern = re.compile(rf"^\s*(?:highp\s+|mediump\s+|lowp\s+)?(?:{types})\s+(\w+)\s*\(",
+                         re.MULTILINE)  # fmt: skip
+    found = {}
+    for name, text in files.items():
+        text = re.sub(r"//[^\n]*", "", text)
+        for fn in pattern.findall(text):
+            found.setdefault(fn, name)
+    return found
+
+
+def test_the_glsl_parser_finds_the_library():
+    found = glsl_functions()
+    for fn in ("sdSphere", "opSmoothUnion", "surfUnion", "march", "getNormal", "softShadow",
+               "ambientOcclusion", "fogAmount", "shadeSurface", "renderPixel", "featureOn",
+               "main"):  # fmt: skip
+        assert fn in found, fn
+    assert len(found) >= 60
+
+
+def test_every_glsl_function_has_a_twin():
+    missing = sorted(f"{fn} ({file})" for fn, file in glsl_functions().items()
+                     if fn not in TWINS and fn not in NO_TWIN)  # fmt: skip
+    assert not missing, f"GLSL functions with no NumPy twin in sdfray/reference: {missing}"
+    assert NO_TWIN <= set(glsl_functions()), "NO_TWIN lists a function that no longer exists"
+
+
+def test_every_registered_operation_has_its_twins():
+    """evaluate.py calls twins by the GLSL names the OpSpecs carry: all of them must exist."""
+    for name, spec in OPS.items():
+        names = [spec.glsl, spec.point, spec.bound, spec.extra.get("limited")]
+        if spec.kind == "combine":
+            names += [spec.extra["smooth"], codegen.SURFACE_ALGEBRA.combine_fn(spec.glsl),
+                      codegen.SURFACE_ALGEBRA.combine_fn(spec.extra["smooth"])]  # fmt: skip
+        for fn in filter(None, names):
+            assert fn in evaluate.SCENE_TWINS, f"{name}: no twin {fn}"
+
+
+def _defines(prefix: str) -> dict[str, int]:
+    text = "\n".join(_glsl_files().values())
+    return {m: int(v) for m, v in re.findall(rf"#define ({prefix}\w*) (\d+)", text)}
+
+
+def test_view_and_feature_constants_match_the_glsl():
+    glsl_views = _defines("VIEW_")
+    assert {k: getattr(views, k) for k in glsl_views} == glsl_views
+    assert [glsl_views[f"VIEW_{v.upper()}"] for v in VIEWS] == list(range(len(VIEWS)))
+    assert views.VIEW_NAMES == {v: i for i, v in enumerate(VIEWS)}
+    glsl_features = _defines("FEATURE_")
+    assert {k: getattr(uniforms, k) for k in glsl_features} == glsl_features
+    assert [glsl_features[f"FEATURE_{t.upper()}"] for t in Shading.TOGGLES] == [
+        1 << i for i in range(len(Shading.TOGGLES))
+    ]
+    assert _defines("MAX_LIGHTS") == {"MAX_LIGHTS": uniforms.MAX_LIGHTS}
+
+
+# ---- the vectorized loops against the GLSL loops, one ray at a time ---------------------------
+
+SCENE = sr.Scene(
+    sr.union(sr.sphere(0.8), sr.box(0.9).translate(x=1.0, y=-0.3), k=0.2) | sr.plane(y=-1),
+    lights=[sr.PointLight(position=(3.0, 4.0, 2.0)), sr.DirectionalLight()],
+    shading=Shading(max_steps=64),
+)
+
+
+def _g():
+    return evaluate.scene_globals(SCENE, width=40, height=30)
+
+
+def _scalar_march(g, ro, rd):
+    t, steps = F32(0.0), 0
+    for i in range(g.u_maxSteps):
+        steps = i + 1
+        h = g.sceneSDF((ro + rd * t)[None])[0, 0]
+        if h < g.u_hitEps:
+            return t, steps
+        t = F32(t + h)
+        if t > g.u_maxDist:
+            break
+    return F32(-1.0), steps
+
+
+def _scalar_soft(g, ro, rd, mint, maxt, k):
+    res, t = F32(1.0), F32(mint)
+    for _ in range(g.u_shadowSteps):
+        h = g.sceneSDF((ro + rd * t)[None])[0, 0]
+        res = min(res, F32(k * h / t))
+        t = F32(t + np.clip(h, g.u_shadowMinStep, g.u_shadowMaxStep))
+        if h < g.u_shadowHitEps or t > maxt:
+            break
+    return np.clip(res, 0.0, 1.0)
+
+
+def _scalar_hard(g, ro, rd, mint, maxt):
+    t = F32(mint)
+    for _ in range(g.u_shadowSteps):
+        h = g.sceneSDF((ro + rd * t)[None])[0, 0]
+        if h < g.u_shadowHitEps:
+            return 0.0
+        t = F32(t + np.clip(h, g.u_shadowMinStep, g.u_shadowMaxStep))
+        if t > maxt:
+            break
+    return 1.0
+
+
+def test_march_matches_the_loop_ray_by_ray():
+    g = _g()
+    ys, xs = np.mgrid[0:30:3, 0:40:3]
+    frag = np.stack([xs.ravel() + 0.5, ys.ravel() + 0.5], -1).astype(F32)
+    rd = M.cameraRay(g, frag)
+    hit = M.march(g, g.u_camPos, rd)
+    assert (hit[:, 0] < 0).any() and (hit[:, 0] > 0).any() and (hit[:, 1] == 64).any()
+    for j in range(len(rd)):
+        t, steps = _scalar_march(g, g.u_camPos, rd[j])
+        assert (hit[j, 0], hit[j, 1]) == (t, steps), j
+
+
+@pytest.mark.parametrize("hard", [False, True])
+def test_shadow_loops_match_the_loop_ray_by_ray(hard):
+    g = _g()
+    rng = np.random.default_rng(5)
+    ro = np.column_stack([rng.uniform(-2.5, 2.5, 60), np.full(60, -0.99), rng.uniform(-2, 2, 60)])
+    ro = ro.astype(F32)
+    light = S.lightDirection(g, 0, ro)
+    rd, maxt = light[:, :3], light[:, 3]
+    if hard:
+        got = S.hardShadow(g, ro, rd, g.u_shadowMint, maxt)
+        want = [_scalar_hard(g, ro[j], rd[j], g.u_shadowMint, maxt[j]) for j in range(60)]
+    else:
+        got = S.softShadow(g, ro, rd, g.u_shadowMint, maxt, g.u_lightK[0])
+        want = [_scalar_soft(g, ro[j], rd[j], g.u_shadowMint, maxt[j], g.u_lightK[0])
+                for j in range(60)]  # fmt: skip
+    assert 0 < np.mean(got == 0.0) < 1 or 0 < np.mean(got) < 1
+    np.testing.assert_array_equal(got, np.asarray(want, F32))
+
+
+def test_tiles_do_not_change_the_picture(monkeypatch):
+    import sdfray.reference as ref
+
+    whole = render_reference(SCENE, 40, 30)
+    monkeypatch.setattr(ref, "TILE_RAYS", 100)  # 2 rows per tile, 15 tiles
+    np.testing.assert_array_equal(render_reference(SCENE, 40, 30), whole)
+
+
+def test_every_view_renders():
+    for view in VIEWS:
+        img = render_reference(SCENE, 16, 9, view=view)
+        assert img.shape == (9, 16, 3) and img.dtype == np.uint8
+
+
+def test_quantize_rounds_like_rgba8():
+    x = np.array([-1.0, 0.0, 0.5 / 255 - 1e-4, 0.5 / 255 + 1e-4, 0.5, 1.0, 2.0, np.nan], F32)
+    assert quantize(x).tolist() == [0, 0, 0, 1, 128, 255, 255, 0]
+
+
+# ---- Scene.distance and Scene.material_at ------------------------------------------------------
+
+
+def test_distance_of_a_sphere_is_exact():
+    scene = sr.Scene(sr.sphere(1.5).translate(x=1.0))
+    d = scene.distance([[1.0, 0.0, 0.0], [1.0, 3.0, 4.0], [-0.5, 0.0, 0.0]])
+    assert d.dtype == np.float32 and d.shape == (3,)
+    np.testing.assert_allclose(d, [-1.5, 3.5, 0.0], atol=1e-6)
+
+
+def test_distance_accepts_any_leading_shape():
+    scene = sr.Scene(sr.box(2.0))
+    assert scene.distance((0.0, 0.0, 0.0)).shape == ()
+    assert float(scene.distance((0.0, 0.0, 0.0))) == -1.0
+    grid = np.zeros((4, 5, 3))
+    assert scene.distance(grid).shape == (4, 5)
+    assert scene.material_at(grid).shape == (4, 5)
+    big = np.zeros((70_000, 3), F32)  # more than one batch
+    assert scene.distance(big).shape == (70_000,)
+
+
+@pytest.mark.parametrize("bad", [np.zeros((4, 2)), np.zeros(()), [[1, 2, 3, 4]], "abc",
+                                 [[1, "x", 3]]])  # fmt: skip
+def test_distance_rejects_wrong_shapes(bad):
+    scene = sr.Scene(sr.sphere())
+    with pytest.raises(sr.SceneError, match="points"):
+        scene.distance(bad)
+    with pytest.raises(sr.SceneError, match="material_at"):
+        scene.material_at(bad)
+
+
+def test_material_at_names_the_nearest_material():
+    red, blue = sr.Material(color="#ff0000"), sr.Material(color="#0000ff")
+    scene = sr.Scene(
+        sr.sphere(0.5).translate(x=-1).material(red)
+        | sr.sphere(0.5).translate(x=1).material(blue)
+        | sr.plane(y=-3)
+    )
+    ids = scene.material_at([[-1.0, 0.0, 0.0], [1.2, 0.0, 0.0], [0.0, -2.9, 0.0]])
+    compiled = codegen.compile_sdf(scene.sdf)
+    assert [compiled.materials[i] for i in ids] == [red, blue, sr.DEFAULT_MATERIAL]
+    assert ids.dtype == np.int32
+
+
+def test_params_take_the_scene_values():
+    r = sr.Param("radius", 1.0, 0.1, 2.0)
+    scene = sr.Scene(sr.sphere(r), param_values={"radius": 0.25})
+    np.testing.assert_allclose(scene.distance([[1.0, 0.0, 0.0]]), [0.75], atol=1e-7)
+    scene.set("params.radius", 0.5)
+    np.testing.assert_allclose(scene.distance([[1.0, 0.0, 0.0]]), [0.5], atol=1e-7)
+
+
+def test_numpy_backend_through_scene_render():
+    img = SCENE.render(32, 18, backend="numpy")
+    assert img.shape == (18, 32, 3) and img.dtype == np.uint8
+    assert img.std() > 5  # a picture, not a flat colour
+
+
+def test_opRotate_is_opRotateAxis_as_a_matrix():
+    from sdfray.reference import operators as O
+
+    axis, angle = np.array([1.0, 2.0, 2.0]) / 3.0, 0.7
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    rot = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)  # Rodrigues
+    inverse = rot.T
+    m = inverse.T  # GLSL stores a mat3 column-major: m[col][row] = inverse[row][col]
+    p = np.random.default_rng(2).normal(size=(50, 3)).astype(F32)
+    np.testing.assert_allclose(O.opRotate(p, m), O.opRotateAxis(p, axis, angle), atol=1e-6)

@@ -33,6 +33,15 @@ GROUPS = {
 }
 
 
+# structural experiments: what else costs, beyond uniforms (text substitutions)
+STRUCTURAL = {
+    "material from id": ("    Surface s = sceneMaterial(p);",
+                         "    Surface s = surfaceOf(0.0, int(sceneSDF(p).y));"),
+    "no Lighting struct": ("    r.shadow = u_lightCount > 0 ? r.shadow / float(u_lightCount) : 1.0;",
+                           "    r.shadow = 1.0; r.diffuse = vec3(0.0); r.specular = vec3(0.0);"),
+}
+
+
 def bake(source: str, uniforms: dict, names) -> str:
     for name in names:
         m = re.search(rf"uniform (float|int) {name};", source)
@@ -61,6 +70,9 @@ def main(argv=None):
     variants = {"sdfray (uniforms)": base}
     variants.update({f"baked: {k}": bake(base, u, v) for k, v in GROUPS.items()})
     variants["baked: all scalars"] = bake(base, u, scalars)
+    for name, (old, new) in STRUCTURAL.items():
+        if old in base:
+            variants[f"baked + {name}"] = bake(base.replace(old, new), u, scalars)
     variants["hand-written"] = hand
     tex = ctx.texture((w, h), 4, dtype="f1")
     progs = {}

@@ -133,6 +133,13 @@ class _Emitter:
         return out
 
 
+def blends_materials(sdf: SDF) -> bool:
+    """True when a smooth boolean mixes materials, so sceneMaterial must walk the tree."""
+    return any(node.spec.kind == "combine" and (isinstance(node.args["k"], Param)
+                                                or node.args["k"] > 0.0)
+               for node in sdf.walk())
+
+
 @dataclass(frozen=True)
 class CompiledScene:
     """The generated GLSL of a scene tree and the tables its uniforms are filled from."""
@@ -149,7 +156,11 @@ def compile_sdf(sdf: SDF) -> CompiledScene:
     surf_em = _Emitter(SURFACE_ALGEBRA, materials)
     with deep_recursion():
         sdf_out = sdf_em.emit(sdf, "p", 0)
-        surf_out = surf_em.emit(sdf, "p", 0)
+        if blends_materials(sdf):
+            surf_out = surf_em.emit(sdf, "p", 0)
+        else:   # hard booleans only: the material is the nearest side's, which sceneSDF knows
+            surf_em.lines = ["vec2 d = sceneSDF(p);"]
+            surf_out = "surfaceOf(d.x, int(d.y))"
     params = sdf.params()
     n = len(materials)
     primitives = sum(1 for node in sdf.walk() if node.spec.kind == "primitive")

@@ -11,6 +11,15 @@ import pytest
 FAILURES = Path(__file__).parent / "_failures"
 
 
+def pytest_addoption(parser):
+    parser.addoption(
+        "--regen-golden",
+        action="store_true",
+        default=False,
+        help="rewrite the stored images in tests/golden/ instead of comparing",
+    )
+
+
 @pytest.fixture(scope="session")
 def gl_renderer():
     from sdfray.render.gl import GLRenderer

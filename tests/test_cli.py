@@ -56,7 +56,8 @@ def folder(tmp_path, monkeypatch):
     return tmp_path
 
 
-# ---- rendering ---------------------------------------------------------------------------------
+# ---- rendering ----------------------------------------------------------------------------------
+
 
 def test_render_a_python_scene(folder, capsys, gl):
     code, out, err = run(["render", "scene.py", "-o", "a.png", *SMALL], capsys)
@@ -66,7 +67,7 @@ def test_render_a_python_scene(folder, capsys, gl):
     assert img.shape == (27, 48, 3)
     from sdfray.loader import load_scene
 
-    assert np.array_equal(img, load_scene("scene.py").render(48, 27))   # the scene, exactly
+    assert np.array_equal(img, load_scene("scene.py").render(48, 27))  # the scene, exactly
 
 
 def test_render_the_default_scene(folder, capsys, gl):
@@ -101,8 +102,9 @@ def test_size_sets_the_image_size(folder, capsys, gl):
 def test_views(folder, capsys, gl):
     images = {}
     for view in ("beauty", "normals", "depth"):
-        assert run(["render", "scene.py", "-o", f"{view}.png", "--view", view, *SMALL],
-                   capsys)[0] == 0
+        assert (
+            run(["render", "scene.py", "-o", f"{view}.png", "--view", view, *SMALL], capsys)[0] == 0
+        )
         images[view] = read_png(folder / f"{view}.png")
     assert not np.array_equal(images["beauty"], images["normals"])
     assert not np.array_equal(images["normals"], images["depth"])
@@ -111,15 +113,32 @@ def test_views(folder, capsys, gl):
 def test_set_changes_the_image(folder, capsys, gl):
     assert run(["render", "scene.py", "-o", "base.png", *SMALL], capsys)[0] == 0
     base = read_png(folder / "base.png")
-    for setting in ("lights[0].position=-3,4,2", "camera.fov=30", "shading.shadow_k=2",
-                    "fog.density=0.3"):
-        code, _, err = run(["render", "scene.py", "-o", "set.png", "--set", setting, *SMALL],
-                           capsys)
+    for setting in (
+        "lights[0].position=-3,4,2",
+        "camera.fov=30",
+        "shading.shadow_k=2",
+        "fog.density=0.3",
+    ):
+        code, _, err = run(
+            ["render", "scene.py", "-o", "set.png", "--set", setting, *SMALL], capsys
+        )
         assert (code, err) == (0, "")
         assert not np.array_equal(read_png(folder / "set.png"), base), setting
     # repeatable, and the same as setting the values in Python
-    code, _, _ = run(["render", "scene.py", "-o", "two.png", "--set", "camera.fov=30",
-                      "--set", "ambient=0.4", *SMALL], capsys)
+    code, _, _ = run(
+        [
+            "render",
+            "scene.py",
+            "-o",
+            "two.png",
+            "--set",
+            "camera.fov=30",
+            "--set",
+            "ambient=0.4",
+            *SMALL,
+        ],
+        capsys,
+    )
     assert code == 0
     from sdfray.loader import load_scene
 
@@ -174,46 +193,79 @@ FILES = {
     "noscene.py": "import sdfray as sr\nshape = sr.sphere(1)\n",
     "wrongtype.py": "scene = 42\n",
     "bad_radius.py": "import sdfray as sr\n\n\ndef make():\n    return sr.sphere(-2)\n\n\n"
-                     "scene = sr.Scene(make())\n",
+    "scene = sr.Scene(make())\n",
     "bad_import.py": "import sdfray as sr\nimport no_such_module_here\n",
     "zero.py": "x = 1 / 0\n",
     "exits.py": "raise SystemExit(3)\n",
-    "bad.json": "{\"schema\": \"sdfray.scene\",\n  \"version\": 1,\n  oops}\n",
-    "other.json": "{\"schema\": \"sdfray.scene\", \"version\": 1, \"sdf\": {\"op\": \"spere\"}}",
+    "bad.json": '{"schema": "sdfray.scene",\n  "version": 1,\n  oops}\n',
+    "other.json": '{"schema": "sdfray.scene", "version": 1, "sdf": {"op": "spere"}}',
     "scene.txt": "hello\n",
 }
 
 BAD_INPUT = [
     ("missing file", ["render", "missing.py"], "sdfray: missing.py: no such file"),
-    ("name error", ["render", "name.py"],
-     "sdfray: name.py:3: NameError: name 'sphre' is not defined"),
+    (
+        "name error",
+        ["render", "name.py"],
+        "sdfray: name.py:3: NameError: name 'sphre' is not defined",
+    ),
     ("syntax error", ["render", "syntax.py"], "sdfray: syntax.py:2: SyntaxError: "),
     ("indentation", ["render", "indent.py"], "sdfray: indent.py:2: IndentationError: "),
     ("no scene", ["render", "noscene.py"], "sdfray: noscene.py: defines no module-level `scene`"),
-    ("wrong type", ["render", "wrongtype.py"],
-     "sdfray: wrongtype.py: `scene` is a int, expected sdfray.Scene"),
-    ("scene error in the file", ["render", "bad_radius.py"],
-     "sdfray: bad_radius.py:5: sphere.radius: must be positive"),
-    ("import error", ["render", "bad_import.py"],
-     "sdfray: bad_import.py:2: ModuleNotFoundError: No module named 'no_such_module_here'"),
+    (
+        "wrong type",
+        ["render", "wrongtype.py"],
+        "sdfray: wrongtype.py: `scene` is a int, expected sdfray.Scene",
+    ),
+    (
+        "scene error in the file",
+        ["render", "bad_radius.py"],
+        "sdfray: bad_radius.py:5: sphere.radius: must be positive",
+    ),
+    (
+        "import error",
+        ["render", "bad_import.py"],
+        "sdfray: bad_import.py:2: ModuleNotFoundError: No module named 'no_such_module_here'",
+    ),
     ("zero division", ["render", "zero.py"], "sdfray: zero.py:1: ZeroDivisionError: "),
     ("exit in the file", ["render", "exits.py"], "sdfray: exits.py: the scene file called exit()"),
     ("bad json", ["render", "bad.json"], "sdfray: bad.json: line 3: invalid JSON: "),
-    ("bad json node", ["render", "other.json"],
-     "sdfray: other.json: sdf: unknown operation 'spere'"),
-    ("not a scene file", ["render", "scene.txt"],
-     "sdfray: scene.txt: expected a .py or .json scene file"),
+    (
+        "bad json node",
+        ["render", "other.json"],
+        "sdfray: other.json: sdf: unknown operation 'spere'",
+    ),
+    (
+        "not a scene file",
+        ["render", "scene.txt"],
+        "sdfray: scene.txt: expected a .py or .json scene file",
+    ),
     ("a folder as scene", ["render", "."], "sdfray: .: is a folder"),
-    ("bad --set path", ["render", "--set", "camera.fovv=3"],
-     "sdfray: camera.fovv: no such setting (known: position, target, up, fov)"),
-    ("bad --set value", ["render", "--set", "shading.shadow_k=soft"],
-     "sdfray: shading.shadow_k: expected a number"),
-    ("bad --set range", ["render", "--set", "camera.fov=180"],
-     "sdfray: camera.fov: must be between 0 and 180"),
-    ("--set without =", ["render", "--set", "camera.fov"],
-     "sdfray: --set needs PATH=VALUE, got 'camera.fov'"),
-    ("--set too many lights", ["render", "--set", "lights[3].position=1,2,3"],
-     "sdfray: lights[3].position: no such setting (there are 2)"),
+    (
+        "bad --set path",
+        ["render", "--set", "camera.fovv=3"],
+        "sdfray: camera.fovv: no such setting (known: position, target, up, fov)",
+    ),
+    (
+        "bad --set value",
+        ["render", "--set", "shading.shadow_k=soft"],
+        "sdfray: shading.shadow_k: expected a number",
+    ),
+    (
+        "bad --set range",
+        ["render", "--set", "camera.fov=180"],
+        "sdfray: camera.fov: must be between 0 and 180",
+    ),
+    (
+        "--set without =",
+        ["render", "--set", "camera.fov"],
+        "sdfray: --set needs PATH=VALUE, got 'camera.fov'",
+    ),
+    (
+        "--set too many lights",
+        ["render", "--set", "lights[3].position=1,2,3"],
+        "sdfray: lights[3].position: no such setting (there are 2)",
+    ),
     ("bad --size", ["render", "--size", "12"], "argument --size: size must look like 1280x720"),
     ("bad --size letters", ["render", "--size", "axb"], "argument --size: size must look like"),
     ("zero --size", ["render", "--size", "0x5"], "argument --size: width and height must be"),
@@ -221,16 +273,23 @@ BAD_INPUT = [
     ("unknown option", ["render", "--shadows-off"], "unrecognized arguments: --shadows-off"),
     ("unknown view", ["render", "--view", "xray"], "argument --view: invalid choice: 'xray'"),
     ("unknown command", ["paint"], "argument COMMAND: invalid choice: 'paint'"),
-    ("missing folder", ["render", "-o", "nowhere/out.png"],
-     "sdfray: nowhere/out.png: folder 'nowhere' does not exist"),
+    (
+        "missing folder",
+        ["render", "-o", "nowhere/out.png"],
+        "sdfray: nowhere/out.png: folder 'nowhere' does not exist",
+    ),
     ("output is a folder", ["render", "-o", "."], "sdfray: .: is a folder"),
-    ("output under a file", ["render", "-o", "scene.txt/out.png"],
-     "sdfray: scene.txt/out.png: 'scene.txt' is not a folder"),
+    (
+        "output under a file",
+        ["render", "-o", "scene.txt/out.png"],
+        "sdfray: scene.txt/out.png: 'scene.txt' is not a folder",
+    ),
 ]
 
 
-@pytest.mark.parametrize(("argv", "message"), [(a, m) for _, a, m in BAD_INPUT],
-                         ids=[name for name, _, _ in BAD_INPUT])
+@pytest.mark.parametrize(
+    ("argv", "message"), [(a, m) for _, a, m in BAD_INPUT], ids=[name for name, _, _ in BAD_INPUT]
+)
 def test_bad_input_exits_2_with_one_line(folder, capsys, argv, message):
     for name, text in FILES.items():
         (folder / name).write_text(text)
@@ -253,8 +312,9 @@ def test_the_file_position_is_the_deepest_frame_in_the_scene_file(folder, capsys
     (folder / "deep.py").write_text("import helper\n\nscene = helper.broken()\n")
     code, _, err = run(["render", "deep.py"], capsys)
     assert code == 2
-    assert one_line_error(err) == "sdfray: deep.py:3: NameError: name 'undefined_name' is " \
-                                  "not defined"
+    assert (
+        one_line_error(err) == "sdfray: deep.py:3: NameError: name 'undefined_name' is not defined"
+    )
 
 
 def test_a_failed_write_keeps_the_old_file(folder, capsys, gl, monkeypatch):
@@ -281,7 +341,7 @@ def test_an_interrupted_write_removes_its_temporary_file(folder, capsys, gl, mon
     (folder / "out.png").write_bytes(b"the old picture")
 
     def interrupted(src, dst):
-        assert Path(src).read_bytes().startswith(b"\x89PNG")     # the complete new file
+        assert Path(src).read_bytes().startswith(b"\x89PNG")  # the complete new file
         raise KeyboardInterrupt
 
     monkeypatch.setattr(image.os, "replace", interrupted)
@@ -298,7 +358,8 @@ def test_a_successful_render_replaces_the_old_file(folder, capsys, gl):
     assert sorted(os.listdir(folder)) == ["out.png", "scene.py"]
 
 
-# ---- the real entry points -------------------------------------------------------------------
+# ---- the real entry points ----------------------------------------------------------------------
+
 
 def sdfray_script() -> str:
     script = Path(sys.executable).with_name("sdfray")
@@ -307,8 +368,13 @@ def sdfray_script() -> str:
 
 
 def test_console_script_renders_the_default_scene_to_out_png(tmp_path):
-    p = subprocess.run([sdfray_script(), "render", "--size", "40x24"], cwd=tmp_path,
-                       capture_output=True, text=True, timeout=120)
+    p = subprocess.run(
+        [sdfray_script(), "render", "--size", "40x24"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert p.returncode == 0, p.stderr
     assert p.stdout.startswith("wrote out.png (40x24, beauty, ")
     assert read_png(tmp_path / "out.png").shape == (24, 40, 3)
@@ -317,16 +383,26 @@ def test_console_script_renders_the_default_scene_to_out_png(tmp_path):
 def test_python_m_sdfray_reports_a_name_error_in_one_line(tmp_path):
     (tmp_path / "broken.py").write_text(FILES["name.py"])
     (tmp_path / "out.png").write_bytes(b"the old picture")
-    p = subprocess.run([sys.executable, "-m", "sdfray", "render", "broken.py"], cwd=tmp_path,
-                       capture_output=True, text=True, timeout=120)
+    p = subprocess.run(
+        [sys.executable, "-m", "sdfray", "render", "broken.py"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert p.returncode == 2 and p.stdout == ""
     assert p.stderr == "sdfray: broken.py:3: NameError: name 'sphre' is not defined\n"
     assert (tmp_path / "out.png").read_bytes() == b"the old picture"
 
 
 def test_python_m_sdfray_bad_option(tmp_path):
-    p = subprocess.run([sys.executable, "-m", "sdfray", "render", "--size", "big"],
-                       cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    p = subprocess.run(
+        [sys.executable, "-m", "sdfray", "render", "--size", "big"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert p.returncode == 2 and p.stdout == ""
     assert len(p.stderr.splitlines()) == 1 and "--size" in p.stderr
     assert not (tmp_path / "out.png").exists()

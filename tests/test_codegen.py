@@ -24,9 +24,9 @@ RED = sr.Material(color=(1, 0, 0), shininess=16, specular=0.25)
 
 def small_tree():
     r = sr.Param("radius", 0.5, 0.1, 2.0)
-    return (sr.union(sr.sphere(r).material(RED),
-                     sr.box((1, 2, 3)).translate(x=1.5).material(RED), k=0.25)
-            - sr.torus(1, 0.25).round(0.1))
+    return sr.union(
+        sr.sphere(r).material(RED), sr.box((1, 2, 3)).translate(x=1.5).material(RED), k=0.25
+    ) - sr.torus(1, 0.25).round(0.1)
 
 
 EXPECTED_SMALL = """\
@@ -78,14 +78,18 @@ def test_small_tree_generates_exactly_this():
 def body(glsl: str, fn: str = "vec2 sceneSDF") -> list[str]:
     """The statement lines of one generated function."""
     start = glsl.index(fn + "(vec3 p) {\n") + len(fn) + len("(vec3 p) {\n")
-    return [line.strip() for line in glsl[start: glsl.index("\n}\n", start)].splitlines()]
+    return [line.strip() for line in glsl[start : glsl.index("\n}\n", start)].splitlines()]
 
 
 def test_single_primitive():
     assert body(compile_sdf(sr.sphere(2)).glsl) == [
-        "vec2 d1 = vec2(sdSphere(p, 2.0), 0.0);", "return d1;"]
+        "vec2 d1 = vec2(sdSphere(p, 2.0), 0.0);",
+        "return d1;",
+    ]
     assert body(compile_sdf(sr.sphere(2)).glsl, "Surface sceneMaterial") == [
-        "Surface d1 = surfaceOf(sdSphere(p, 2.0), 0);", "return d1;"]
+        "Surface d1 = surfaceOf(sdSphere(p, 2.0), 0);",
+        "return d1;",
+    ]
 
 
 def test_domain_operators_chain_points_and_bounds():
@@ -96,35 +100,49 @@ def test_domain_operators_chain_points_and_bounds():
         "vec3 p3 = opTwist(p2, 0.5);",
         "vec2 d4 = vec2(sdBox(p3, vec3(0.5, 0.5, 0.5)), 0.0);",
         "vec2 d5 = d4;",
-        "d5.x = opTwistBound(d4.x, p2, 0.5);",     # the bound sees the twist's own input point
+        "d5.x = opTwistBound(d4.x, p2, 0.5);",  # the bound sees the twist's own input point
         "vec2 d6 = d5;",
         "d6.x = opScaleBound(d5.x, 2.0);",
         "return d6;",
     ]
 
 
-@pytest.mark.parametrize(("tree", "line"), [
-    (sr.sphere(1) | sr.box(1), "vec2 d3 = opUnion(d1, d2);"),
-    (sr.sphere(1) & sr.box(1), "vec2 d3 = opIntersection(d1, d2);"),
-    (sr.sphere(1) - sr.box(1), "vec2 d3 = opDifference(d1, d2);"),
-    (sr.union(sr.sphere(1), sr.box(1), k=0.5), "vec2 d3 = opSmoothUnion(d1, d2, 0.5);"),
-    (sr.intersection(sr.sphere(1), sr.box(1), k=0.5),
-     "vec2 d3 = opSmoothIntersection(d1, d2, 0.5);"),
-    (sr.difference(sr.sphere(1), sr.box(1), k=0.5), "vec2 d3 = opSmoothDifference(d1, d2, 0.5);"),
-    (sr.union(sr.sphere(1), sr.box(1), k=0), "vec2 d3 = opUnion(d1, d2);"),   # k = 0: hard
-    (sr.union(sr.sphere(1), sr.box(1), k=sr.Param("k", 0.0, 0.0, 1.0)),       # a Param: smooth
-     "vec2 d3 = opSmoothUnion(d1, d2, prm_k);"),
-    (sr.sphere(1).repeat((1, 0, 2)), "vec3 p1 = opRepeat(p, vec3(1.0, 0.0, 2.0));"),
-    (sr.sphere(1).mirror("xz"), "vec3 p1 = opMirror(p, vec3(1.0, 0.0, 1.0));"),
-    (sr.sphere(1).rotate(90, "x"),
-     "vec3 p1 = opRotateAxis(p, vec3(1.0, 0.0, 0.0), 1.57079633);"),
-    (sr.sphere(1).elongate((1, 0, 0.5)), "vec3 p1 = opElongate(p, vec3(1.0, 0.0, 0.5));"),
-    (sr.sphere(1).bend(0.25), "d3.x = opBendBound(d2.x, p, 0.25);"),
-    (sr.sphere(1).shell(0.05), "d2.x = opShell(d1.x, 0.05);"),
-    (sr.plane(y=-1), "vec2 d1 = vec2(sdPlane(p, vec3(0.0, 1.0, 0.0), -1.0), 0.0);"),
-    (sr.capped_torus(180, 1, 0.2),
-     "vec2 d1 = vec2(sdCappedTorus(p, vec2(1.0, 6.123234e-17), 1.0, 0.2), 0.0);"),
-])
+@pytest.mark.parametrize(
+    ("tree", "line"),
+    [
+        (sr.sphere(1) | sr.box(1), "vec2 d3 = opUnion(d1, d2);"),
+        (sr.sphere(1) & sr.box(1), "vec2 d3 = opIntersection(d1, d2);"),
+        (sr.sphere(1) - sr.box(1), "vec2 d3 = opDifference(d1, d2);"),
+        (sr.union(sr.sphere(1), sr.box(1), k=0.5), "vec2 d3 = opSmoothUnion(d1, d2, 0.5);"),
+        (
+            sr.intersection(sr.sphere(1), sr.box(1), k=0.5),
+            "vec2 d3 = opSmoothIntersection(d1, d2, 0.5);",
+        ),
+        (
+            sr.difference(sr.sphere(1), sr.box(1), k=0.5),
+            "vec2 d3 = opSmoothDifference(d1, d2, 0.5);",
+        ),
+        (sr.union(sr.sphere(1), sr.box(1), k=0), "vec2 d3 = opUnion(d1, d2);"),  # k = 0: hard
+        (
+            sr.union(sr.sphere(1), sr.box(1), k=sr.Param("k", 0.0, 0.0, 1.0)),  # a Param: smooth
+            "vec2 d3 = opSmoothUnion(d1, d2, prm_k);",
+        ),
+        (sr.sphere(1).repeat((1, 0, 2)), "vec3 p1 = opRepeat(p, vec3(1.0, 0.0, 2.0));"),
+        (sr.sphere(1).mirror("xz"), "vec3 p1 = opMirror(p, vec3(1.0, 0.0, 1.0));"),
+        (
+            sr.sphere(1).rotate(90, "x"),
+            "vec3 p1 = opRotateAxis(p, vec3(1.0, 0.0, 0.0), 1.57079633);",
+        ),
+        (sr.sphere(1).elongate((1, 0, 0.5)), "vec3 p1 = opElongate(p, vec3(1.0, 0.0, 0.5));"),
+        (sr.sphere(1).bend(0.25), "d3.x = opBendBound(d2.x, p, 0.25);"),
+        (sr.sphere(1).shell(0.05), "d2.x = opShell(d1.x, 0.05);"),
+        (sr.plane(y=-1), "vec2 d1 = vec2(sdPlane(p, vec3(0.0, 1.0, 0.0), -1.0), 0.0);"),
+        (
+            sr.capped_torus(180, 1, 0.2),
+            "vec2 d1 = vec2(sdCappedTorus(p, vec2(1.0, 6.123234e-17), 1.0, 0.2), 0.0);",
+        ),
+    ],
+)
 def test_operator_lines(tree, line):
     assert line in body(compile_sdf(tree).glsl)
 
@@ -135,24 +153,44 @@ def test_surface_algebra_mirrors_the_distance_algebra():
     glsl = compile_sdf(tree).glsl
     sdf, mat = body(glsl), body(glsl, "Surface sceneMaterial")
     assert len(sdf) == len(mat)
-    translated = [line.replace("vec2 ", "Surface ").replace("opSmoothUnion", "surfSmoothUnion")
-                  .replace("opIntersection", "surfIntersection").replace(".x", ".d")
-                  .replace("vec2(sdSphere(p, 1.0), 0.0)", "surfaceOf(sdSphere(p, 1.0), 0)")
-                  .replace("vec2(sdBox(p, vec3(0.5, 0.5, 0.5)), 0.0)",
-                           "surfaceOf(sdBox(p, vec3(0.5, 0.5, 0.5)), 0)")
-                  .replace("vec2(sdPlane(p, vec3(0.0, 1.0, 0.0), 0.0), 0.0)",
-                           "surfaceOf(sdPlane(p, vec3(0.0, 1.0, 0.0), 0.0), 0)")
-                  for line in sdf]
+    translated = [
+        line.replace("vec2 ", "Surface ")
+        .replace("opSmoothUnion", "surfSmoothUnion")
+        .replace("opIntersection", "surfIntersection")
+        .replace(".x", ".d")
+        .replace("vec2(sdSphere(p, 1.0), 0.0)", "surfaceOf(sdSphere(p, 1.0), 0)")
+        .replace(
+            "vec2(sdBox(p, vec3(0.5, 0.5, 0.5)), 0.0)",
+            "surfaceOf(sdBox(p, vec3(0.5, 0.5, 0.5)), 0)",
+        )
+        .replace(
+            "vec2(sdPlane(p, vec3(0.0, 1.0, 0.0), 0.0), 0.0)",
+            "surfaceOf(sdPlane(p, vec3(0.0, 1.0, 0.0), 0.0), 0)",
+        )
+        for line in sdf
+    ]
     assert translated == mat
 
 
-# ---- literals --------------------------------------------------------------------------------
+# ---- literals -----------------------------------------------------------------------------------
 
-@pytest.mark.parametrize(("x", "text"), [
-    (1, "1.0"), (0, "0.0"), (-2, "-2.0"), (0.5, "0.5"), (-0.25, "-0.25"), (0.1, "0.1"),
-    (1e-7, "1e-07"), (3e20, "3e+20"), (123456789, "123456789.0"), (1 / 3, "0.333333333"),
-    (np.float32(0.1), "0.100000001"),
-])
+
+@pytest.mark.parametrize(
+    ("x", "text"),
+    [
+        (1, "1.0"),
+        (0, "0.0"),
+        (-2, "-2.0"),
+        (0.5, "0.5"),
+        (-0.25, "-0.25"),
+        (0.1, "0.1"),
+        (1e-7, "1e-07"),
+        (3e20, "3e+20"),
+        (123456789, "123456789.0"),
+        (1 / 3, "0.333333333"),
+        (np.float32(0.1), "0.100000001"),
+    ],
+)
 def test_glsl_float_literals(x, text):
     assert glsl_float(x) == text
 
@@ -184,6 +222,7 @@ def test_glsl_value_vectors_and_params():
 
 # ---- Params -------------------------------------------------------------------------------------
 
+
 def test_params_become_prm_uniforms():
     r = sr.Param("r", 1.0, 0.1, 3.0)
     s = sr.Param("size", 2.0, 0.5, 4.0)
@@ -192,7 +231,7 @@ def test_params_become_prm_uniforms():
     glsl = compiled.glsl
     assert "uniform float prm_r;  // Param 'r'\n" in glsl
     assert "uniform float prm_size;  // Param 'size'\n" in glsl
-    assert glsl.count("uniform float prm_") == 2              # each Param declared once
+    assert glsl.count("uniform float prm_") == 2  # each Param declared once
     assert "vec2 d2 = vec2(sdSphere(p1, prm_r), 0.0);" in glsl
     assert "vec3 p1 = opTranslate(p, vec3(prm_r, 0.0, 0.0));" in glsl
     # a full size becomes a half size: the factor is kept symbolic
@@ -205,8 +244,10 @@ def test_params_become_prm_uniforms():
 
 def test_param_angle_is_converted_to_radians_in_glsl():
     a = sr.Param("angle", 45.0, -180.0, 180.0)
-    assert "opRotateAxis(p, vec3(0.0, 1.0, 0.0), (0.0174532925 * prm_angle))" in compile_sdf(
-        sr.box(1).rotate(a, "y")).glsl
+    assert (
+        "opRotateAxis(p, vec3(0.0, 1.0, 0.0), (0.0174532925 * prm_angle))"
+        in compile_sdf(sr.box(1).rotate(a, "y")).glsl
+    )
 
 
 def test_param_uniform_values_follow_overrides():
@@ -218,14 +259,19 @@ def test_param_uniform_values_follow_overrides():
     assert codegen.scene_uniforms(scene, compile_sdf(scene.sdf), 8, 8)["prm_r"] == 0.5
 
 
-# ---- materials table ------------------------------------------------------------------------------
+# ---- materials table ----------------------------------------------------------------------------
+
 
 def test_materials_table_is_deduplicated_in_first_use_order():
     blue = sr.Material(color=(0, 0, 1))
-    tree = (sr.sphere(1).material(color=(0, 0, 1)) | sr.box(1).material(RED)
-            | sr.torus(1, 0.2).material(blue) | sr.cone().material(color=(1, 0, 0), shininess=16,
-                                                                   specular=0.25)
-            | sr.plane(y=-1).material(sr.DEFAULT_MATERIAL) | sr.link())
+    tree = (
+        sr.sphere(1).material(color=(0, 0, 1))
+        | sr.box(1).material(RED)
+        | sr.torus(1, 0.2).material(blue)
+        | sr.cone().material(color=(1, 0, 0), shininess=16, specular=0.25)
+        | sr.plane(y=-1).material(sr.DEFAULT_MATERIAL)
+        | sr.link()
+    )
     compiled = compile_sdf(tree)
     assert compiled.materials == (sr.DEFAULT_MATERIAL, blue, RED)
     glsl = compiled.glsl
@@ -252,20 +298,45 @@ def test_material_uniforms():
     assert u["u_matSpecular"] == [0.5, 0.25]
 
 
-# ---- determinism ----------------------------------------------------------------------------------
+# ---- determinism --------------------------------------------------------------------------------
+
 
 def every_node_tree():
     P = sr.Param
-    shapes = [sr.sphere(P("r", 0.5, 0.1, 1.0)), sr.box((1, 2, 3)), sr.rounded_box(1, 0.1),
-              sr.plane(y=-1), sr.torus(), sr.capsule(), sr.cylinder(), sr.cone(), sr.ellipsoid(),
-              sr.octahedron(), sr.hex_prism(), sr.tri_prism(), sr.link(), sr.capped_torus(),
-              sr.box_frame(), sr.pyramid()]
-    ops = [lambda s: s.translate(x=1), lambda s: s.rotate(30, (1, 1, 0)),
-           lambda s: s.rotate(euler=(10, 20, 30)), lambda s: s.scale(P("s", 2.0, 0.5, 3.0)),
-           lambda s: s.orient("x"), lambda s: s.repeat(3), lambda s: s.repeat(3, count=(1, 0, 1)),
-           lambda s: s.mirror("xy"), lambda s: s.twist(0.3), lambda s: s.bend(0.2),
-           lambda s: s.elongate((0.5, 0, 0)), lambda s: s.round(0.05), lambda s: s.shell(0.02),
-           lambda s: s.material(color="#336699")]
+    shapes = [
+        sr.sphere(P("r", 0.5, 0.1, 1.0)),
+        sr.box((1, 2, 3)),
+        sr.rounded_box(1, 0.1),
+        sr.plane(y=-1),
+        sr.torus(),
+        sr.capsule(),
+        sr.cylinder(),
+        sr.cone(),
+        sr.ellipsoid(),
+        sr.octahedron(),
+        sr.hex_prism(),
+        sr.tri_prism(),
+        sr.link(),
+        sr.capped_torus(),
+        sr.box_frame(),
+        sr.pyramid(),
+    ]
+    ops = [
+        lambda s: s.translate(x=1),
+        lambda s: s.rotate(30, (1, 1, 0)),
+        lambda s: s.rotate(euler=(10, 20, 30)),
+        lambda s: s.scale(P("s", 2.0, 0.5, 3.0)),
+        lambda s: s.orient("x"),
+        lambda s: s.repeat(3),
+        lambda s: s.repeat(3, count=(1, 0, 1)),
+        lambda s: s.mirror("xy"),
+        lambda s: s.twist(0.3),
+        lambda s: s.bend(0.2),
+        lambda s: s.elongate((0.5, 0, 0)),
+        lambda s: s.round(0.05),
+        lambda s: s.shell(0.02),
+        lambda s: s.material(color="#336699"),
+    ]
     shapes = [op(s) for op, s in zip(ops * 2, shapes)]
     tree = shapes[0]
     for i, s in enumerate(shapes[1:]):
@@ -276,10 +347,9 @@ def every_node_tree():
 
 DETERMINISM_SCRIPT = """
 import sys
-sys.path.insert(0, {tests!r})
-from test_codegen import every_node_tree
-from sdfray import codegen
-print(codegen.source_hash(codegen.compose(codegen.compile_sdf(every_node_tree()))))
+from sdfray import Scene, codegen
+tree = Scene.from_json(sys.stdin.read()).sdf
+print(codegen.source_hash(codegen.compose(codegen.compile_sdf(tree))))
 """
 
 
@@ -294,24 +364,42 @@ def test_same_tree_same_source_same_hash():
 
 def test_source_is_the_same_in_every_process():
     """No dict/set ordering, id() or hash randomisation leaks into the generated code."""
-    here = codegen.source_hash(compose(compile_sdf(every_node_tree())))
-    script = DETERMINISM_SCRIPT.format(tests=os.path.dirname(__file__))
+    tree = every_node_tree()
+    here = codegen.source_hash(compose(compile_sdf(tree)))
+    text = sr.Scene(tree).to_json()
     for seed in ("1", "12345"):
         env = {**os.environ, "PYTHONHASHSEED": seed}
-        out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True,
-                             text=True, check=True)
+        out = subprocess.run(
+            [sys.executable, "-c", DETERMINISM_SCRIPT],
+            input=text,
+            env=env,
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=120,
+        )
         assert out.stdout.strip() == here
 
 
-# ---- composing shaders ----------------------------------------------------------------------------
+# ---- composing shaders --------------------------------------------------------------------------
+
 
 def test_compose_orders_the_library_and_sets_the_version():
     compiled = compile_sdf(sr.sphere(1))
     compute = compose(compiled, "compute")
     assert compute.startswith("#version 430\n// ==== conventions ====\n")
     names = [line[8:-5] for line in compute.splitlines() if line.startswith("// ==== ")]
-    assert names == ["conventions", "uniforms", "primitives", "operators", "scene", "march",
-                     "shading", "views", "main_compute"]
+    assert names == [
+        "conventions",
+        "uniforms",
+        "primitives",
+        "operators",
+        "scene",
+        "march",
+        "shading",
+        "views",
+        "main_compute",
+    ]
     assert compiled.glsl in compute
     assert compose(compiled, "fragment").startswith("#version 430\n")
     assert compose(compiled, "fragment").endswith(codegen.library_source("main_fragment") + "\n")
@@ -322,8 +410,11 @@ def test_compose_orders_the_library_and_sets_the_version():
 
 def test_compose_fails_loudly_on_a_missing_file(monkeypatch):
     monkeypatch.setattr(codegen, "LIBRARY", codegen.LIBRARY + ("no_such_part",))
-    with pytest.raises(ShaderComposeError, match=r"^Cannot compose shader: no GLSL file "
-                                                 r"no_such_part\.glsl$"):
+    with pytest.raises(
+        ShaderComposeError,
+        match=r"^Cannot compose shader: no GLSL file "
+        r"no_such_part\.glsl$",
+    ):
         compose(compile_sdf(sr.sphere(1)))
 
 
@@ -338,17 +429,21 @@ def test_compose_fails_loudly_on_a_missing_template_variable(monkeypatch):
     with pytest.raises(ShaderComposeError, match=r"^Cannot compose shader: .*no_such_variable"):
         compose(compile_sdf(sr.sphere(1)))
     assert isinstance(codegen._env.undefined, type) and issubclass(
-        codegen._env.undefined, jinja2.StrictUndefined)
+        codegen._env.undefined, jinja2.StrictUndefined
+    )
 
 
-# ---- uniform values -------------------------------------------------------------------------------
+# ---- uniform values -----------------------------------------------------------------------------
+
 
 def test_scene_uniforms_of_lights_camera_and_toggles():
     scene = sr.Scene(
         sr.sphere(1),
         camera=sr.Camera(position=(1, 2, 3), target=(0, 1, 0), fov=50),
-        lights=[sr.PointLight(position=(4, 5, 6), color=(1, 0.5, 0.25), intensity=2.0),
-                sr.DirectionalLight(direction=(0, -1, 0), intensity=0.5, shadow_k=3.0)],
+        lights=[
+            sr.PointLight(position=(4, 5, 6), color=(1, 0.5, 0.25), intensity=2.0),
+            sr.DirectionalLight(direction=(0, -1, 0), intensity=0.5, shadow_k=3.0),
+        ],
         fog=sr.Fog(density=0.1, color=(0.2, 0.3, 0.4)),
         shading=sr.Shading(shadow_k=12.0, ao=False, hard_shadows=True),
         ambient=0.25,
@@ -357,21 +452,35 @@ def test_scene_uniforms_of_lights_camera_and_toggles():
     assert u["u_resolution"] == (320.0, 180.0)
     assert u["u_camPos"] == (1.0, 2.0, 3.0) and u["u_fov"] == 50.0
     assert u["u_lightCount"] == 2
-    assert u["u_lightPos"] == [(4.0, 5.0, 6.0, 1.0), (0.0, -1.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0),
-                               (0.0, 0.0, 0.0, 0.0)]
+    assert u["u_lightPos"] == [
+        (4.0, 5.0, 6.0, 1.0),
+        (0.0, -1.0, 0.0, 0.0),
+        (0.0, 0.0, 0.0, 0.0),
+        (0.0, 0.0, 0.0, 0.0),
+    ]
     assert u["u_lightColor"][:2] == [(2.0, 1.0, 0.5), (0.5, 0.5, 0.5)]
     assert u["u_lightK"] == [12.0, 3.0, 12.0, 12.0]
     assert u["u_ambient"] == (0.25, 0.25, 0.25)
     assert u["u_fogDensity"] == 0.1 and u["u_fogColor"] == (0.2, 0.3, 0.4)
-    assert u["u_background"] == (0.2, 0.3, 0.4)          # no background: the fog colour
+    assert u["u_background"] == (0.2, 0.3, 0.4)  # no background: the fog colour
     # diffuse 1, specular 2, shadows 4, hard 8, ao 16 (off), fog 32
     assert u["u_features"] == 1 + 2 + 4 + 8 + 32
     assert u["u_view"] == sr.VIEWS.index("shadow") == 4
     # the chapter's defaults
-    assert (u["u_normalEps"], u["u_shadowSteps"], u["u_shadowMinStep"], u["u_shadowMaxStep"],
-            u["u_shadowHitEps"]) == (0.001, 64, 0.02, 0.1, 0.001)
-    assert (u["u_aoSamples"], u["u_aoStart"], u["u_aoStep"], u["u_aoDecay"],
-            u["u_aoStrength"]) == (5, 0.01, 0.12, 0.95, 3.0)
+    assert (
+        u["u_normalEps"],
+        u["u_shadowSteps"],
+        u["u_shadowMinStep"],
+        u["u_shadowMaxStep"],
+        u["u_shadowHitEps"],
+    ) == (0.001, 64, 0.02, 0.1, 0.001)
+    assert (u["u_aoSamples"], u["u_aoStart"], u["u_aoStep"], u["u_aoDecay"], u["u_aoStrength"]) == (
+        5,
+        0.01,
+        0.12,
+        0.95,
+        3.0,
+    )
 
 
 def test_every_uniform_the_library_declares_gets_a_value():
@@ -386,7 +495,7 @@ def test_every_uniform_the_library_declares_gets_a_value():
     for line in compiled.glsl.splitlines():
         if line.startswith("uniform "):
             declared.add(line.split()[2].split("[")[0].rstrip(";"))
-    per_tile = {"u_tileOffset", "u_tileSize", "u_output"}    # set by the renderer per tile
+    per_tile = {"u_tileOffset", "u_tileSize", "u_output"}  # set by the renderer per tile
     assert declared - per_tile == set(u)
 
 

@@ -83,9 +83,12 @@ class Field:
         for name, v in values.items():
             if f"prm_{name}" in self.prog:
                 self.prog[f"prm_{name}"].value = float(v)
-        for name, attr in (("u_matColor", "color"), ("u_matShininess", "shininess"),
-                           ("u_matSpecular", "specular")):
-            if name in self.prog:   # the driver trims arrays to the entries in use
+        for name, attr in (
+            ("u_matColor", "color"),
+            ("u_matShininess", "shininess"),
+            ("u_matSpecular", "specular"),
+        ):
+            if name in self.prog:  # the driver trims arrays to the entries in use
                 n = self.prog[name].array_length
                 vals = [getattr(m, attr) for m in self.materials][:n]
                 self.prog[name].value = vals if n > 1 else vals[0]
@@ -119,7 +122,7 @@ def random_pairs(rng: np.random.Generator, n: int, extent: float = 3.5):
 def lipschitz_excess(field: Field, p, q, **params) -> float:
     """The largest |d(p) - d(q)| - |p - q| beyond the float32 tolerance (<= 0: 1-Lipschitz)."""
     d = field.distance(np.concatenate([p, q]), **params).astype(np.float64)
-    dp, dq = d[: len(p)], d[len(p):]
+    dp, dq = d[: len(p)], d[len(p) :]
     assert np.all(np.isfinite(d)), "non-finite distance"
     dist = np.linalg.norm(p.astype(np.float64) - q.astype(np.float64), axis=1)
     tol = 2e-5 + 1e-4 * dist + 2e-6 * np.maximum(np.abs(dp), np.abs(dq))
@@ -135,14 +138,17 @@ P = sr.Param
 
 def _a():
     """An asymmetric child: a box turned off its axes and moved off the origin."""
-    return (sr.box((P("ax", 1.0, 0.2, 2.0), P("ay", 1.0, 0.2, 2.0), 0.6))
-            .rotate(P("aa", 30.0, -180.0, 180.0), axis=(1.0, 2.0, 3.0))
-            .translate(x=P("atx", 0.3, -1.0, 1.0)))
+    return (
+        sr.box((P("ax", 1.0, 0.2, 2.0), P("ay", 1.0, 0.2, 2.0), 0.6))
+        .rotate(P("aa", 30.0, -180.0, 180.0), axis=(1.0, 2.0, 3.0))
+        .translate(x=P("atx", 0.3, -1.0, 1.0))
+    )
 
 
 def _b():
     return sr.torus(P("br", 0.8, 0.3, 1.2), P("bt", 0.25, 0.05, 0.3)).translate(
-        y=P("bty", 0.2, -1.0, 1.0))
+        y=P("bty", 0.2, -1.0, 1.0)
+    )
 
 
 # name -> (tree builder, {param: (lo, hi)} drawn by hypothesis; unlisted Params use their own)
@@ -151,31 +157,54 @@ CASES = {
     "intersection": (lambda: _a() & _b().scale(2.0), {}),
     "difference": (lambda: _a() - _b(), {}),
     "smooth_union": (lambda: sr.union(_a(), _b(), k=P("k", 0.3, 0.01, 1.5)), {}),
-    "smooth_intersection": (lambda: sr.intersection(_a(), _b().scale(2.0),
-                                                    k=P("k", 0.3, 0.01, 1.5)), {}),
+    "smooth_intersection": (
+        lambda: sr.intersection(_a(), _b().scale(2.0), k=P("k", 0.3, 0.01, 1.5)),
+        {},
+    ),
     "smooth_difference": (lambda: sr.difference(_a(), _b(), k=P("k", 0.3, 0.01, 1.5)), {}),
-    "translate": (lambda: _b().translate((P("tx", 0, -2, 2), P("ty", 0, -2, 2),
-                                          P("tz", 0, -2, 2))), {}),
+    "translate": (
+        lambda: _b().translate((P("tx", 0, -2, 2), P("ty", 0, -2, 2), P("tz", 0, -2, 2))),
+        {},
+    ),
     "rotate": (lambda: _a().rotate(P("ang", 0, -360, 360), axis=(-0.3, 0.5, 0.8)), {}),
-    "rotate_euler": (lambda: _a().rotate(euler=(P("ex", 0, -180, 180), P("ey", 0, -180, 180),
-                                                P("ez", 0, -180, 180))), {}),
+    "rotate_euler": (
+        lambda: _a().rotate(
+            euler=(P("ex", 0, -180, 180), P("ey", 0, -180, 180), P("ez", 0, -180, 180))
+        ),
+        {},
+    ),
     "scale": (lambda: _a().scale(P("s", 1.0, 0.2, 4.0)), {}),
     "orient": (lambda: sr.cylinder(0.3, 2.0).translate(y=0.5).orient((1.0, -1.0, 0.5)), {}),
     # repeat is a bound for a child symmetric about its cell's centre planes and inside it
-    "repeat": (lambda: sr.box((P("rb", 0.5, 0.1, 1.0), 0.4, 0.7))
-               .repeat((P("rs", 1.5, 1.05, 3.0), P("rs2", 1.6, 1.45, 3.0), 0.0)), {}),
-    "repeat_limited": (lambda: sr.sphere(P("rr", 0.4, 0.1, 0.5))
-                       .repeat(P("rs", 1.5, 1.05, 2.0), count=(2, 0, 1)), {}),
+    "repeat": (
+        lambda: sr.box((P("rb", 0.5, 0.1, 1.0), 0.4, 0.7)).repeat(
+            (P("rs", 1.5, 1.05, 3.0), P("rs2", 1.6, 1.45, 3.0), 0.0)
+        ),
+        {},
+    ),
+    "repeat_limited": (
+        lambda: sr.sphere(P("rr", 0.4, 0.1, 0.5)).repeat(P("rs", 1.5, 1.05, 2.0), count=(2, 0, 1)),
+        {},
+    ),
     "mirror": (lambda: _a().mirror("xz"), {}),
     "twist": (lambda: sr.box((1.0, 3.0, 0.5)).twist(P("k", 0.5, -2.0, 2.0)), {}),
     "bend": (lambda: sr.box((3.0, 0.3, 0.8)).bend(P("k", 0.5, -1.5, 1.5)), {}),
-    "elongate": (lambda: _b().elongate((P("ex", 0.3, 0.0, 1.0), P("ey", 0.3, 0.0, 1.0),
-                                        P("ez", 0.3, 0.0, 1.0))), {}),
+    "elongate": (
+        lambda: _b().elongate(
+            (P("ex", 0.3, 0.0, 1.0), P("ey", 0.3, 0.0, 1.0), P("ez", 0.3, 0.0, 1.0))
+        ),
+        {},
+    ),
     "round": (lambda: _a().round(P("r", 0.1, 0.0, 0.5)), {}),
     "shell": (lambda: _a().shell(P("t", 0.1, 0.01, 0.3)), {}),
-    "nested": (lambda: sr.union(_a().twist(P("k", 0.3, -1.0, 1.0)),
-                                _b().bend(P("kb", 0.3, -1.0, 1.0)).scale(P("s", 1.0, 0.5, 2.0)),
-                                k=P("ku", 0.3, 0.05, 1.0)).shell(0.05), {}),
+    "nested": (
+        lambda: sr.union(
+            _a().twist(P("k", 0.3, -1.0, 1.0)),
+            _b().bend(P("kb", 0.3, -1.0, 1.0)).scale(P("s", 1.0, 0.5, 2.0)),
+            k=P("ku", 0.3, 0.05, 1.0),
+        ).shell(0.05),
+        {},
+    ),
 }
 
 _FIELDS: dict[str, Field] = {}
@@ -189,8 +218,23 @@ def field_for(ctx, name: str) -> Field:
 
 def test_every_operator_and_transform_has_a_case():
     """A newly registered operation must get a case here."""
-    covered = {"union", "intersection", "difference", "translate", "rotate", "scale", "orient",
-               "repeat", "mirror", "twist", "bend", "elongate", "round", "shell", "material"}
+    covered = {
+        "union",
+        "intersection",
+        "difference",
+        "translate",
+        "rotate",
+        "scale",
+        "orient",
+        "repeat",
+        "mirror",
+        "twist",
+        "bend",
+        "elongate",
+        "round",
+        "shell",
+        "material",
+    }
     ops = {name for name, spec in sr.OPS.items() if spec.kind != "primitive"}
     assert ops == covered, f"operations without a Lipschitz case: {sorted(ops - covered)}"
 
@@ -217,16 +261,24 @@ def test_lipschitz(gl_renderer, name, data):
 
 NOT_BOUNDS = {
     # twisting space without dividing by the stretch overestimates far from the axis
-    "twist without its bound": "vec3 q = opTwist(p, 1.5); return vec2(sdBox(q, vec3(0.5, 1.5, 0.25)), 0.0);",
+    "twist without its bound": (
+        "vec3 q = opTwist(p, 1.5); return vec2(sdBox(q, vec3(0.5, 1.5, 0.25)), 0.0);"
+    ),
     # scaling space without scaling the distance back
     "scale without its bound": "return vec2(sdSphere(opScale(p, 0.5), 1.0), 0.0);",
     # iq's cheap ellipsoid formula k0 * (k0 - 1) / k1 (sdfray uses a true bound)
     "iq's fast ellipsoid": (
         "vec3 r = vec3(2.0, 0.5, 0.3); float k0 = length(p / r); float k1 = length(p / (r * r));"
-        " return vec2(k0 * (k0 - 1.0) / k1, 0.0);"),
+        " return vec2(k0 * (k0 - 1.0) / k1, 0.0);"
+    ),
+    # a repeated child inside its cell but off its centre (see repeat's docstring)
+    "repeat of an off-centre child": (
+        "return vec2(sdSphere(opRepeat(p, vec3(1.0, 0.0, 0.0)) - vec3(0.25, 0.0, 0.0), 0.2), 0.0);"
+    ),
     # a repeated child that does not fit its cell
     "repeat of an oversized child": (
-        "return vec2(sdSphere(opRepeat(p, vec3(1.0, 0.0, 0.0)) - vec3(0.4, 0.0, 0.0), 0.3), 0.0);"),
+        "return vec2(sdSphere(opRepeat(p, vec3(1.0, 0.0, 0.0)) - vec3(0.4, 0.0, 0.0), 0.3), 0.0);"
+    ),
 }
 
 SCENE_STUB = """
@@ -266,11 +318,19 @@ EXACT = [
     # polynomial smooth min: h = 1/2 where the two distances agree, d - k/4
     ("smooth union midpoint", sr.union(S, S.translate(x=3), k=0.5), (1.5, 0, 0), 0.375),
     ("smooth union far side", sr.union(S, S.translate(x=3), k=0.5), (-2, 0, 0), 1.0),
-    ("smooth intersection midpoint", sr.intersection(S, S.translate(x=1), k=0.4), (0.5, 0, 0),
-     -0.4),
+    (
+        "smooth intersection midpoint",
+        sr.intersection(S, S.translate(x=1), k=0.4),
+        (0.5, 0, 0),
+        -0.4,
+    ),
     ("smooth difference inside", sr.difference(S, S.translate(x=3), k=0.5), (0, 0, 0), -1.0),
-    ("smooth difference at the seam", sr.difference(sr.plane(y=0), sr.plane(y=0.0), k=0.4),
-     (0, 0, 0), 0.1),
+    (
+        "smooth difference at the seam",
+        sr.difference(sr.plane(y=0), sr.plane(y=0.0), k=0.4),
+        (0, 0, 0),
+        0.1,
+    ),
     ("translate", S.translate((1, 2, 3)), (1, 2, 5), 1.0),
     ("translate kw", S.translate(y=-2), (0, 1, 0), 2.0),
     ("rotate about z", sr.box((4, 0.2, 0.2)).rotate(90, "z"), (0, 3, 0), 1.0),
@@ -294,8 +354,12 @@ EXACT = [
     # twist and bend: the child's distance d divided by the largest stretch 1 + |k| (r + |d|)
     ("twist on the axis", sr.box((1, 4, 1)).twist(0.7), (0, 3, 0), 1.0 / 1.7),
     ("twist at zero height", sr.box((1, 4, 1)).twist(0.7), (2, 0, 0), 1.5 / (1 + 0.7 * 3.5)),
-    ("twist turns the child", sr.box((3, 4, 1)).twist(math.pi / 2), (0, 1, 1.25),
-     -0.25 / (1 + math.pi / 2 * 1.5)),
+    (
+        "twist turns the child",
+        sr.box((3, 4, 1)).twist(math.pi / 2),
+        (0, 1, 1.25),
+        -0.25 / (1 + math.pi / 2 * 1.5),
+    ),
     ("bend at x = 0", sr.box((4, 1, 1)).bend(0.3), (0, 1.5, 0), 1.0 / 1.75),
     ("elongate", S.elongate((1, 0, 0)), (3, 0, 0), 1.0),
     ("elongate side", S.elongate((1, 0, 0)), (0.5, 2, 0), 1.0),
@@ -340,10 +404,10 @@ def test_smooth_union_blends_materials_by_its_blend_factor(gl):
     out = field.evaluate(pts)
     da = np.linalg.norm(pts - (-1.2, 0, 0), axis=1) - 1.0
     db = np.linalg.norm(pts - (1.2, 0, 0), axis=1) - 1.0
-    h = np.clip(0.5 + 0.5 * (db - da) / k, 0.0, 1.0)          # weight of a
+    h = np.clip(0.5 + 0.5 * (db - da) / k, 0.0, 1.0)  # weight of a
     np.testing.assert_allclose(out[:, 0], db * (1 - h) + da * h - k * h * (1 - h), atol=2e-6)
-    np.testing.assert_allclose(out[:, 2], out[:, 0], atol=1e-6)   # same distance both ways
-    np.testing.assert_allclose(out[:, 4], h, atol=1e-5)           # red = weight of a
+    np.testing.assert_allclose(out[:, 2], out[:, 0], atol=1e-6)  # same distance both ways
+    np.testing.assert_allclose(out[:, 4], h, atol=1e-5)  # red = weight of a
     np.testing.assert_allclose(out[:, 6], 1 - h, atol=1e-5)
     np.testing.assert_allclose(out[:, 7], 90 + (10 - 90) * h, atol=1e-3)
     assert 0.2 < h.min() and h.max() < 0.8, "the samples should lie in the blend band"
@@ -356,12 +420,12 @@ def test_hard_operators_keep_the_material_of_the_winning_side(gl):
     a = sr.sphere(1.0).material(color=RED)
     b = sr.box(1.0).translate(x=1.0).material(color=BLUE)
     pts = [(-0.9, 0, 0), (1.4, 0, 0), (0.7, 0, 0)]
-    ia, ib = 1.0, 2.0                               # material 0 is the default material
+    ia, ib = 1.0, 2.0  # material 0 is the default material
     union = Field(gl.ctx, a | b).evaluate(pts)
-    assert list(union[:, 1]) == [ia, ib, ia]        # the smaller distance
+    assert list(union[:, 1]) == [ia, ib, ia]  # the smaller distance
     np.testing.assert_allclose(union[:, 4:7], [RED, BLUE, RED])
     inter = Field(gl.ctx, a & b).evaluate(pts)
-    assert list(inter[:, 1]) == [ib, ia, ib]        # the larger distance
+    assert list(inter[:, 1]) == [ib, ia, ib]  # the larger distance
     diff = Field(gl.ctx, a - b).evaluate(pts)
-    assert list(diff[:, 1]) == [ia, ia, ia]         # the first shape's material, always
+    assert list(diff[:, 1]) == [ia, ia, ia]  # the first shape's material, always
     np.testing.assert_allclose(diff[:, 4:7], [RED] * 3)

@@ -191,6 +191,36 @@ def test_every_view_renders():
 def test_quantize_rounds_like_rgba8():
     x = np.array([-1.0, 0.0, 0.5 / 255 - 1e-4, 0.5 / 255 + 1e-4, 0.5, 1.0, 2.0, np.nan], F32)
     assert quantize(x).tolist() == [0, 0, 0, 1, 128, 255, 255, 0]
+    halves = (np.arange(255, dtype=F32) + F32(0.5)) / F32(255.0)  # ties go to even
+    assert (quantize(halves) % 2 == 0).all()
+
+
+def test_quantize_matches_the_gl_rgba8_store(gl):
+    """The same floats written by imageStore into an RGBA8 image (the compute entry's output)."""
+    src = """#version 430
+    layout(local_size_x = 64) in;
+    layout(rgba8, binding = 0) writeonly uniform highp image2D img;
+    layout(std430, binding = 1) readonly buffer A { vec4 v[]; };
+    void main() { int i = int(gl_GlobalInvocationID.x); imageStore(img, ivec2(i, 0), v[i]); }
+    """
+    rng = np.random.default_rng(0)
+    k = rng.integers(0, 256, (1024, 4))
+    x = ((k + rng.choice([0.5, 0.5 - 1e-4, 0.5 + 1e-4, 0.0, 0.3], k.shape)) / 255.0).astype(F32)
+    x[:64] = rng.uniform(-1.0, 2.0, (64, 4))
+    prog = gl.ctx.compute_shader(src)
+    buf = gl.ctx.buffer(x.tobytes())
+    tex = gl.ctx.texture((1024, 1), 4, dtype="f1")
+    try:
+        buf.bind_to_storage_buffer(1)
+        tex.bind_to_image(0, read=False, write=True)
+        prog.run(1024 // 64)
+        gl.ctx.memory_barrier()
+        stored = np.frombuffer(tex.read(), np.uint8).reshape(1024, 4)
+    finally:
+        buf.release()
+        tex.release()
+        prog.release()
+    np.testing.assert_array_equal(stored, quantize(x))
 
 
 # ---- Scene.distance and Scene.material_at ------------------------------------------------------
@@ -261,3 +291,22 @@ def test_opRotate_is_opRotateAxis_as_a_matrix():
     m = inverse.T  # GLSL stores a mat3 column-major: m[col][row] = inverse[row][col]
     p = np.random.default_rng(2).normal(size=(50, 3)).astype(F32)
     np.testing.assert_allclose(O.opRotate(p, m), O.opRotateAxis(p, axis, angle), atol=1e-6)
+
+
+def test_a_long_union_chain_evaluates():
+    """`a | b | c | ...` with 1500 shapes is a tree 1500 levels deep (codegen handles it too)."""
+    shapes = sr.sphere(0.1)
+    for i in range(1, 1500):
+        shapes = shapes | sr.sphere(0.1).translate(x=0.3 * i)
+    d = sr.Scene(shapes).distance([[0.3 * 1499, 0.5, 0.0], [-1.0, 0.0, 0.0]])
+    np.testing.assert_allclose(d, [0.4, 0.9], atol=1e-5)
+
+
+def test_both_getNormal_forms_give_the_same_bits():
+    """codegen picks the inlined six taps or the loop (UNROLL_NORMALS); the sums are equal."""
+    g = _g()
+    p = np.random.default_rng(3).uniform(-2.0, 2.0, (500, 3)).astype(F32)
+    g.UNROLL_NORMALS = 1
+    unrolled = S.getNormal(g, p)
+    g.UNROLL_NORMALS = 0
+    np.testing.assert_array_equal(S.getNormal(g, p), unrolled)

@@ -16,12 +16,17 @@ from sdfray.render import gl as glmod
 
 def small_scene():
     return sr.Scene(
-        sr.union(sr.sphere(0.8).material(color="#cc8040", shininess=48),
-                 sr.box(0.9).rotate(25, "y").translate(x=1.3, y=-0.4), k=0.3)
+        sr.union(
+            sr.sphere(0.8).material(color="#cc8040", shininess=48),
+            sr.box(0.9).rotate(25, "y").translate(x=1.3, y=-0.4),
+            k=0.3,
+        )
         | sr.plane(y=-1).material(color="#bbbbbb"),
         camera=sr.Camera(position=(0.5, 1.2, 5), target=(0.3, -0.2, 0), fov=45),
-        lights=[sr.PointLight(position=(3, 5, 3), shadow_k=10),
-                sr.DirectionalLight(direction=(-1, -1, -0.5), intensity=0.3)],
+        lights=[
+            sr.PointLight(position=(3, 5, 3), shadow_k=10),
+            sr.DirectionalLight(direction=(-1, -1, -0.5), intensity=0.3),
+        ],
         fog=sr.Fog(density=0.04),
     )
 
@@ -31,16 +36,23 @@ def assert_same_picture(a, b, name, *, max_diff=1, min_psnr=50.0):
     diff = np.abs(a.astype(int) - b.astype(int))
     if diff.max() > max_diff or psnr(a, b) < min_psnr:
         save_failure(name, a=a, b=b)
-        pytest.fail(f"{name}: max difference {diff.max()}, PSNR {psnr(a, b):.1f} dB "
-                    f"({(diff > 0).mean():.2%} of values differ)")
+        pytest.fail(
+            f"{name}: max difference {diff.max()}, PSNR {psnr(a, b):.1f} dB "
+            f"({(diff > 0).mean():.2%} of values differ)"
+        )
 
 
 # ---- compute vs fragment ------------------------------------------------------------------------
 
-@pytest.mark.parametrize(("scene", "size"), [
-    (default_scene, (97, 55)),            # odd sizes: not multiples of the 8x8 work groups
-    (small_scene, (64, 40)),
-], ids=["default", "small"])
+
+@pytest.mark.parametrize(
+    ("scene", "size"),
+    [
+        (default_scene, (97, 55)),  # odd sizes: not multiples of the 8x8 work groups
+        (small_scene, (64, 40)),
+    ],
+    ids=["default", "small"],
+)
 def test_compute_and_fragment_give_the_same_image(gl, scene, size):
     if not gl.has_compute:
         pytest.skip("no compute shaders on this GL")
@@ -62,15 +74,18 @@ def test_compute_and_fragment_agree_on_views(gl, view):
 
 def test_backend_names_pick_the_paths(gl):
     s = small_scene()
-    assert np.array_equal(s.render(32, 20, backend="gl-compute"), gl.render(s, 32, 20,
-                                                                            mode="compute"))
-    assert np.array_equal(s.render(32, 20, backend="gl-fragment"), gl.render(s, 32, 20,
-                                                                             mode="fragment"))
+    assert np.array_equal(
+        s.render(32, 20, backend="gl-compute"), gl.render(s, 32, 20, mode="compute")
+    )
+    assert np.array_equal(
+        s.render(32, 20, backend="gl-fragment"), gl.render(s, 32, 20, mode="fragment")
+    )
     with pytest.raises(sr.SceneError, match="backend: unknown backend 'vulkan'"):
         s.render(8, 8, backend="vulkan")
 
 
-# ---- tiles ----------------------------------------------------------------------------------------
+# ---- tiles --------------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("mode", ["compute", "fragment"])
 @pytest.mark.parametrize("tile", [16, 24, 37])
@@ -85,8 +100,7 @@ def test_tiled_render_is_identical_to_untiled(gl, monkeypatch, mode, tile):
     if not np.array_equal(tiled, whole):
         save_failure(f"tiles_{mode}_{tile}", whole=whole, tiled=tiled)
         rows, cols = np.nonzero(np.any(tiled != whole, axis=-1))
-        pytest.fail(f"tiled render differs at {len(rows)} pixels, e.g. row {rows[0]} "
-                    f"col {cols[0]}")
+        pytest.fail(f"tiled render differs at {len(rows)} pixels, e.g. row {rows[0]} col {cols[0]}")
 
 
 def test_tiles_cover_the_image_once(monkeypatch):
@@ -95,7 +109,7 @@ def test_tiles_cover_the_image_once(monkeypatch):
     cover = np.zeros((90, 100), int)
     for x0, y0, w, h in frame.tiles:
         assert 0 < w <= 40 and 0 < h <= 40
-        cover[y0: y0 + h, x0: x0 + w] += 1
+        cover[y0 : y0 + h, x0 : x0 + w] += 1
     assert (cover == 1).all() and len(frame.tiles) == 9
 
 
@@ -103,10 +117,12 @@ def test_8k_render(gl):
     """7680x4320 works (several tiles of TILE=4096, the last ones partial). The scene is
     mirror-symmetric in x, and the tile boundaries are not, so a misplaced tile would show;
     an 8x8 box filter of it matches a 960x540 render."""
-    scene = sr.Scene(sr.sphere(1.0).material(color="#cc8040"),
-                     camera=sr.Camera(position=(0, 0, 4), target=(0, 0, 0), fov=45),
-                     lights=[sr.PointLight(position=(0, 4, 4))],
-                     shading=sr.Shading(shadows=False, ao=False))
+    scene = sr.Scene(
+        sr.sphere(1.0).material(color="#cc8040"),
+        camera=sr.Camera(position=(0, 0, 4), target=(0, 0, 0), fov=45),
+        lights=[sr.PointLight(position=(0, 4, 4))],
+        shading=sr.Shading(shadows=False, ao=False),
+    )
     t0 = time.perf_counter()
     img = scene.render(7680, 4320)
     seconds = time.perf_counter() - t0
@@ -120,7 +136,8 @@ def test_8k_render(gl):
     print(f"8K render: {seconds:.2f} s on {gl.info['renderer']}")
 
 
-# ---- program cache --------------------------------------------------------------------------------
+# ---- program cache ------------------------------------------------------------------------------
+
 
 def test_rerendering_does_not_recompile(gl):
     s = small_scene()
@@ -139,18 +156,26 @@ def test_uniform_changes_do_not_recompile(gl):
     s = sr.Scene(sr.sphere(radius) | sr.plane(y=-1), lights=[sr.PointLight()])
     images = [gl.render(s, 24, 16)]
     count = gl.compile_count
-    for path, value in [("lights[0].position", "-3,4,1"), ("lights[0].color", "1,0.5,0.2"),
-                        ("camera.fov", "30"), ("camera.position", "1,2,4"),
-                        ("shading.shadow_k", "2"), ("shading.hard_shadows", "true"),
-                        ("shading.ao_strength", "1"), ("shading.gamma", "1.5"),
-                        ("fog.density", "0.2"), ("fog.color", "1,0,0"),
-                        ("shading.max_steps", "40"), ("ambient", "0.3"),
-                        ("params.radius", "1.2")]:
+    for path, value in [
+        ("lights[0].position", "-3,4,1"),
+        ("lights[0].color", "1,0.5,0.2"),
+        ("camera.fov", "30"),
+        ("camera.position", "1,2,4"),
+        ("shading.shadow_k", "2"),
+        ("shading.hard_shadows", "true"),
+        ("shading.ao_strength", "1"),
+        ("shading.gamma", "1.5"),
+        ("fog.density", "0.2"),
+        ("fog.color", "1,0,0"),
+        ("shading.max_steps", "40"),
+        ("ambient", "0.3"),
+        ("params.radius", "1.2"),
+    ]:
         s.set(path, value)
         images.append(gl.render(s, 24, 16))
-    for view in sr.VIEWS[1:]:                           # VIEWS[0] is beauty, drawn above
+    for view in sr.VIEWS[1:]:  # VIEWS[0] is beauty, drawn above
         images.append(gl.render(s, 24, 16, view=view))
-    s.lights.append(sr.DirectionalLight())          # a second light: still the same program
+    s.lights.append(sr.DirectionalLight())  # a second light: still the same program
     s.validate()
     images.append(gl.render(s, 24, 16))
     assert gl.compile_count == count
@@ -166,11 +191,12 @@ def test_a_new_tree_compiles_once(gl):
     gl.render(s, 8, 8)
     gl.render(s, 8, 8, view="normals")
     assert gl.compile_count == count + 1
-    gl.render(s, 8, 8, mode="fragment")                 # the other path is its own program
+    gl.render(s, 8, 8, mode="fragment")  # the other path is its own program
     assert gl.compile_count == count + 2
 
 
-# ---- views and sizes ------------------------------------------------------------------------------
+# ---- views and sizes ----------------------------------------------------------------------------
+
 
 def test_every_view_renders_something_different(gl):
     s = default_scene()
@@ -179,7 +205,7 @@ def test_every_view_renders_something_different(gl):
         assert img.shape == (36, 64, 3) and img.std() > 1.0, f"{view} is flat"
     views = list(images)
     for i, a in enumerate(views):
-        for b in views[i + 1:]:
+        for b in views[i + 1 :]:
             assert not np.array_equal(images[a], images[b]), f"{a} == {b}"
 
 
@@ -203,9 +229,14 @@ def test_tiny_and_odd_sizes(gl, w, h):
 
 def test_render_returns_rows_top_first(gl):
     """Row 0 is the top: a camera looking at a floor sees sky in the top rows."""
-    s = sr.Scene(sr.plane(y=0).material(color=(0, 0, 0)), lights=[], ambient=0.0,
-                 camera=sr.Camera(position=(0, 1, 0), target=(0, 1, -5)),
-                 background=(1, 1, 1), fog=sr.Fog(density=0.0))
+    s = sr.Scene(
+        sr.plane(y=0).material(color=(0, 0, 0)),
+        lights=[],
+        ambient=0.0,
+        camera=sr.Camera(position=(0, 1, 0), target=(0, 1, -5)),
+        background=(1, 1, 1),
+        fog=sr.Fog(density=0.0),
+    )
     for mode in ("compute", "fragment"):
         img = gl.render(s, 16, 16, mode=mode)
         assert (img[:4] == 255).all() and (img[-4:] == 0).all()

@@ -16,6 +16,7 @@ NAN, INF = float("nan"), float("inf")
 
 # ---- building trees -----------------------------------------------------------------------------
 
+
 def test_operators_and_methods_build_the_same_nodes():
     a, b, c = sr.sphere(1), sr.box(1), sr.torus()
     assert (a | b) == sr.union(a, b) and (a | b).op == "union"
@@ -32,17 +33,32 @@ def test_operators_and_methods_build_the_same_nodes():
 
 def test_primitive_sizes_are_stored_as_given():
     assert sr.sphere(2).args == {"radius": 2.0}
-    assert sr.box(1).args == {"size": (1.0, 1.0, 1.0)}               # a scalar is broadcast
+    assert sr.box(1).args == {"size": (1.0, 1.0, 1.0)}  # a scalar is broadcast
     assert sr.box((1, 2, 3)).args == {"size": (1.0, 2.0, 3.0)}
     assert sr.plane(y=-1).args == {"normal": (0.0, 1.0, 0.0), "offset": -1.0}
     assert sr.plane(x=2).args == {"normal": (1.0, 0.0, 0.0), "offset": 2.0}
-    assert sr.plane((0, 3, 4)).args["normal"] == (0.0, 0.6, 0.8)      # normalised
+    assert sr.plane((0, 3, 4)).args["normal"] == (0.0, 0.6, 0.8)  # normalised
 
 
 def test_every_primitive_factory_exists_with_defaults():
-    names = ["sphere", "box", "rounded_box", "plane", "torus", "capsule", "cylinder", "cone",
-             "ellipsoid", "octahedron", "hex_prism", "tri_prism", "link", "capped_torus",
-             "box_frame", "pyramid"]
+    names = [
+        "sphere",
+        "box",
+        "rounded_box",
+        "plane",
+        "torus",
+        "capsule",
+        "cylinder",
+        "cone",
+        "ellipsoid",
+        "octahedron",
+        "hex_prism",
+        "tri_prism",
+        "link",
+        "capped_torus",
+        "box_frame",
+        "pyramid",
+    ]
     for name in names:
         node = getattr(sr, name)()
         assert isinstance(node, sr.SDF) and node.op == name and node.spec.kind == "primitive"
@@ -59,7 +75,7 @@ def test_numpy_numbers_are_numbers():
 def test_unknown_method_is_an_attribute_error():
     with pytest.raises(AttributeError, match="no operation 'transalte'"):
         sr.sphere(1).transalte(x=1)
-    with pytest.raises(AttributeError):     # primitives are not methods
+    with pytest.raises(AttributeError):  # primitives are not methods
         sr.sphere(1).box(1)
 
 
@@ -67,7 +83,7 @@ def test_rotate_euler_is_x_then_y_then_z():
     s = sr.box(1)
     assert s.rotate(euler=(10, 0, 30)) == s.rotate(10, "x").rotate(30, "z")
     assert s.rotate(euler=(0, 0, 0)) == s
-    assert s.rotate(90, (0, 0, 2)) == s.rotate(90, "z")                   # axis normalised
+    assert s.rotate(90, (0, 0, 2)) == s.rotate(90, "z")  # axis normalised
 
 
 def test_orient_turns_y_onto_the_axis():
@@ -114,16 +130,26 @@ def test_params_in_the_tree():
 
 
 def test_shading_features_bitmask():
-    assert sr.Shading().features == 1 + 2 + 4 + 16 + 32        # hard shadows off by default
+    assert sr.Shading().features == 1 + 2 + 4 + 16 + 32  # hard shadows off by default
     assert sr.Shading(hard_shadows=True, fog=False).features == 1 + 2 + 4 + 8 + 16
 
 
 def test_chapter_defaults():
     sh = sr.Shading()
-    assert (sh.normal_eps, sh.shadow_steps, sh.shadow_min_step, sh.shadow_max_step,
-            sh.shadow_hit_eps) == (0.001, 64, 0.02, 0.1, 0.001)
+    assert (
+        sh.normal_eps,
+        sh.shadow_steps,
+        sh.shadow_min_step,
+        sh.shadow_max_step,
+        sh.shadow_hit_eps,
+    ) == (0.001, 64, 0.02, 0.1, 0.001)
     assert (sh.ao_samples, sh.ao_start, sh.ao_step, sh.ao_decay, sh.ao_strength) == (
-        5, 0.01, 0.12, 0.95, 3.0)
+        5,
+        0.01,
+        0.12,
+        0.95,
+        3.0,
+    )
 
 
 def test_bare_scene_defaults():
@@ -182,8 +208,9 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize(("build", "message"), [(b, m) for _, b, m in BAD],
-                         ids=[name for name, _, _ in BAD])
+@pytest.mark.parametrize(
+    ("build", "message"), [(b, m) for _, b, m in BAD], ids=[name for name, _, _ in BAD]
+)
 def test_bad_shapes_raise_scene_error_naming_the_field(build, message):
     with pytest.raises(sr.SceneError) as info:
         build()
@@ -197,33 +224,63 @@ BAD_SCENES = [
     ("fov 180", dict(camera=sr.Camera(fov=180)), "camera.fov: must be between 0 and 180"),
     ("fov negative", dict(camera=sr.Camera(fov=-30)), "camera.fov: must be between"),
     ("fov NaN", dict(camera=sr.Camera(fov=NAN)), "camera.fov: must be finite"),
-    ("camera target", dict(camera=sr.Camera(position=(1, 1, 1), target=(1, 1, 1))),
-     "camera: target must differ from position"),
-    ("camera up", dict(camera=sr.Camera(position=(0, 5, 0), target=(0, 0, 0))),
-     "camera.up: up must not be parallel"),
+    (
+        "camera target",
+        dict(camera=sr.Camera(position=(1, 1, 1), target=(1, 1, 1))),
+        "camera: target must differ from position",
+    ),
+    (
+        "camera up",
+        dict(camera=sr.Camera(position=(0, 5, 0), target=(0, 0, 0))),
+        "camera.up: up must not be parallel",
+    ),
     ("camera position", dict(camera=sr.Camera(position=(0, NAN, 5))), "camera.position[1]"),
-    ("five lights", dict(lights=[sr.PointLight() for _ in range(5)]),
-     "lights: at most 4 lights, got 5"),
-    ("light colour", dict(lights=[sr.PointLight(), sr.PointLight(color="#gg0000")]),
-     "lights[1].color: colour '#gg0000'"),
-    ("light colour count", dict(lights=[sr.PointLight(color=(1, 1))]),
-     "lights[0].color: expected 3 numbers"),
-    ("light intensity", dict(lights=[sr.PointLight(intensity=-1)]),
-     "lights[0].intensity: must not be negative"),
-    ("light shadow k", dict(lights=[sr.DirectionalLight(shadow_k=0)]),
-     "lights[0].shadow_k: must be positive"),
-    ("light direction", dict(lights=[sr.DirectionalLight(direction=(0, 0, 0))]),
-     "lights[0].direction: must not be zero"),
-    ("light position", dict(lights=[sr.PointLight(position=(1, 2))]),
-     "lights[0].position: expected 3 numbers"),
+    (
+        "five lights",
+        dict(lights=[sr.PointLight() for _ in range(5)]),
+        "lights: at most 4 lights, got 5",
+    ),
+    (
+        "light colour",
+        dict(lights=[sr.PointLight(), sr.PointLight(color="#gg0000")]),
+        "lights[1].color: colour '#gg0000'",
+    ),
+    (
+        "light colour count",
+        dict(lights=[sr.PointLight(color=(1, 1))]),
+        "lights[0].color: expected 3 numbers",
+    ),
+    (
+        "light intensity",
+        dict(lights=[sr.PointLight(intensity=-1)]),
+        "lights[0].intensity: must not be negative",
+    ),
+    (
+        "light shadow k",
+        dict(lights=[sr.DirectionalLight(shadow_k=0)]),
+        "lights[0].shadow_k: must be positive",
+    ),
+    (
+        "light direction",
+        dict(lights=[sr.DirectionalLight(direction=(0, 0, 0))]),
+        "lights[0].direction: must not be zero",
+    ),
+    (
+        "light position",
+        dict(lights=[sr.PointLight(position=(1, 2))]),
+        "lights[0].position: expected 3 numbers",
+    ),
     ("not a light", dict(lights=["sun"]), "lights[0]: expected a PointLight or Directional"),
     ("fog density", dict(fog=sr.Fog(density=-0.1)), "fog.density: must not be negative"),
     ("fog colour", dict(fog=sr.Fog(color="grey")), "fog.color: colour 'grey'"),
     ("ambient", dict(ambient=-0.5), "ambient[0]: must not be negative"),
     ("background", dict(background=(1, 2)), "background: expected 3 numbers"),
     ("shading toggle", dict(shading=sr.Shading(ao="yes")), "shading.ao: must be true or false"),
-    ("shading steps", dict(shading=sr.Shading(shadow_steps=10.5)),
-     "shading.shadow_steps: must be a whole number"),
+    (
+        "shading steps",
+        dict(shading=sr.Shading(shadow_steps=10.5)),
+        "shading.shadow_steps: must be a whole number",
+    ),
     ("shading steps huge", dict(shading=sr.Shading(max_steps=10**7)), "shading.max_steps: must"),
     ("shading eps", dict(shading=sr.Shading(normal_eps=0)), "shading.normal_eps: must be pos"),
     ("shading gamma", dict(shading=sr.Shading(gamma=NAN)), "shading.gamma: must be finite"),
@@ -232,8 +289,11 @@ BAD_SCENES = [
 ]
 
 
-@pytest.mark.parametrize(("kwargs", "message"), [(k, m) for _, k, m in BAD_SCENES],
-                         ids=[name for name, _, _ in BAD_SCENES])
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [(k, m) for _, k, m in BAD_SCENES],
+    ids=[name for name, _, _ in BAD_SCENES],
+)
 def test_bad_scenes_raise_scene_error_naming_the_field(kwargs, message):
     with pytest.raises(sr.SceneError) as info:
         sr.Scene(S, **kwargs)
@@ -259,9 +319,12 @@ def test_scene_error_carries_where():
 
 # ---- Scene.set: the --set paths ------------------------------------------------------------------
 
+
 def scene_for_set():
-    return sr.Scene(sr.sphere(sr.Param("radius", 1.0, 0.1, 2.0)),
-                    lights=[sr.PointLight(), sr.DirectionalLight()])
+    return sr.Scene(
+        sr.sphere(sr.Param("radius", 1.0, 0.1, 2.0)),
+        lights=[sr.PointLight(), sr.DirectionalLight()],
+    )
 
 
 def test_set_paths():
@@ -276,7 +339,7 @@ def test_set_paths():
     scene.set("fog.density", "0.1")
     scene.set("ambient", "0.2")
     scene.set("params.radius", "0.5")
-    scene.set("shading.gamma", 1)                       # a non-string is taken as is
+    scene.set("shading.gamma", 1)  # a non-string is taken as is
     assert scene.lights[0].position == (3.0, 5.0, -2.0)
     assert scene.lights[1].intensity == 0.5 and scene.lights[0].color == (1.0, 0.0, 0.0)
     assert scene.shading.shadow_k == 16.0 and scene.shading.ao is False
@@ -310,8 +373,9 @@ BAD_SETS = [
 ]
 
 
-@pytest.mark.parametrize(("path", "value", "message"), BAD_SETS,
-                         ids=[f"{p or 'empty'}={v}" for p, v, _ in BAD_SETS])
+@pytest.mark.parametrize(
+    ("path", "value", "message"), BAD_SETS, ids=[f"{p or 'empty'}={v}" for p, v, _ in BAD_SETS]
+)
 def test_bad_set_raises_naming_the_path_and_changes_nothing(path, value, message):
     scene = scene_for_set()
     before = scene.to_json()
@@ -319,9 +383,9 @@ def test_bad_set_raises_naming_the_path_and_changes_nothing(path, value, message
     with pytest.raises(sr.SceneError) as info:
         scene.set(path, value)
     assert message in str(info.value)
-    assert scene.to_json() == before                        # a failed set loses nothing
+    assert scene.to_json() == before  # a failed set loses nothing
     assert scene.camera is camera and scene.lights[0] is light
-    scene.set("camera.fov", "40")                            # and the scene still works
+    scene.set("camera.fov", "40")  # and the scene still works
     assert scene.camera.fov == 40.0
 
 

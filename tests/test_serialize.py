@@ -16,12 +16,25 @@ P = sr.Param
 
 
 def every_primitive():
-    return [sr.sphere(P("radius", 0.5, 0.1, 1.0)), sr.box((1, 2, 3)), sr.rounded_box((1, 1, 2), 0.2),
-            sr.plane(normal=(1, 2, 2), offset=-0.5), sr.plane(y=-1), sr.torus(1.0, 0.2),
-            sr.capsule((0, 0, 0), (1, 1, 0), 0.3), sr.cylinder(0.4, 1.5), sr.cone(1.2, 0.5, 0.1),
-            sr.ellipsoid((1, 0.5, 0.25)), sr.octahedron(0.8), sr.hex_prism(0.4, 1.0),
-            sr.tri_prism(0.5, 0.8), sr.link(0.6, 0.4, 0.1), sr.capped_torus(200, 1.0, 0.15),
-            sr.box_frame((1, 1.5, 1), 0.08), sr.pyramid(1.3)]
+    return [
+        sr.sphere(P("radius", 0.5, 0.1, 1.0)),
+        sr.box((1, 2, 3)),
+        sr.rounded_box((1, 1, 2), 0.2),
+        sr.plane(normal=(1, 2, 2), offset=-0.5),
+        sr.plane(y=-1),
+        sr.torus(1.0, 0.2),
+        sr.capsule((0, 0, 0), (1, 1, 0), 0.3),
+        sr.cylinder(0.4, 1.5),
+        sr.cone(1.2, 0.5, 0.1),
+        sr.ellipsoid((1, 0.5, 0.25)),
+        sr.octahedron(0.8),
+        sr.hex_prism(0.4, 1.0),
+        sr.tri_prism(0.5, 0.8),
+        sr.link(0.6, 0.4, 0.1),
+        sr.capped_torus(200, 1.0, 0.15),
+        sr.box_frame((1, 1.5, 1), 0.08),
+        sr.pyramid(1.3),
+    ]
 
 
 def every_operator_tree():
@@ -29,7 +42,9 @@ def every_operator_tree():
     s = every_primitive()
     parts = [
         s[0].translate(x=P("x", 1.0, -2.0, 2.0)).material(color="#cc8040", shininess=64),
-        s[1].rotate(P("angle", 30.0, -180.0, 180.0), axis=(1, 1, 0)).material(color=(0.1, 0.2, 0.3)),
+        s[1]
+        .rotate(P("angle", 30.0, -180.0, 180.0), axis=(1, 1, 0))
+        .material(color=(0.1, 0.2, 0.3)),
         s[2].rotate(euler=(10, 20, 30)),
         s[3].scale(P("s", 2.0, 0.5, 3.0)),
         s[4].orient((1, 1, 1)),
@@ -42,7 +57,9 @@ def every_operator_tree():
         s[11].elongate((0.5, 0, 0.25)),
         s[12].round(0.05),
         s[13].shell(0.02).material(sr.Material((1, 1, 1), 8, 0.1)),
-        s[14], s[15], s[16],
+        s[14],
+        s[15],
+        s[16],
     ]
     tree = parts[0]
     for i, part in enumerate(parts[1:]):
@@ -55,12 +72,14 @@ def full_scene():
     return sr.Scene(
         every_operator_tree(),
         camera=sr.Camera(position=(1, 2, 7), target=(0, 0.5, 0), up=(0, 1, 0.1), fov=55),
-        lights=[sr.PointLight(position=(3, 5, 2), color="#ffeecc", intensity=1.2, shadow_k=16),
-                sr.DirectionalLight(direction=(0.5, -1, -0.2), color=(0.5, 0.6, 0.9),
-                                    intensity=0.3)],
+        lights=[
+            sr.PointLight(position=(3, 5, 2), color="#ffeecc", intensity=1.2, shadow_k=16),
+            sr.DirectionalLight(direction=(0.5, -1, -0.2), color=(0.5, 0.6, 0.9), intensity=0.3),
+        ],
         fog=sr.Fog(density=0.04, color="#a0b0c0"),
-        shading=sr.Shading(hard_shadows=True, ao=False, shadow_k=12, ao_samples=7, gamma=2.4,
-                           max_steps=300),
+        shading=sr.Shading(
+            hard_shadows=True, ao=False, shadow_k=12, ao_samples=7, gamma=2.4, max_steps=300
+        ),
         ambient=(0.1, 0.12, 0.15),
         background=(0.02, 0.03, 0.05),
         param_values={"radius": 0.75, "angle": -45.0},
@@ -86,9 +105,9 @@ def test_round_trip_keeps_everything():
     assert back.ambient == scene.ambient and back.background == scene.background
     assert back.param_values == scene.param_values
     assert back.params() == scene.params()
-    assert back.to_json() == text                                   # a fixed point
+    assert back.to_json() == text  # a fixed point
     a, b = codegen.compile_sdf(scene.sdf), codegen.compile_sdf(back.sdf)
-    assert a.glsl == b.glsl and a.materials == b.materials          # the same shader
+    assert a.glsl == b.glsl and a.materials == b.materials  # the same shader
     assert codegen.scene_uniforms(back, b, 64, 32) == codegen.scene_uniforms(scene, a, 64, 32)
 
 
@@ -107,11 +126,19 @@ def walk_json(node):
         yield from walk_json(child)
 
 
-@pytest.mark.parametrize("tree", [
-    sr.sphere(1).mirror("xz"), sr.sphere(1).mirror(), sr.box(1).mirror(x=False, y=True),
-    sr.sphere(1).repeat(2), sr.capped_torus(90), sr.plane(z=2),
-    sr.union(sr.sphere(1), sr.box(1), k=P("k", 0.2, 0.0, 1.0)),
-], ids=["mirror-xz", "mirror-x", "mirror-y", "repeat", "capped_torus", "plane"] + ["smooth"])
+@pytest.mark.parametrize(
+    "tree",
+    [
+        sr.sphere(1).mirror("xz"),
+        sr.sphere(1).mirror(),
+        sr.box(1).mirror(x=False, y=True),
+        sr.sphere(1).repeat(2),
+        sr.capped_torus(90),
+        sr.plane(z=2),
+        sr.union(sr.sphere(1), sr.box(1), k=P("k", 0.2, 0.0, 1.0)),
+    ],
+    ids=["mirror-xz", "mirror-x", "mirror-y", "repeat", "capped_torus", "plane"] + ["smooth"],
+)
 def test_single_node_round_trips(tree):
     back = serialize.node_from_json(json.loads(json.dumps(serialize.node_to_json(tree))))
     assert back == tree
@@ -125,14 +152,18 @@ def test_default_scene_round_trips():
 
 
 def test_minimal_json_gets_defaults():
-    scene = sr.Scene.from_json(json.dumps(
-        {"schema": SCHEMA, "version": VERSION, "sdf": {"op": "sphere", "args": {"radius": 2}}}))
+    scene = sr.Scene.from_json(
+        json.dumps(
+            {"schema": SCHEMA, "version": VERSION, "sdf": {"op": "sphere", "args": {"radius": 2}}}
+        )
+    )
     assert scene.sdf == sr.sphere(2)
     assert scene.camera == sr.Camera() and scene.fog == sr.Fog()
     assert scene.lights == sr.Scene(sr.sphere(1)).lights == [sr.PointLight()]  # as in Python
 
 
 # ---- bad JSON ---------------------------------------------------------------------------------
+
 
 def base(**changes) -> str:
     d = json.loads(sr.Scene(sr.sphere(1) | sr.box(1)).to_json())
@@ -141,7 +172,7 @@ def base(**changes) -> str:
 
 
 BAD = [
-    ("not json", "{\n  \"schema\": \"sdfray.scene\",\n  oops\n}", "line 3: invalid JSON"),
+    ("not json", '{\n  "schema": "sdfray.scene",\n  oops\n}', "line 3: invalid JSON"),
     ("empty", "", "line 1: invalid JSON"),
     ("a list", "[1, 2]", "not an sdfray scene"),
     ("wrong schema", json.dumps({"schema": "other"}), "not an sdfray scene"),
@@ -149,25 +180,42 @@ BAD = [
     ("no sdf", base(sdf=None), "sdf: expected a node"),
     ("unknown op", base(sdf={"op": "spere", "args": {}}), "sdf: unknown operation 'spere'"),
     ("method op", base(sdf={"op": "orient", "args": {}}), "sdf: unknown operation 'orient'"),
-    ("unknown op deep", base(sdf={"op": "union", "args": {"k": 0},
-                                  "children": [{"op": "sphere"}, {"op": "bx"}]}),
-     "sdf.children[1]: unknown operation 'bx'"),
-    ("children count", base(sdf={"op": "union", "args": {}, "children": [{"op": "sphere"}]}),
-     "sdf: union takes 2 children, got 1"),
+    (
+        "unknown op deep",
+        base(sdf={"op": "union", "args": {"k": 0}, "children": [{"op": "sphere"}, {"op": "bx"}]}),
+        "sdf.children[1]: unknown operation 'bx'",
+    ),
+    (
+        "children count",
+        base(sdf={"op": "union", "args": {}, "children": [{"op": "sphere"}]}),
+        "sdf: union takes 2 children, got 1",
+    ),
     ("unknown arg", base(sdf={"op": "sphere", "args": {"r": 1}}), "sdf: sphere: "),
     ("args not object", base(sdf={"op": "sphere", "args": [1]}), "sdf: args must be an object"),
-    ("bad arg value", base(sdf={"op": "sphere", "args": {"radius": -1}}),
-     "sphere.radius: must be positive"),
-    ("bad arg object", base(sdf={"op": "sphere", "args": {"radius": {"x": 1}}}),
-     "sdf.radius: unexpected object"),
-    ("param without value", base(sdf={"op": "sphere", "args": {"radius": {"param": "r"}}}),
-     "sdf.radius: a Param needs 'value'"),
+    (
+        "bad arg value",
+        base(sdf={"op": "sphere", "args": {"radius": -1}}),
+        "sphere.radius: must be positive",
+    ),
+    (
+        "bad arg object",
+        base(sdf={"op": "sphere", "args": {"radius": {"x": 1}}}),
+        "sdf.radius: unexpected object",
+    ),
+    (
+        "param without value",
+        base(sdf={"op": "sphere", "args": {"radius": {"param": "r"}}}),
+        "sdf.radius: a Param needs 'value'",
+    ),
     ("unknown camera field", base(camera={"fvo": 30}), "camera: unknown field 'fvo'"),
     ("camera not object", base(camera=[1, 2]), "camera: expected an object"),
     ("bad fov", base(camera={"fov": 200}), "camera.fov: must be between 0 and 180"),
     ("light type", base(lights=[{"position": [1, 2, 3]}]), "lights[0]: type must be one of"),
-    ("light field", base(lights=[{"type": "point", "pos": [1, 2, 3]}]),
-     "lights[0]: unknown field 'pos'"),
+    (
+        "light field",
+        base(lights=[{"type": "point", "pos": [1, 2, 3]}]),
+        "lights[0]: unknown field 'pos'",
+    ),
     ("light colour", base(lights=[{"type": "point", "color": "#12"}]), "lights[0].color: colour"),
     ("too many lights", base(lights=[{"type": "point"}] * 5), "lights: at most 4 lights"),
     ("shading type", base(shading={"ao": "yes"}), "shading.ao: must be true or false"),
@@ -178,8 +226,9 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize(("text", "message"), [(t, m) for _, t, m in BAD],
-                         ids=[name for name, _, _ in BAD])
+@pytest.mark.parametrize(
+    ("text", "message"), [(t, m) for _, t, m in BAD], ids=[name for name, _, _ in BAD]
+)
 def test_bad_json_gives_scene_error_with_a_location(text, message):
     with pytest.raises(sr.SceneError) as info:
         sr.Scene.from_json(text)

@@ -97,8 +97,9 @@ def gl_normals(ctx, tree: sr.SDF, points, eps=0.001) -> np.ndarray:
     """The library's getNormal(p) (central differences, six taps) at each point."""
     text = "#version 430\n"
     for name in ("conventions", "uniforms", "primitives", "operators", None, "march", "shading"):
-        text += (codegen.compile_sdf(tree).glsl if name is None else
-                 codegen.library_source(name)) + "\n"
+        text += (
+            codegen.compile_sdf(tree).glsl if name is None else codegen.library_source(name)
+        ) + "\n"
     prog = ctx.compute_shader(text + NORMALS_MAIN)
     pts = np.zeros((len(points), 4), F32)
     pts[:, :3] = points
@@ -117,11 +118,14 @@ def gl_normals(ctx, tree: sr.SDF, points, eps=0.001) -> np.ndarray:
         prog.release()
 
 
-@pytest.mark.parametrize(("radius", "centre", "scale"), [
-    (1.0, (0.0, 0.0, 0.0), 1.0),
-    (0.35, (1.0, -2.0, 0.5), 1.0),
-    (0.5, (-0.5, 0.25, 2.0), 3.0),        # through translate and scale
-])
+@pytest.mark.parametrize(
+    ("radius", "centre", "scale"),
+    [
+        (1.0, (0.0, 0.0, 0.0), 1.0),
+        (0.35, (1.0, -2.0, 0.5), 1.0),
+        (0.5, (-0.5, 0.25, 2.0), 3.0),  # through translate and scale
+    ],
+)
 def test_sphere_normals_are_radial_within_1e3(gl, radius, centre, scale):
     tree = sr.sphere(radius).scale(scale).translate(centre)
     rng = np.random.default_rng(3)
@@ -135,10 +139,23 @@ def test_sphere_normals_are_radial_within_1e3(gl, radius, centre, scale):
     assert err.max() < 1e-3, f"worst normal error {err.max():.2e}"
 
 
+def test_normals_of_a_large_scene_match_a_small_one(gl):
+    """Large scenes may get another form of getNormal (codegen's UNROLL_NORMALS): the same
+    six taps, so the same normals."""
+    far = [sr.sphere(0.1).translate(x=20.0 + i, y=5.0) for i in range(40)]
+    large = sr.union(sr.sphere(1.0), *far)
+    assert "#define UNROLL_NORMALS 0" in codegen.compile_sdf(large).glsl
+    dirs = unit(np.random.default_rng(5).normal(size=(500, 3)))
+    small_n = gl_normals(gl.ctx, sr.sphere(1.0), dirs)
+    large_n = gl_normals(gl.ctx, large, dirs)
+    assert np.abs(large_n - small_n).max() < 1e-6
+    assert np.linalg.norm(large_n - dirs, axis=1).max() < 1e-3
+
+
 def test_normal_eps_is_a_uniform_of_getnormal(gl):
     """A larger eps on a box edge averages the two faces: the normal tilts (the knob works)."""
     tree = sr.box(1.0)
-    edge = [(0.5, 0.5 - 0.01, 0.0)]        # on the +x face, 0.01 below the top edge
+    edge = [(0.5, 0.5 - 0.01, 0.0)]  # on the +x face, 0.01 below the top edge
     fine = gl_normals(gl.ctx, tree, edge, eps=0.001)[0]
     coarse = gl_normals(gl.ctx, tree, edge, eps=0.05)[0]
     np.testing.assert_allclose(fine, (1, 0, 0), atol=1e-6)
@@ -151,12 +168,12 @@ def test_normals_view_shows_n_half_plus_half(gl):
     w = h = 65
     img = value(scene.render(w, h, view="normals"))
     mask, hits, rd = sphere_hits(Pinhole(cam, w, h))
-    inner = mask & (np.sum(hits * -rd, axis=-1) > 0.3)        # away from the silhouette
+    inner = mask & (np.sum(hits * -rd, axis=-1) > 0.3)  # away from the silhouette
     expected = hits * 0.5 + 0.5
     assert np.abs(img[inner] - expected[inner]).max() <= 1.5 * LSB
-    np.testing.assert_allclose(img[32, 32], (0.5, 0.5, 1.0), atol=LSB)   # facing the camera
-    assert img[32, 50, 0] > 0.8 and img[32, 14, 0] < 0.2     # right side: +x is red
-    assert img[14, 32, 1] > 0.8 and img[50, 32, 1] < 0.2     # top: +y is green
+    np.testing.assert_allclose(img[32, 32], (0.5, 0.5, 1.0), atol=LSB)  # facing the camera
+    assert img[32, 50, 0] > 0.8 and img[32, 14, 0] < 0.2  # right side: +x is red
+    assert img[14, 32, 1] > 0.8 and img[50, 32, 1] < 0.2  # top: +y is green
 
 
 # --------------------------------------------------------------------------------------------
@@ -167,15 +184,23 @@ ALBEDO = (0.5, 0.25, 0.75)
 
 
 def lambert_scene(light, albedo=ALBEDO, **kw):
-    return sr.Scene(sr.sphere(1.0).material(color=albedo, specular=0.0),
-                    camera=sr.Camera(position=(0, 0, 5), target=(0, 0, 0), fov=30),
-                    lights=[light], shading=isolated(diffuse=True, **kw), ambient=0.0)
+    return sr.Scene(
+        sr.sphere(1.0).material(color=albedo, specular=0.0),
+        camera=sr.Camera(position=(0, 0, 5), target=(0, 0, 0), fov=30),
+        lights=[light],
+        shading=isolated(diffuse=True, **kw),
+        ambient=0.0,
+    )
 
 
-@pytest.mark.parametrize("light", [
-    sr.PointLight(position=(0, 0, 5), color=(1, 1, 1), intensity=0.8),
-    sr.DirectionalLight(direction=(0, 0, -1), color=(1, 1, 1), intensity=0.8),
-], ids=["point", "directional"])
+@pytest.mark.parametrize(
+    "light",
+    [
+        sr.PointLight(position=(0, 0, 5), color=(1, 1, 1), intensity=0.8),
+        sr.DirectionalLight(direction=(0, 0, -1), color=(1, 1, 1), intensity=0.8),
+    ],
+    ids=["point", "directional"],
+)
 def test_head_on_lambert_at_the_centre_is_albedo_times_intensity(gl, light):
     img = value(lambert_scene(light).render(33, 33))
     np.testing.assert_allclose(img[16, 16], np.multiply(ALBEDO, 0.8), atol=0.6 * LSB)
@@ -186,6 +211,14 @@ def test_head_on_lambert_with_shadows_and_specular_off_by_material(gl):
     light = sr.PointLight(position=(0, 0, 5), color=(1.0, 0.5, 1.0), intensity=1.0)
     img = value(lambert_scene(light, shadows=True).render(33, 33))
     np.testing.assert_allclose(img[16, 16], np.multiply(ALBEDO, (1.0, 0.5, 1.0)), atol=0.6 * LSB)
+
+
+def test_gamma_is_applied_last(gl):
+    """With gamma 2.2 the head-on centre is (albedo * intensity) ** (1 / 2.2)."""
+    scene = lambert_scene(sr.PointLight(position=(0, 0, 5), intensity=0.8))
+    scene.shading.gamma = 2.2
+    img = value(scene.render(33, 33))
+    np.testing.assert_allclose(img[16, 16], np.multiply(ALBEDO, 0.8) ** (1 / 2.2), atol=0.6 * LSB)
 
 
 def test_lambert_cosine_law(gl):
@@ -199,29 +232,39 @@ def test_lambert_cosine_law(gl):
 def test_diffuse_view_is_max_n_dot_l_over_the_sphere(gl):
     cam = sr.Camera(position=(0, 0, 5), target=(0, 0, 0), fov=30)
     light_pos = np.array([4.0, 2.0, 3.0])
-    scene = sr.Scene(sr.sphere(1.0), camera=cam, lights=[sr.PointLight(position=light_pos)],
-                     shading=isolated(diffuse=True), ambient=0.0)
+    scene = sr.Scene(
+        sr.sphere(1.0),
+        camera=cam,
+        lights=[sr.PointLight(position=light_pos)],
+        shading=isolated(diffuse=True),
+        ambient=0.0,
+    )
     w = h = 65
     img = value(scene.render(w, h, view="diffuse"))[..., 0]
     mask, hits, rd = sphere_hits(Pinhole(cam, w, h))
     l = unit(light_pos - hits)
     expected = np.clip(np.sum(hits * l, axis=-1), 0, 1)
-    inner = mask & (np.sum(hits * -rd, axis=-1) > 0.3)        # away from the silhouette
+    inner = mask & (np.sum(hits * -rd, axis=-1) > 0.3)  # away from the silhouette
     assert np.abs(img[inner] - expected[inner]).max() <= 1.5 * LSB
-    assert expected[inner].min() == 0.0 and expected[inner].max() > 0.95   # both ends seen
+    assert expected[inner].min() == 0.0 and expected[inner].max() > 0.95  # both ends seen
 
 
 # --------------------------------------------------------------------------------------------
 # Specular (Blinn-Phong)
 # --------------------------------------------------------------------------------------------
 
+
 def test_blinn_phong_peak_is_where_n_is_the_half_vector(gl):
     C = np.array([0.0, 0.0, 5.0])
     L = np.array([4.0, 3.0, 5.0])
     cam = sr.Camera(position=tuple(C), target=(0, 0, 0), fov=30)
-    scene = sr.Scene(sr.sphere(1.0).material(color=(0.5, 0.5, 0.5), shininess=200, specular=1),
-                     camera=cam, lights=[sr.PointLight(position=tuple(L))],
-                     shading=isolated(specular=True), ambient=0.0)
+    scene = sr.Scene(
+        sr.sphere(1.0).material(color=(0.5, 0.5, 0.5), shininess=200, specular=1),
+        camera=cam,
+        lights=[sr.PointLight(position=tuple(L))],
+        shading=isolated(specular=True),
+        ambient=0.0,
+    )
     w = h = 129
     img = scene.render(w, h, view="specular")[..., 0]
     # the point of the unit sphere where n = normalize(l + v) (a fixed point; it converges)
@@ -243,24 +286,31 @@ def test_blinn_phong_peak_is_where_n_is_the_half_vector(gl):
 def test_specular_view_is_the_blinn_phong_formula(gl, shininess):
     C, L = np.array([0.0, 1.0, 5.0]), np.array([-3.0, 4.0, 2.0])
     cam = sr.Camera(position=tuple(C), target=(0, 0, 0), fov=30)
-    scene = sr.Scene(sr.sphere(1.0).material(shininess=shininess, specular=0.75), camera=cam,
-                     lights=[sr.PointLight(position=tuple(L))],
-                     shading=isolated(specular=True), ambient=0.0)
+    scene = sr.Scene(
+        sr.sphere(1.0).material(shininess=shininess, specular=0.75),
+        camera=cam,
+        lights=[sr.PointLight(position=tuple(L))],
+        shading=isolated(specular=True),
+        ambient=0.0,
+    )
     w = h = 65
     img = value(scene.render(w, h, view="specular"))[..., 0]
     mask, hits, rd = sphere_hits(Pinhole(cam, w, h))
     half = unit(unit(L - hits) - rd)
     expected = 0.75 * np.maximum(np.sum(hits * half, axis=-1), 0.0) ** shininess
-    inner = mask & (np.sum(hits * -rd, axis=-1) > 0.2)        # away from the silhouette
+    inner = mask & (np.sum(hits * -rd, axis=-1) > 0.2)  # away from the silhouette
     assert np.abs(img[inner] - expected[inner]).max() <= 2.0 * LSB
 
 
 def test_higher_shininess_gives_a_tighter_highlight(gl):
     def lit_area(shininess):
-        scene = sr.Scene(sr.sphere(1.0).material(shininess=shininess, specular=1.0),
-                         camera=sr.Camera(position=(0, 0, 5), target=(0, 0, 0), fov=30),
-                         lights=[sr.PointLight(position=(2, 2, 5))],
-                         shading=isolated(specular=True), ambient=0.0)
+        scene = sr.Scene(
+            sr.sphere(1.0).material(shininess=shininess, specular=1.0),
+            camera=sr.Camera(position=(0, 0, 5), target=(0, 0, 0), fov=30),
+            lights=[sr.PointLight(position=(2, 2, 5))],
+            shading=isolated(specular=True),
+            ambient=0.0,
+        )
         return int((scene.render(65, 65, view="specular")[..., 0] > 128).sum())
 
     areas = [lit_area(s) for s in (8.0, 32.0, 128.0)]
@@ -277,8 +327,13 @@ OCCLUDER = sr.sphere(0.5).translate(y=1.5)
 
 def shadow_scene(k=8.0, occluder=True, **toggles):
     sdf = sr.plane(y=0) | OCCLUDER if occluder else sr.plane(y=0)
-    return sr.Scene(sdf, camera=SHADOW_CAM, lights=[sr.PointLight(position=(0, 5, 0), shadow_k=k)],
-                    shading=isolated(shadows=True, diffuse=True, **toggles), ambient=0.0)
+    return sr.Scene(
+        sdf,
+        camera=SHADOW_CAM,
+        lights=[sr.PointLight(position=(0, 5, 0), shadow_k=k)],
+        shading=isolated(shadows=True, diffuse=True, **toggles),
+        ambient=0.0,
+    )
 
 
 def test_a_point_under_an_occluder_is_in_shadow(gl):
@@ -288,10 +343,10 @@ def test_a_point_under_an_occluder_is_in_shadow(gl):
     open_floor = shadow_scene(occluder=False).render(129, 129, view="shadow")
     assert shadowed[c, c, 0] <= 3
     assert open_floor[c, c, 0] == 255
-    assert shadowed[c, 120, 0] == 255        # far from the occluder: lit
+    assert shadowed[c, 120, 0] == 255  # far from the occluder: lit
     lit = shadow_scene().render(129, 129)
     lit_open = shadow_scene(occluder=False).render(129, 129)
-    assert lit[c, c, 0] <= 1 and lit_open[c, c, 0] > 100     # the beauty image agrees
+    assert lit[c, c, 0] <= 1 and lit_open[c, c, 0] > 100  # the beauty image agrees
 
 
 def test_hard_shadow_is_all_or_nothing(gl):
@@ -307,8 +362,9 @@ def penumbra_width(img) -> int:
 
 
 def test_shadow_softens_as_k_falls(gl):
-    widths = [penumbra_width(shadow_scene(k).render(129, 129, view="shadow"))
-              for k in (32.0, 8.0, 2.0)]
+    widths = [
+        penumbra_width(shadow_scene(k).render(129, 129, view="shadow")) for k in (32.0, 8.0, 2.0)
+    ]
     assert widths[0] < widths[1] < widths[2], widths
     assert widths[2] > 4 * widths[1]
     # k is a per-light uniform: shading.shadow_k applies when the light has none
@@ -321,10 +377,10 @@ def test_shadow_softens_as_k_falls(gl):
 # Ambient occlusion
 # --------------------------------------------------------------------------------------------
 
+
 def ao_of_gap(w):
     """The chapter's AO for a point whose neighbour plane is w away, at right angles."""
-    occ = sum((h - np.minimum(h, w)) * 0.95**i
-              for i, h in enumerate(0.01 + 0.12 * np.arange(5)))
+    occ = sum((h - np.minimum(h, w)) * 0.95**i for i, h in enumerate(0.01 + 0.12 * np.arange(5)))
     return np.clip(1.0 - 3.0 * occ, 0.0, 1.0)
 
 
@@ -332,8 +388,13 @@ def test_ao_is_lower_in_a_concave_corner_than_on_an_open_plane(gl):
     """Floor y = 0 meeting a wall x = -1: along the floor, AO follows the chapter's sum with
     d = min(h, distance to the wall); far from the wall it is 1."""
     cam = sr.Camera(position=(2, 2.5, 3), target=(-0.5, 0, 0), fov=50)
-    scene = sr.Scene(sr.plane(y=0) | sr.plane(x=-1), camera=cam, lights=[],
-                     shading=isolated(ao=True), ambient=0.0)
+    scene = sr.Scene(
+        sr.plane(y=0) | sr.plane(x=-1),
+        camera=cam,
+        lights=[],
+        shading=isolated(ao=True),
+        ambient=0.0,
+    )
     w = h = 129
     img = value(scene.render(w, h, view="ao"))[..., 0]
     pin = Pinhole(cam, w, h)
@@ -343,7 +404,7 @@ def test_ao_is_lower_in_a_concave_corner_than_on_an_open_plane(gl):
         t_wall = np.where(rd[..., 0] < 0, (-1.0 - pin.pos[0]) / rd[..., 0], np.inf)
     t = np.minimum(t_floor, t_wall)
     hit = pin.pos + rd * t[..., None]
-    gap = np.where(t_floor < t_wall, hit[..., 0] + 1.0, hit[..., 1])   # to the other plane
+    gap = np.where(t_floor < t_wall, hit[..., 0] + 1.0, hit[..., 1])  # to the other plane
     ok = np.isfinite(t) & (t < 50) & (gap > 0.01)
     expected = ao_of_gap(gap)
     assert np.abs(img[ok] - expected[ok]).max() <= 0.02
@@ -356,8 +417,13 @@ def test_ao_is_lower_in_a_concave_corner_than_on_an_open_plane(gl):
 
 def test_ao_strength_is_a_uniform(gl):
     cam = sr.Camera(position=(2, 2.5, 3), target=(-0.5, 0, 0), fov=50)
-    base = sr.Scene(sr.plane(y=0) | sr.plane(x=-1), camera=cam, lights=[],
-                    shading=isolated(ao=True), ambient=0.0)
+    base = sr.Scene(
+        sr.plane(y=0) | sr.plane(x=-1),
+        camera=cam,
+        lights=[],
+        shading=isolated(ao=True),
+        ambient=0.0,
+    )
     strong = base.render(33, 33, view="ao").astype(int)
     base.shading.ao_strength = 1.0
     weak = base.render(33, 33, view="ao").astype(int)
@@ -368,6 +434,7 @@ def test_ao_strength_is_a_uniform(gl):
 # Fog
 # --------------------------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize(("density", "distance"), [(0.05, 4.0), (0.2, 3.0), (0.5, 7.5)])
 def test_fog_fraction_for_a_plane_at_known_distance(gl, density, distance):
     """A wall at z = -distance seen from the origin: fog = 1 - exp(-rho * t) per pixel, with
@@ -375,8 +442,14 @@ def test_fog_fraction_for_a_plane_at_known_distance(gl, density, distance):
     cam = sr.Camera(position=(0, 0, 0), target=(0, 0, -1), fov=60)
     wall = sr.plane(normal=(0, 0, 1), offset=-distance).material(color=(0, 0, 0), specular=0)
     fog_color = (1.0, 0.5, 0.25)
-    scene = sr.Scene(wall, camera=cam, lights=[], fog=sr.Fog(density=density, color=fog_color),
-                     shading=isolated(fog=True), ambient=0.0)
+    scene = sr.Scene(
+        wall,
+        camera=cam,
+        lights=[],
+        fog=sr.Fog(density=density, color=fog_color),
+        shading=isolated(fog=True),
+        ambient=0.0,
+    )
     w, h = 33, 21
     t = distance / (Pinhole(cam, w, h).rays() @ np.array([0.0, 0.0, -1.0]))
     expected = 1.0 - np.exp(-density * t)
@@ -386,13 +459,14 @@ def test_fog_fraction_for_a_plane_at_known_distance(gl, density, distance):
     assert np.abs(fog_view[..., 0] - expected).max() <= 0.6 * LSB
     assert np.abs(beauty - expected[..., None] * fog_color).max() <= 0.6 * LSB
     scene.shading.fog = False
-    assert scene.render(w, h).max() == 0          # fog off: the black wall alone
+    assert scene.render(w, h).max() == 0  # fog off: the black wall alone
 
 
 def test_depth_view_for_a_plane_at_known_distance(gl):
     cam = sr.Camera(position=(0, 0, 0), target=(0, 0, -1), fov=60)
-    scene = sr.Scene(sr.plane(normal=(0, 0, 1), offset=-5.0), camera=cam, lights=[],
-                     shading=isolated())
+    scene = sr.Scene(
+        sr.plane(normal=(0, 0, 1), offset=-5.0), camera=cam, lights=[], shading=isolated()
+    )
     scene.shading.depth_max = 10.0
     assert value(scene.render(33, 21, view="depth"))[10, 16, 0] == pytest.approx(0.5, abs=LSB)
 
@@ -401,13 +475,20 @@ def test_depth_view_for_a_plane_at_known_distance(gl):
 # Coordinates (contract 3)
 # --------------------------------------------------------------------------------------------
 
+
 def test_camera_on_plus_z_sees_plus_x_right_and_plus_y_up(gl):
     red = sr.sphere(0.4).translate(x=1.5).material(color=(1, 0, 0))
     green = sr.sphere(0.4).translate(y=1.0).material(color=(0, 1, 0))
-    blue = sr.sphere(0.4).translate(z=1.5).material(color=(0, 0, 1))      # toward the camera
+    blue = sr.sphere(0.4).translate(z=1.5).material(color=(0, 0, 1))  # toward the camera
     cam = sr.Camera(position=(0, 0, 6), target=(0, 0, 0), fov=45)
-    scene = sr.Scene(red | green | blue, camera=cam, lights=[], shading=isolated(),
-                     ambient=1.0, background=(0, 0, 0))
+    scene = sr.Scene(
+        red | green | blue,
+        camera=cam,
+        lights=[],
+        shading=isolated(),
+        ambient=1.0,
+        background=(0, 0, 0),
+    )
     w, h = 96, 64
     img = scene.render(w, h)
     assert img.shape == (h, w, 3) and img.dtype == np.uint8
@@ -423,5 +504,5 @@ def test_camera_on_plus_z_sees_plus_x_right_and_plus_y_up(gl):
         assert abs(col - ec) < 1.0 and abs(row - er) < 1.0, (channel, col, row, ec, er)
     rc, rr = centroid(0)
     gc, gr = centroid(1)
-    assert rc > w / 2 + 10 and abs(rr - (h - 1) / 2) < 1       # +x: right of centre
-    assert gr < h / 2 - 10 and abs(gc - (w - 1) / 2) < 1       # +y: above centre (row 0 = top)
+    assert rc > w / 2 + 10 and abs(rr - (h - 1) / 2) < 1  # +x: right of centre
+    assert gr < h / 2 - 10 and abs(gc - (w - 1) / 2) < 1  # +y: above centre (row 0 = top)

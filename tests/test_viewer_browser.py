@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import FAILURES, psnr, save_failure
 
 from sdfray import codegen
 from sdfray.cli import main
@@ -23,21 +24,29 @@ from sdfray.scene.color import parse_color
 from sdfray.viewer import controls as ctl
 from sdfray.viewer.server import Viewer, start_in_thread
 
-from conftest import FAILURES, psnr, save_failure
-
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = [
-    "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--no-sandbox",
-    "--disable-gpu-sandbox", "--disable-background-networking", "--disable-component-update",
-    "--disable-sync", "--no-first-run", "--disable-quic", "--disable-default-apps",
-    "--disable-extensions", "--mute-audio",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--no-sandbox",
+    "--disable-gpu-sandbox",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    "--disable-quic",
+    "--disable-default-apps",
+    "--disable-extensions",
+    "--mute-audio",
 ]
 W, H = 320, 180
 MIN_PSNR = 40.0
-SCREENSHOTS = FAILURES / "screenshots"     # kept out of git with tests/_failures/
+SCREENSHOTS = FAILURES / "screenshots"  # kept out of git with tests/_failures/
 
-pytestmark = pytest.mark.skipif(not os.path.exists(CHROMIUM),
-                                reason="Debian's chromium is not installed (make test installs it)")
+pytestmark = pytest.mark.skipif(
+    not os.path.exists(CHROMIUM),
+    reason="Debian's chromium is not installed (make test installs it)",
+)
 
 SCENE = """\
 import sdfray as sr
@@ -56,10 +65,11 @@ scene = sr.Scene(
 )
 """
 HELPERS = 'BALL = "#d9772b"\n'
-BALL_MATERIAL = 1          # compile order: the default, the ball, the block, the floor
+BALL_MATERIAL = 1  # compile order: the default, the ball, the block, the floor
 
 
-# ---- fixtures ---------------------------------------------------------------------------------
+# ---- fixtures --------------------------------------------------------------------------------
+
 
 @pytest.fixture(scope="session")
 def browser():
@@ -112,7 +122,8 @@ class Page:
     def capture(self) -> np.ndarray:
         c = self.js("window.sdfray.capture()")
         return np.frombuffer(base64.b64decode(c["rgb"]), np.uint8).reshape(
-            c["height"], c["width"], 3)
+            c["height"], c["width"], 3
+        )
 
     def row(self, path):
         """The control for a path; its panel section is opened (a click) if it is closed."""
@@ -141,8 +152,9 @@ class Page:
 
 
 def new_context(browser, **kw):
-    return browser.new_context(viewport=kw.pop("viewport", {"width": 1100, "height": 720}),
-                               device_scale_factor=1, **kw)
+    return browser.new_context(
+        viewport=kw.pop("viewport", {"width": 1100, "height": 720}), device_scale_factor=1, **kw
+    )
 
 
 @pytest.fixture(scope="module")
@@ -177,7 +189,9 @@ def psnr_report():
     if PSNRS:
         SCREENSHOTS.mkdir(parents=True, exist_ok=True)
         lines = [f"{k}: {v:.2f} dB" for k, v in PSNRS.items()]
-        (SCREENSHOTS / f"psnr.{os.getpid()}.txt").write_text("\n".join(lines) + "\n")
+        (SCREENSHOTS / f"psnr-{os.environ.get('PYTEST_XDIST_WORKER', 'main')}.txt").write_text(
+            "\n".join(lines) + "\n"
+        )
 
 
 def assert_matches(name, browser_img, reference, min_psnr=MIN_PSNR):
@@ -202,7 +216,8 @@ def project(camera, point, w=W, h=H):
     return (x * h + w) / 2, h - (y * h + h) / 2
 
 
-# ---- the picture ------------------------------------------------------------------------------
+# ---- the picture -----------------------------------------------------------------------------
+
 
 def test_webgl2_context_no_console_errors_and_headless_match(page, scene_file):
     assert page.js("window.sdfray.webgl2") is True
@@ -210,11 +225,12 @@ def test_webgl2_context_no_console_errors_and_headless_match(page, scene_file):
     img = page.capture()
     assert img.shape == (H, W, 3)
     assert_matches("beauty", img, headless(scene_file))
-    assert re.fullmatch(r"\d+\.\d ms · \d+ fps · 320×180", page.page.inner_text("#fps"))
+    assert re.fullmatch(r"\d+\.\d ms · \d+(\.\d)? fps · 320×180", page.page.inner_text("#fps"))
 
 
-@pytest.mark.parametrize("key, view", [("2", "normals"), ("5", "shadow"), ("6", "ao"),
-                                       ("8", "depth"), ("0", "material")])
+@pytest.mark.parametrize(
+    "key, view", [("2", "normals"), ("5", "shadow"), ("6", "ao"), ("8", "depth"), ("0", "material")]
+)
 def test_number_keys_pick_view_modes(page, scene_file, key, view):
     page.page.locator("#canvas").focus()
     frames = page.js("window.sdfray.frames")
@@ -231,7 +247,7 @@ def test_browser_uniforms_equal_the_scenes(page, scene_file):
     page.slide("lights[0].position", 2.5, "x")
     page.slide("lights[0].intensity", 1.7)
     page.row("lights[0].color").locator("input[type=color]").fill("#ffcc88")
-    page.row("lights[0].shadow_k").locator("button.auto").click()     # follow shading.shadow_k
+    page.row("lights[0].shadow_k").locator("button.auto").click()  # follow shading.shadow_k
     page.slide("shading.shadow_k", 20)
     page.type_number(f"materials[{BALL_MATERIAL}].shininess", 12)
     page.slide(f"materials[{BALL_MATERIAL}].specular", 1.2)
@@ -253,15 +269,15 @@ def test_browser_uniforms_equal_the_scenes(page, scene_file):
         a, b = np.asarray(js[name]), np.asarray(value)
         dtype = np.int32 if b.dtype.kind in "iub" else np.float32
         assert np.array_equal(a.astype(dtype), b.astype(dtype)), (name, js[name], value)
-    assert_matches("many_controls", page.capture(),
-                   codegen_render(scene, msg["view"]))
+    assert_matches("many_controls", page.capture(), codegen_render(scene, msg["view"]))
 
 
 def codegen_render(scene, view):
     return scene.render(W, H, view=view)
 
 
-# ---- each kind of control changes the picture where it should ---------------------------------
+# ---- each kind of control changes the picture where it should --------------------------------
+
 
 def test_light_slider_moves_the_shadow(page, scene_file):
     page.page.select_option('[data-path="view"] select', "shadow")
@@ -272,7 +288,7 @@ def test_light_slider_moves_the_shadow(page, scene_file):
     assert_matches("light_moved_shadow", after, headless(scene_file, values, "shadow"))
 
     def shadow_centroid(img):
-        rows, cols = np.nonzero(img[H // 2:, :, 0] < 100)      # the floor half: shadowed pixels
+        rows, cols = np.nonzero(img[H // 2 :, :, 0] < 100)  # the floor half: shadowed pixels
         return cols.mean()
 
     # the light went to +x: the shadow goes to -x (left in the picture), by many pixels
@@ -287,7 +303,7 @@ def test_fog_slider_changes_far_pixels_more_than_near_ones(page, scene_file):
     page.slide("fog.density", 0.1)
     after = page.capture()
     assert_matches("fog", after, headless(scene_file, {"fog.density": 0.1}))
-    depth = headless(scene_file, view="depth")[:, :, 0].astype(float) / 255 * 20   # t, 0..20
+    depth = headless(scene_file, view="depth")[:, :, 0].astype(float) / 255 * 20  # t, 0..20
     change = np.abs(after.astype(float) - before).mean(axis=2)
     near, far = change[depth < 6.5], change[(depth > 12) & (depth < 19)]
     assert near.size > 500 and far.size > 500
@@ -314,13 +330,12 @@ def test_param_slider_grows_the_shape(page, scene_file):
     small = page.capture()
     page.slide("params.radius", 1.1)
     big = page.capture()
-    assert_matches("param_material", big, headless(scene_file, {"params.radius": 1.1},
-                                                   "material"))
+    assert_matches("param_material", big, headless(scene_file, {"params.radius": 1.1}, "material"))
     scene = load_scene(str(scene_file))
     cx, cy = project(scene.camera, (0.0, 1.0, 0.0))
     colour = small[int(cy), int(cx)]
     grown = (big == colour).all(axis=2).sum() / (small == colour).all(axis=2).sum()
-    assert 1.5 < grown < 2.3, grown           # area ~ (1.1 / 0.8)^2 = 1.89
+    assert 1.5 < grown < 2.3, grown  # area ~ (1.1 / 0.8)^2 = 1.89
     page.page.select_option('[data-path="view"] select', "beauty")
     assert_matches("param", page.capture(), headless(scene_file, {"params.radius": 1.1}))
 
@@ -330,8 +345,9 @@ def test_colour_picker_sets_linear_colour(page, scene_file):
     page.wait("() => window.sdfray.state().values['lights[0].color'][0] === 1")
     colour = page.js("window.sdfray.state().values['lights[0].color']")
     assert np.allclose(colour, parse_color("#ff8040", "c"), atol=1e-12)
-    assert_matches("light_colour", page.capture(),
-                   headless(scene_file, {"lights[0].color": colour}))
+    assert_matches(
+        "light_colour", page.capture(), headless(scene_file, {"lights[0].color": colour})
+    )
 
 
 @pytest.mark.parametrize("name", ["diffuse", "specular", "shadows", "hard_shadows", "ao", "fog"])
@@ -347,7 +363,8 @@ def test_each_toggle_matches_headless(page, scene_file, name):
     assert_matches(f"toggle_{name}", img, headless(scene_file, {f"shading.{name}": not on}))
 
 
-# ---- camera, scale, URL hash ---------------------------------------------------------------------
+# ---- camera, scale, URL hash -----------------------------------------------------------------
+
 
 def drag(page, dx, dy, shift=False, button="left", release=True):
     box = page.page.locator("#canvas").bounding_box()
@@ -372,7 +389,7 @@ def test_orbit_pan_zoom_reset_and_scale(page, scene_file):
     cam = page.js("window.sdfray.state().camera")
     assert cam["target"] == cam0["target"] and cam["position"] != cam0["position"]
     assert dist(cam) == pytest.approx(dist(cam0), rel=1e-9)
-    assert cam["position"][0] < cam0["position"][0]          # dragged right: camera went left
+    assert cam["position"][0] < cam0["position"][0]  # dragged right: camera went left
     orbited = page.capture()
     assert psnr(orbited, initial) < 30
     scene = load_scene(str(scene_file))
@@ -383,9 +400,11 @@ def test_orbit_pan_zoom_reset_and_scale(page, scene_file):
     drag(page, -30, 0, button="right")
     assert page.js("window.sdfray.state().camera")["target"] != panned["target"]
     page.page.mouse.wheel(0, 300)
-    page.wait("d => { const c = window.sdfray.state().camera;"
-              " return Math.hypot(...c.position.map((x, i) => x - c.target[i])) > d * 1.2; }",
-              dist(cam0))
+    page.wait(
+        "d => { const c = window.sdfray.state().camera;"
+        " return Math.hypot(...c.position.map((x, i) => x - c.target[i])) > d * 1.2; }",
+        dist(cam0),
+    )
     page.wait("() => location.hash.includes('cam=')")
     # lower resolution while dragging, full resolution after
     drag(page, 10, 0, release=False)
@@ -394,7 +413,7 @@ def test_orbit_pan_zoom_reset_and_scale(page, scene_file):
     page.wait("() => document.getElementById('canvas').width === 320")
     # double-click: the scene's camera exactly
     page.page.locator("#canvas").dblclick()
-    page.wait("c => JSON.stringify(window.sdfray.state().camera) === c", json.dumps(cam0))
+    page.wait("c => JSON.stringify(window.sdfray.state().camera) === JSON.stringify(c)", cam0)
     assert np.array_equal(page.capture(), initial)
     page.wait("() => !location.hash.includes('cam=')")
     # render scale buttons
@@ -410,7 +429,12 @@ def test_state_in_url_hash_is_shareable(page, browser, server, scene_file):
     page.slide("fog.density", 0.15)
     page.row("shading.shadows").click()
     drag(page, -40, 10)
-    page.wait("() => location.hash.includes('fog.density=0.15') && location.hash.includes('cam=')")
+    page.wait("""() => {
+        const h = new URLSearchParams(location.hash.slice(1));
+        const c = window.sdfray.state().camera;
+        return h.get('fog.density') === '0.15' && h.get('shading.shadows') === '0'
+            && h.get('cam') === [...c.position, ...c.target].join(',');
+    }""")
     url = page.js("location.href")
     img = page.capture()
     other = Page(new_context(browser), url)
@@ -423,6 +447,7 @@ def test_state_in_url_hash_is_shareable(page, browser, server, scene_file):
 
 
 # ---- save -> render --params -------------------------------------------------------------------
+
 
 def test_save_then_render_params_gives_the_same_image(page, scene_file, tmp_path, capsys):
     drag(page, 35, -15)
@@ -439,13 +464,27 @@ def test_save_then_render_params_gives_the_same_image(page, scene_file, tmp_path
     doc = json.loads(view_file.read_text())
     assert doc["camera"] == page.js("window.sdfray.state().camera")
     out = tmp_path / "same.png"
-    assert main(["render", str(scene_file), "--params", str(view_file), "-o", str(out),
-                 "--size", f"{W}x{H}"]) == 0
+    assert (
+        main(
+            [
+                "render",
+                str(scene_file),
+                "--params",
+                str(view_file),
+                "-o",
+                str(out),
+                "--size",
+                f"{W}x{H}",
+            ]
+        )
+        == 0
+    )
     assert_matches("saved_render_params", shown, read_png(out))
     assert scene_file.read_text() == SCENE
 
 
-# ---- live reload -----------------------------------------------------------------------------------
+# ---- live reload -----------------------------------------------------------------------------
+
 
 def test_live_reload_and_error_overlay(browser, tmp_path):
     scene_file = write_scene(tmp_path)
@@ -478,7 +517,7 @@ def test_live_reload_and_error_overlay(browser, tmp_path):
         scene_file.write_text(SCENE)
         p.wait("() => window.sdfray.version === 3 && window.sdfray.error === null")
         assert not overlay.is_visible()
-        assert p.js("window.sdfray.state().values['fog.density']") == 0.1   # user value kept
+        assert p.js("window.sdfray.state().values['fog.density']") == 0.1  # user value kept
         assert_matches("reload_fixed", p.capture(), headless(scene_file, {"fog.density": 0.1}))
         assert p.errors == []
     finally:
@@ -486,10 +525,12 @@ def test_live_reload_and_error_overlay(browser, tmp_path):
         running.stop()
 
 
-# ---- exports ---------------------------------------------------------------------------------------
+# ---- exports ---------------------------------------------------------------------------------
 
-def test_exported_html_renders_from_file_url_identically(browser, shared_page, scene_file,
-                                                         tmp_path, capsys):
+
+def test_exported_html_renders_from_file_url_identically(
+    browser, shared_page, scene_file, tmp_path, capsys
+):
     out = tmp_path / "balls.html"
     assert main(["export", str(scene_file), "--html", str(out)]) == 0
     shared_page.js("window.sdfray.reset()")
@@ -502,8 +543,9 @@ def test_exported_html_renders_from_file_url_identically(browser, shared_page, s
         assert np.array_equal(exported, served), "file:// export differs from the served page"
         assert_matches("export_html", exported, headless(scene_file))
         p.slide("params.radius", 1.1)
-        assert_matches("export_html_param", p.capture(),
-                       headless(scene_file, {"params.radius": 1.1}))
+        assert_matches(
+            "export_html_param", p.capture(), headless(scene_file, {"params.radius": 1.1})
+        )
         assert p.errors == []
     finally:
         p.close()
@@ -529,8 +571,13 @@ window.draw = (mouse) => {
   gl.uniform1f(gl.getUniformLocation(prog, 'iTime'), 2.5);
   gl.uniform4fv(gl.getUniformLocation(prog, 'iMouse'), mouse);
   gl.drawArrays(gl.TRIANGLES, 0, 3);
-  const px = new Uint8Array(%d * %d * 4); gl.readPixels(0, 0, %d, %d, gl.RGBA, gl.UNSIGNED_BYTE, px);
-  return Array.from(px);
+  const px = new Uint8Array(%d * %d * 4);
+  gl.readPixels(0, 0, %d, %d, gl.RGBA, gl.UNSIGNED_BYTE, px);
+  let s = '';
+  for (let i = 0; i < px.length; i += 0x8000) {
+    s += String.fromCharCode.apply(null, px.subarray(i, i + 0x8000));
+  }
+  return btoa(s);
 };
 </script>"""
 
@@ -545,9 +592,13 @@ def test_shadertoy_export_renders_the_same_picture(browser, scene_file, tmp_path
         page.on("console", lambda m: m.type == "error" and errors.append(m.text))
         page.on("pageerror", lambda e: errors.append(str(e)))
         page.set_content(SHADERTOY_PAGE % (W, H, json.dumps(out.read_text()), W, H, W, H, W, H))
+
         def render(mouse):
-            rgba = np.array(page.evaluate("m => window.draw(m)", mouse), np.uint8)
-            return rgba.reshape(H, W, 4)[::-1, :, :3]
+            rgba = np.frombuffer(
+                base64.b64decode(page.evaluate("m => window.draw(m)", mouse)), np.uint8
+            )
+            return rgba.reshape(H, W, 4)[::-1, :, :3]  # readPixels rows run bottom-up
+
         still = render([0, 0, 0, 0])
         assert_matches("shadertoy", still, headless(scene_file))
         # the mouse at the centre is the scene's own view; elsewhere it orbits
@@ -558,13 +609,15 @@ def test_shadertoy_export_renders_the_same_picture(browser, scene_file, tmp_path
         ctx.close()
 
 
-# ---- looks -------------------------------------------------------------------------------------------
+# ---- looks -----------------------------------------------------------------------------------
+
 
 def test_panel_is_tidy(browser, server):
     """Full-size page (no fixed canvas): nothing in the panel overflows or is cut off, every
     control has a visible label, and the screenshot is kept to look at."""
-    p = Page(new_context(browser, viewport={"width": 1280, "height": 800}),
-             server.url + "#scale=0.5")
+    p = Page(
+        new_context(browser, viewport={"width": 1280, "height": 800}), server.url + "#scale=0.5"
+    )
     try:
         for section in ("materials", "advanced"):
             p.page.locator(f"details[data-section={section}] > summary").click()
@@ -581,7 +634,8 @@ def test_panel_is_tidy(browser, server):
             for (const e of panel.querySelectorAll('input, select, button')) {
               const r = e.getBoundingClientRect();
               if (r.width === 0) continue;
-              if (r.left < pr.left - 1 || r.right > pr.right + 1) out.push('outside: ' + e.outerHTML.slice(0, 60));
+              if (r.left < pr.left - 1 || r.right > pr.right + 1)
+                out.push('outside: ' + e.outerHTML.slice(0, 60));
             }
             return out;
         }""")
@@ -595,5 +649,3 @@ def test_panel_is_tidy(browser, server):
         assert p.errors == []
     finally:
         p.close()
-
-

@@ -73,17 +73,30 @@ def test_panel_has_every_knob_of_the_issue(param_scene_file):
             assert f"materials[{i}].{f}" in paths
     for name in sr.Shading.TOGGLES:
         assert f"shading.{name}" in paths
-    for p in ("shading.shadow_k", "shading.ao_strength", "fog.density", "fog.color", "view",
-              "shading.max_steps", "shading.hit_eps", "shading.normal_eps", "params.radius"):
+    for p in (
+        "shading.shadow_k",
+        "shading.ao_strength",
+        "fog.density",
+        "fog.color",
+        "view",
+        "shading.max_steps",
+        "shading.hit_eps",
+        "shading.normal_eps",
+        "params.radius",
+    ):
         assert p in paths
     radius = next(c for c in ctl.iter_controls(desc) if c["path"] == "params.radius")
     assert (radius["label"], radius["min"], radius["max"], radius["value"]) == (
-        "radius", 0.3, 1.2, 0.8)
+        "radius",
+        0.3,
+        1.2,
+        0.8,
+    )
     advanced = next(s for s in desc["sections"] if s["id"] == "advanced")
     assert {c["path"] for c in advanced["controls"]} >= {"shading.max_steps", "shading.hit_eps"}
     assert not advanced["open"]
     assert len(paths) == len(set(paths))
-    json.dumps(desc)     # the page gets it as JSON
+    json.dumps(desc)  # the page gets it as JSON
 
 
 def test_unused_default_material_gets_no_controls():
@@ -101,7 +114,7 @@ def _perturbed(c):
         return [0.9, 0.1, 0.3]
     if isinstance(v, list):
         return [x + 0.5 for x in v]
-    if v is None:                                  # a light k that follows shading.shadow_k
+    if v is None:  # a light k that follows shading.shadow_k
         return 21.0
     if c["kind"] == "int":
         return int(v) + 3
@@ -116,7 +129,7 @@ def test_each_control_changes_exactly_its_uniform(scene_name, param_scene_file):
     base = uniforms_of(make())
     desc = ctl.build_controls(make())
     for c in ctl.iter_controls(desc):
-        if c.get("scene", True) is False:       # the view mode is a render argument
+        if c.get("scene", True) is False:  # the view mode is a render argument
             continue
         scene = make()
         ctl.apply_values(scene, {c["path"]: _perturbed(c)})
@@ -143,8 +156,14 @@ def test_own_values_round_trip_exactly(param_scene_file):
 
 def test_material_values_follow_compile_order(param_scene_file):
     scene = load(param_scene_file)
-    ctl.apply_values(scene, {"materials[1].shininess": 5.0, "materials[0].color": [1.0, 0, 0],
-                             "materials[2].specular": 0.0})
+    ctl.apply_values(
+        scene,
+        {
+            "materials[1].shininess": 5.0,
+            "materials[0].color": [1.0, 0, 0],
+            "materials[2].specular": 0.0,
+        },
+    )
     mats = codegen.compile_sdf(scene.sdf).materials
     shininess = {m.shininess for m in mats}
     assert 5.0 in shininess and 64.0 not in shininess
@@ -180,40 +199,83 @@ def _view_doc(scene, **changes):
 
 def test_render_params_applies_the_saved_file(param_scene_file, tmp_path, capsys):
     scene = load(param_scene_file)
-    doc = _view_doc(scene, **{"params.radius": 1.1, "lights[0].position": [3.0, 5.0, 1.0],
-                              "materials[1].color": [0.1, 0.2, 0.9], "shading.ao": False})
+    doc = _view_doc(
+        scene,
+        **{
+            "params.radius": 1.1,
+            "lights[0].position": [3.0, 5.0, 1.0],
+            "materials[1].color": [0.1, 0.2, 0.9],
+            "shading.ao": False,
+        },
+    )
     view_file = ctl.view_file_for(param_scene_file)
     assert view_file == tmp_path / "balls.view.json"
     view_file.write_text(ctl.view_json(doc))
     out = tmp_path / "out.png"
-    assert main(["render", str(param_scene_file), "--params", str(view_file), "-o", str(out),
-                 "--size", "96x54"]) == 0
+    assert (
+        main(
+            [
+                "render",
+                str(param_scene_file),
+                "--params",
+                str(view_file),
+                "-o",
+                str(out),
+                "--size",
+                "96x54",
+            ]
+        )
+        == 0
+    )
     expected = load(param_scene_file)
     ctl.apply_view_document(expected, doc)
     assert expected.camera.position == (1.5, 2.5, 6.0)
     assert np.array_equal(read_png(out), expected.render(96, 54))
     assert not np.array_equal(read_png(out), load(param_scene_file).render(96, 54))
     # --set comes after --params
-    assert main(["render", str(param_scene_file), "--params", str(view_file), "--set",
-                 "params.radius=0.5", "-o", str(out), "--size", "96x54"]) == 0
+    assert (
+        main(
+            [
+                "render",
+                str(param_scene_file),
+                "--params",
+                str(view_file),
+                "--set",
+                "params.radius=0.5",
+                "-o",
+                str(out),
+                "--size",
+                "96x54",
+            ]
+        )
+        == 0
+    )
     expected.set("params.radius", 0.5)
     assert np.array_equal(read_png(out), expected.render(96, 54))
 
 
-@pytest.mark.parametrize("content, message", [
-    ("{nope", r"bad.view.json:1: invalid JSON"),
-    ('{"schema": "other"}', r"bad.view.json: not an sdfray view file"),
-    ('{"schema": "sdfray.view", "version": 1, "values": {"lights[3].color": [1,1,1]}}',
-     r"bad.view.json: lights\[3\]\.color: no such setting"),
-    ('{"schema": "sdfray.view", "version": 1, "camera": {"fov": 400}}',
-     r"bad.view.json: camera.fov: must be between"),
-])
-def test_render_params_errors_are_one_line(param_scene_file, tmp_path, capsys, content,
-                                           message):
+@pytest.mark.parametrize(
+    "content, message",
+    [
+        ("{nope", r"bad.view.json:1: invalid JSON"),
+        ('{"schema": "other"}', r"bad.view.json: not an sdfray view file"),
+        (
+            '{"schema": "sdfray.view", "version": 1, "values": {"lights[3].color": [1,1,1]}}',
+            r"bad.view.json: lights\[3\]\.color: no such setting",
+        ),
+        (
+            '{"schema": "sdfray.view", "version": 1, "camera": {"fov": 400}}',
+            r"bad.view.json: camera.fov: must be between",
+        ),
+    ],
+)
+def test_render_params_errors_are_one_line(param_scene_file, tmp_path, capsys, content, message):
     bad = tmp_path / "bad.view.json"
     bad.write_text(content)
-    assert main(["render", str(param_scene_file), "--params", str(bad), "-o",
-                 str(tmp_path / "x.png")]) == 2
+    assert (
+        main(["render", str(param_scene_file), "--params", str(bad), "-o", str(tmp_path / "x.png")])
+        == 2
+    )
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "Traceback" not in err
     assert re.search(message, err), err
@@ -222,30 +284,34 @@ def test_render_params_errors_are_one_line(param_scene_file, tmp_path, capsys, c
 
 # ---- websocket message validation ------------------------------------------------------------
 
+
 def _save(**kw):
     msg = {"type": "save", "values": {"fog.density": 0.1}, "camera": {"fov": 40}, "view": "ao"}
     msg.update(kw)
     return json.dumps(msg)
 
 
-@pytest.mark.parametrize("text, why", [
-    (b"\x00\x01", "text"),
-    ("not json", "JSON"),
-    ("[1, 2]", "object"),
-    ('{"type": 3}', "object"),
-    ('{"type": "shutdown"}', "unknown message type"),
-    ("[" * 5000 + "]" * 5000, "JSON|object"),
-    ("x" * 70000, "over"),
-    (_save(values=[1]), "values"),
-    (_save(values={"fog.density": "DROP"}), "value must be"),
-    (_save(values={"fog.density": float("nan")}), "value must be"),
-    (_save(values={"fog.density": {"a": 1}}), "value must be"),
-    (_save(values={"p" * 300: 1}), "path too long"),
-    (_save(camera={"position": [1, 2]}), "camera.position"),
-    (_save(camera={"eval": 1}), "camera"),
-    (_save(view="x-ray"), "view must be"),
-    (_save(extra=1), "unexpected field"),
-])
+@pytest.mark.parametrize(
+    "text, why",
+    [
+        (b"\x00\x01", "text"),
+        ("not json", "JSON"),
+        ("[1, 2]", "object"),
+        ('{"type": 3}', "object"),
+        ('{"type": "shutdown"}', "unknown message type"),
+        ("[" * 5000 + "]" * 5000, "JSON|object"),
+        ("x" * 70000, "over"),
+        (_save(values=[1]), "values"),
+        (_save(values={"fog.density": "DROP"}), "value must be"),
+        (_save(values={"fog.density": float("nan")}), "value must be"),
+        (_save(values={"fog.density": {"a": 1}}), "value must be"),
+        (_save(values={"p" * 300: 1}), "path too long"),
+        (_save(camera={"position": [1, 2]}), "camera.position"),
+        (_save(camera={"eval": 1}), "camera"),
+        (_save(view="x-ray"), "view must be"),
+        (_save(extra=1), "unexpected field"),
+    ],
+)
 def test_bad_messages_are_refused_with_a_reason(text, why):
     with pytest.raises(BadMessage, match=why):
         parse_message(text)
@@ -272,22 +338,41 @@ SHADERTOY_FOOTER = "\nvoid main() { mainImage(sdfrayShadertoyOut, gl_FragCoord.x
 
 
 def _validate(path):
-    r = subprocess.run([GLSLANG, "-S", "frag", str(path)], capture_output=True, text=True,
-                       timeout=60)
+    r = subprocess.run(
+        [GLSLANG, "-S", "frag", str(path)], capture_output=True, text=True, timeout=60
+    )
     assert r.returncode == 0, r.stdout + r.stderr
 
 
 @pytest.mark.skipif(GLSLANG is None, reason="glslangValidator (Debian glslang-tools) missing")
 def test_exported_glsl_and_shadertoy_compile(param_scene_file, tmp_path, capsys):
     frag, toy = tmp_path / "s.frag", tmp_path / "s.glsl"
-    assert main(["export", str(param_scene_file), "--glsl", str(frag), "--shadertoy", str(toy),
-                 "--set", "params.radius=1.0"]) == 0
+    assert (
+        main(
+            [
+                "export",
+                str(param_scene_file),
+                "--glsl",
+                str(frag),
+                "--shadertoy",
+                str(toy),
+                "--set",
+                "params.radius=1.0",
+            ]
+        )
+        == 0
+    )
     assert "wrote" in capsys.readouterr().out
     text = frag.read_text()
     assert text.startswith("#version 430\n")
     header = [line for line in text.splitlines() if line.startswith("//   ")]
-    for name in ("u_camPos", "u_lightPos[MAX_LIGHTS]", "u_matColor[3]", "u_fogDensity",
-                 "prm_radius"):
+    for name in (
+        "u_camPos",
+        "u_lightPos[MAX_LIGHTS]",
+        "u_matColor[3]",
+        "u_fogDensity",
+        "prm_radius",
+    ):
         assert any(f" {name} = " in line for line in header), name
     assert any(line.endswith("prm_radius = 1") for line in header)
     _validate(frag)
@@ -317,7 +402,7 @@ def test_webgl_shader_of_default_scene_is_valid_essl(tmp_path):
 def test_exported_html_is_self_contained(param_scene_file, tmp_path):
     scene = load(param_scene_file)
     html = html_source(scene, "balls.py")
-    assert "/static/" not in html and 'src="' not in html and "<link rel=\"stylesheet\"" not in html
+    assert "/static/" not in html and 'src="' not in html and '<link rel="stylesheet"' not in html
     m = re.search(r'<script type="application/json" id="sdfray-embed">(.*?)</script>', html, re.S)
     payload = json.loads(m.group(1))
     assert payload["name"] == "balls.py" and payload["shader"].startswith("#version 300 es")

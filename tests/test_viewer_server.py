@@ -23,7 +23,7 @@ ball = sr.sphere(sr.Param("radius", 0.8, 0.3, 1.2)).translate(y=1.0).material(co
 scene = sr.Scene(ball | sr.plane(y=0), camera=sr.Camera(position=(0, 3, 7), target=(0, 0.6, 0)))
 """
 HELPERS = 'BALL = "#d9772b"\n'
-RECV = 10.0    # seconds a pushed message may take (reloads arrive in well under one)
+RECV = 10.0  # seconds a pushed message may take (reloads arrive in well under one)
 
 
 @pytest.fixture
@@ -40,7 +40,7 @@ def served(tmp_path):
 
 def http_get(running, path, host=None):
     conn = http.client.HTTPConnection("127.0.0.1", running.port, timeout=10)
-    conn.putrequest("GET", path, skip_host=True)       # the raw path: no client normalising
+    conn.putrequest("GET", path, skip_host=True)  # the raw path: no client normalising
     conn.putheader("Host", host or f"127.0.0.1:{running.port}")
     conn.endheaders()
     r = conn.getresponse()
@@ -52,8 +52,13 @@ def http_get(running, path, host=None):
 def ws_connect(running, origin="default"):
     if origin == "default":
         origin = f"http://127.0.0.1:{running.port}"
-    return connect(f"ws://127.0.0.1:{running.port}/ws", origin=origin, proxy=None,
-                   open_timeout=10, max_size=None)
+    return connect(
+        f"ws://127.0.0.1:{running.port}/ws",
+        origin=origin,
+        proxy=None,
+        open_timeout=10,
+        max_size=None,
+    )
 
 
 def recv_json(ws, kind=None, timeout=RECV):
@@ -79,12 +84,25 @@ def test_serves_its_page_and_files(served):
     assert payload["shader"].startswith("#version 300 es")
 
 
-@pytest.mark.parametrize("path", [
-    "/static/../server.py", "/static/..%2fserver.py", "/static/%2e%2e/%2e%2e/loader.py",
-    "/static/controls.py", "/static/", "/../../../etc/passwd", "/static/../../cli.py",
-    "/sdfray/viewer/server.py", "/ball.py", "/helpers.py", "/%2e%2e/%2e%2e/etc/passwd",
-    "/static//etc/passwd", "/api/../static/viewer.js/../../server.py", "/favicon.ico",
-])
+@pytest.mark.parametrize(
+    "path",
+    [
+        "/static/../server.py",
+        "/static/..%2fserver.py",
+        "/static/%2e%2e/%2e%2e/loader.py",
+        "/static/controls.py",
+        "/static/",
+        "/../../../etc/passwd",
+        "/static/../../cli.py",
+        "/sdfray/viewer/server.py",
+        "/ball.py",
+        "/helpers.py",
+        "/%2e%2e/%2e%2e/etc/passwd",
+        "/static//etc/passwd",
+        "/api/../static/viewer.js/../../server.py",
+        "/favicon.ico",
+    ],
+)
 def test_anything_else_is_404(served, path):
     running, _ = served
     status, _, body = http_get(running, path)
@@ -104,15 +122,22 @@ def test_websocket_checks_origin(served, origin):
     running, _ = served
     with pytest.raises((InvalidStatus, ConnectionClosed)):
         with ws_connect(running, origin) as ws:
-            ws.recv(timeout=RECV)     # a refused socket closes before sending the scene
+            ws.recv(timeout=RECV)  # a refused socket closes before sending the scene
 
 
 def test_malformed_messages_are_refused_and_the_server_keeps_going(served):
     running, _ = served
-    bad = [b"\x00\xff binary", "not json", "[]", '{"type": "shutdown"}', '{"no": "type"}',
-           "[" * 100000, '{"type": "save", "values": {"fog.density": NaN}, "camera": {}}',
-           '{"type": "save", "values": {"lights[7].color": [1, 1, 1]}, "camera": {}}',
-           "x" * (MAX_MESSAGE + 1)]
+    bad = [
+        b"\x00\xff binary",
+        "not json",
+        "[]",
+        '{"type": "shutdown"}',
+        '{"no": "type"}',
+        "[" * 100000,
+        '{"type": "save", "values": {"fog.density": NaN}, "camera": {}}',
+        '{"type": "save", "values": {"lights[7].color": [1, 1, 1]}, "camera": {}}',
+        "x" * (MAX_MESSAGE + 1),
+    ]
     with ws_connect(running) as ws:
         assert recv_json(ws)["type"] == "scene"
         for text in bad:
@@ -141,8 +166,7 @@ def test_save_writes_view_json_beside_the_scene(served):
     camera = ctl.camera_dict(running.viewer.scene.camera)
     with ws_connect(running) as ws:
         recv_json(ws, "scene")
-        ws.send(json.dumps({"type": "save", "values": values, "camera": camera,
-                            "view": "normals"}))
+        ws.send(json.dumps({"type": "save", "values": values, "camera": camera, "view": "normals"}))
         reply = recv_json(ws)
         assert reply["type"] == "saved" and reply["name"] == "ball.view.json"
         # an invalid value is refused and the file is left as it was
@@ -155,7 +179,7 @@ def test_save_writes_view_json_beside_the_scene(served):
     doc = json.loads(out.read_text())
     assert doc["schema"] == "sdfray.view" and doc["view"] == "normals"
     assert doc["values"]["params.radius"] == 1.1 and doc["camera"] == camera
-    assert scene.read_bytes() == source                                # never the .py
+    assert scene.read_bytes() == source  # never the .py
     assert not [p.name for p in scene.parent.iterdir() if p.name.startswith(".")]  # no temp
 
 
@@ -167,14 +191,15 @@ def test_live_reload_error_overlay_and_imported_module(served):
         t0 = time.monotonic()
         scene.write_text(SCENE.replace("sr.sphere(", "sr.box(0.2) | sr.sphere("))
         new = recv_json(ws, "scene")
-        assert time.monotonic() - t0 < 3.0
+        assert time.monotonic() - t0 < 1.0  # "within a second"
         assert new["version"] == first["version"] + 1 and new["hash"] != first["hash"]
         # a broken edit: an error with file:line, the server stays up
         scene.write_text(SCENE + "oops = undefined_name + 1\n")
         err = recv_json(ws, "error")
-        assert err["message"].endswith("ball.py:6: NameError: name 'undefined_name' is not "
-                                       "defined"), err["message"]
-        assert http_get(running, "/api/scene")[0] == 200                # last good scene
+        assert err["message"].endswith(
+            "ball.py:6: NameError: name 'undefined_name' is not defined"
+        ), err["message"]
+        assert http_get(running, "/api/scene")[0] == 200  # last good scene
         # a new page meanwhile gets the last good scene and the error
         with ws_connect(running) as other:
             assert recv_json(other)["type"] == "scene"
@@ -185,8 +210,11 @@ def test_live_reload_error_overlay_and_imported_module(served):
         # the scene's own module is watched and re-imported fresh
         (scene.parent / "helpers.py").write_text('BALL = "#3060c0"\n')
         again = recv_json(ws, "scene")
-        colours = {tuple(c["value"]) for c in ctl.iter_controls(again["controls"])
-                   if c["path"].endswith(".color") and c["path"].startswith("materials")}
+        colours = {
+            tuple(c["value"])
+            for c in ctl.iter_controls(again["controls"])
+            if c["path"].endswith(".color") and c["path"].startswith("materials")
+        }
         assert any(abs(c[2] - 0.5271) < 1e-3 for c in colours), colours
         (scene.parent / "helpers.py").write_text("BALL = \n")
         assert "SyntaxError" in recv_json(ws, "error")["message"]

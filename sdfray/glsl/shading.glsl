@@ -19,11 +19,12 @@ vec3 getNormal(vec3 p) {
     float eps = u_normalEps;
     vec3 n = vec3(0.0);
     for (int i = ZERO; i < 6; i++) {
+        // tap i: along axis i/2, + then -; a unit vector, not n[axis], so nothing is indexed
+        // dynamically (which some GPUs do through local memory)
         int axis = i / 2;
         float s = (i % 2 == 0) ? 1.0 : -1.0;
-        vec3 offset = vec3(0.0);
-        offset[axis] = s * eps;
-        n[axis] += s * sceneSDF(p + offset).x;
+        vec3 dir = s * vec3(float(axis == 0), float(axis == 1), float(axis == 2));
+        n += dir * sceneSDF(p + dir * eps).x;
     }
     return normalize(n);
 }

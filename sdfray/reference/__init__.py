@@ -11,6 +11,14 @@ GL runtimes, the engine of ``Scene.distance`` / ``Scene.material_at``, and the n
     glsl/shading.glsl     reference/shading.py     getNormal, softShadow, ambientOcclusion, ...
     glsl/views.glsl       reference/views.py       renderPixel, heatRamp, materialColor
     glsl/main_compute.glsl  render_reference below: one renderPixel per pixel, RGBA8 output
+
+How close to GL (Mesa llvmpipe, measured): llvmpipe does not contract a*b+c into an FMA and
+divides exactly, as NumPy does; its RGBA8 store rounds ties to even (``quantize``). What still
+differs is at the last bit: mix() is the GLSL formula x*(1-a) + y*a here while Mesa evaluates
+x + a*(y-x) when a is not a constant, and sin/cos/tan/exp/log/pow are the driver's
+approximations. So distances agree to ~2e-7 of the scene size, pictures to ~80-95 dB PSNR; a ray
+whose last march step lands within an ulp of u_hitEps can hit in one backend and miss in the
+other (a single pixel at the horizon of one corpus scene does).
 """
 
 from __future__ import annotations
@@ -42,10 +50,10 @@ TWINS: dict[str, Callable] = _twins()
 
 
 def quantize(color) -> np.ndarray:
-    """float colours -> uint8 as GL stores a float into an RGBA8 image:
-    round(clamp(x, 0, 1) * 255); NaN stores 0."""
+    """float colours -> uint8 as GL stores a float into an RGBA8 image: round(clamp(x, 0, 1) *
+    255), ties to even (what Mesa llvmpipe does, checked bit for bit); NaN stores 0."""
     x = np.nan_to_num(np.asarray(color, F32), nan=0.0)
-    return np.floor(np.clip(x, 0.0, 1.0) * F32(255.0) + F32(0.5)).astype(np.uint8)
+    return np.rint(np.clip(x, 0.0, 1.0) * F32(255.0)).astype(np.uint8)
 
 
 def render_reference(scene, width: int, height: int, view: str = "beauty") -> np.ndarray:

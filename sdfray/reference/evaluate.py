@@ -22,7 +22,7 @@ import numpy as np
 
 from .. import codegen
 from ..scene.params import Param
-from ..scene.sdf import SDF, Scaled
+from ..scene.sdf import SDF, Scaled, deep_recursion
 from .operators import OPERATORS, Surface
 from .primitives import PRIMITIVES, _f, _vec
 from .uniforms import Globals
@@ -171,11 +171,23 @@ def scene_globals(
     g = Globals(uniforms)
     for name, value in re.findall(r"^#define (\w+) (-?\d+)$", compiled.glsl, re.MULTILINE):
         setattr(g, name, int(value))
-    sdf = _Walker(_Algebra(codegen.SDF_ALGEBRA, g), compiled.materials).emit(scene.sdf, 0)
-    material = _Walker(_Algebra(codegen.SURFACE_ALGEBRA, g), compiled.materials).emit(scene.sdf, 0)
+    with deep_recursion():  # `a | b | c | ...` trees are as deep as they are long
+        sdf = _Walker(_Algebra(codegen.SDF_ALGEBRA, g), compiled.materials).emit(scene.sdf, 0)
+        material = _Walker(_Algebra(codegen.SURFACE_ALGEBRA, g), compiled.materials).emit(
+            scene.sdf, 0
+        )
+
     # points component-major (see primitives._vec): the same values, a faster memory layout
-    g.sceneSDF = lambda p: sdf(_soa(p))
-    g.sceneMaterial = lambda p: material(_soa(p))
+    def scene_sdf(p):
+        with deep_recursion():
+            return sdf(_soa(p))
+
+    def scene_material(p):
+        with deep_recursion():
+            return material(_soa(p))
+
+    g.sceneSDF = scene_sdf
+    g.sceneMaterial = scene_material
     return g
 
 

@@ -61,14 +61,15 @@ def getNormal(g: Globals, p) -> np.ndarray:
             g.sceneSDF(p + ey)[..., 0] - g.sceneSDF(p - ey)[..., 0],
             g.sceneSDF(p + ez)[..., 0] - g.sceneSDF(p - ez)[..., 0],
         ))  # fmt: skip
-    # Large scenes: the same six taps as one loop (axis i/2, sign + then -).
+    # Large scenes: the same six taps as one loop (sceneSDF inlined once, not six times).
     n = np.zeros(p.shape, F32)
     for i in range(ZERO, 6):
+        # tap i: along axis i/2, + then -; a unit vector, not n[axis], so nothing is indexed
+        # dynamically (which some GPUs do through local memory)
         axis = i // 2
         s = F32(1.0) if i % 2 == 0 else F32(-1.0)
-        offset = np.zeros(3, F32)
-        offset[axis] = s * eps
-        n[..., axis] += s * g.sceneSDF(p + offset)[..., 0]
+        dir = s * _f([float(axis == 0), float(axis == 1), float(axis == 2)])
+        n += dir * g.sceneSDF(p + dir * eps)[..., 0:1]
     return normalize(n)
 
 
@@ -100,7 +101,8 @@ def softShadow(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
         res[active] = np.minimum(res[active], k * h / ta)
         ta = ta + clamp(h, g.u_shadowMinStep, g.u_shadowMaxStep)
         t[active] = ta
-        stop = (h < g.u_shadowHitEps) | (ta > maxt[active])  # if (h < eps || t > maxt) break;
+        # if (h < u_shadowHitEps || t > maxt) break;
+        stop = (h < g.u_shadowHitEps) | (ta > maxt[active])
         active = active[~stop]
     return clamp(res, 0.0, 1.0)
 

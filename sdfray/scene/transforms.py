@@ -78,8 +78,9 @@ def _repeat_pack(a):
 @domain(point="opRepeat", pack=_repeat_pack, extra={"limited": "opRepeatLimited"})
 def repeat(child, spacing, count=None):
     """Copies every `spacing` (scalar or per axis; 0 = no repeat on that axis), forever or
-    `count` copies on each side of the original (2*count + 1 in all). Exact while each copy
-    stays inside its cell."""
+    `count` copies on each side of the original (2*count + 1 in all). A distance bound while
+    the child fits inside its cell and is symmetric about the cell's centre planes (a centred
+    sphere or box); an off-centre child can overestimate near the cell borders."""
     spacing = check_vector(spacing, 3, "repeat.spacing", nonnegative=True)
     if count is not None:
         count = check_vector(count, 3, "repeat.count", nonnegative=True)

@@ -47,36 +47,69 @@ TOGGLE_LABELS = {
     "fog": ("fog", "mix toward the fog colour by 1 - exp(-density * distance)"),
 }
 VIEW_LABELS = {
-    "beauty": "beauty", "normals": "normals", "diffuse": "diffuse only",
-    "specular": "specular only", "shadow": "shadow", "ao": "ambient occlusion",
-    "fog": "fog amount", "depth": "depth", "steps": "march steps", "material": "material id",
+    "beauty": "beauty",
+    "normals": "normals",
+    "diffuse": "diffuse only",
+    "specular": "specular only",
+    "shadow": "shadow",
+    "ao": "ambient occlusion",
+    "fog": "fog amount",
+    "depth": "depth",
+    "steps": "march steps",
+    "material": "material id",
 }
-# advanced: (field, label, min, max, log scale)
+# advanced: (field, group, label, min, max, log scale)
 ADVANCED = (
-    ("max_steps", "march steps", 8, 1024, False),
-    ("max_dist", "max distance", 1.0, 500.0, True),
-    ("hit_eps", "hit epsilon", 1e-5, 0.05, True),
-    ("normal_eps", "normal epsilon", 1e-5, 0.05, True),
-    ("shadow_steps", "shadow steps", 1, 256, False),
-    ("shadow_mint", "shadow start (mint)", 0.001, 0.5, True),
-    ("shadow_maxt", "shadow max t (directional)", 1.0, 200.0, True),
-    ("shadow_min_step", "shadow min step", 0.001, 0.5, True),
-    ("shadow_max_step", "shadow max step", 0.01, 2.0, True),
-    ("shadow_hit_eps", "shadow hit epsilon", 1e-5, 0.05, True),
-    ("ao_samples", "AO samples", 1, 16, False),
-    ("ao_start", "AO start", 0.0, 0.2, False),
-    ("ao_step", "AO step", 0.005, 0.5, False),
-    ("ao_decay", "AO decay", 0.5, 1.0, False),
-    ("gamma", "gamma", 1.0, 3.0, False),
-    ("depth_max", "depth view white at", 1.0, 200.0, True),
+    ("max_steps", "Sphere tracing", "steps", 8, 1024, False),
+    ("max_dist", "Sphere tracing", "max distance", 1.0, 500.0, True),
+    ("hit_eps", "Sphere tracing", "hit epsilon", 1e-5, 0.05, True),
+    ("normal_eps", "Normals", "epsilon", 1e-5, 0.05, True),
+    ("shadow_steps", "Shadow march", "steps", 1, 256, False),
+    ("shadow_mint", "Shadow march", "start (mint)", 0.001, 0.5, True),
+    ("shadow_maxt", "Shadow march", "max t (sun)", 1.0, 200.0, True),
+    ("shadow_min_step", "Shadow march", "min step", 0.001, 0.5, True),
+    ("shadow_max_step", "Shadow march", "max step", 0.01, 2.0, True),
+    ("shadow_hit_eps", "Shadow march", "hit epsilon", 1e-5, 0.05, True),
+    ("ao_samples", "Ambient occlusion", "samples", 1, 16, False),
+    ("ao_start", "Ambient occlusion", "start", 0.0, 0.2, False),
+    ("ao_step", "Ambient occlusion", "step", 0.005, 0.5, False),
+    ("ao_decay", "Ambient occlusion", "decay", 0.5, 1.0, False),
+    ("gamma", "Output", "gamma", 1.0, 3.0, False),
+    ("depth_max", "Output", "depth white at", 1.0, 200.0, True),
 )
+ADVANCED_HELP = {
+    "max_steps": "sphere-tracing iteration cap",
+    "hit_eps": "|d| below this is a hit",
+    "normal_eps": "central differences, six taps (chapter: 0.001)",
+    "shadow_steps": "chapter: 64",
+    "shadow_mint": "where the shadow ray starts",
+    "shadow_maxt": "how far a directional light's shadow ray goes (point lights: their distance)",
+    "shadow_min_step": "t += clamp(h, min step, max step)",
+    "shadow_max_step": "t += clamp(h, min step, max step)",
+    "shadow_hit_eps": "h below this stops the shadow ray",
+    "ao_samples": "chapter: 5",
+    "ao_start": "h = start + step * i",
+    "ao_step": "h = start + step * i",
+    "ao_decay": "weight *= decay (chapter: 0.95)",
+    "depth_max": "the distance the depth view shows as white",
+}
 ADVANCED_UNIFORMS = {
-    "max_steps": "u_maxSteps", "max_dist": "u_maxDist", "hit_eps": "u_hitEps",
-    "normal_eps": "u_normalEps", "shadow_steps": "u_shadowSteps", "shadow_mint": "u_shadowMint",
-    "shadow_maxt": "u_shadowMaxDist", "shadow_min_step": "u_shadowMinStep",
-    "shadow_max_step": "u_shadowMaxStep", "shadow_hit_eps": "u_shadowHitEps",
-    "ao_samples": "u_aoSamples", "ao_start": "u_aoStart", "ao_step": "u_aoStep",
-    "ao_decay": "u_aoDecay", "gamma": "u_gamma", "depth_max": "u_depthMax",
+    "max_steps": "u_maxSteps",
+    "max_dist": "u_maxDist",
+    "hit_eps": "u_hitEps",
+    "normal_eps": "u_normalEps",
+    "shadow_steps": "u_shadowSteps",
+    "shadow_mint": "u_shadowMint",
+    "shadow_maxt": "u_shadowMaxDist",
+    "shadow_min_step": "u_shadowMinStep",
+    "shadow_max_step": "u_shadowMaxStep",
+    "shadow_hit_eps": "u_shadowHitEps",
+    "ao_samples": "u_aoSamples",
+    "ao_start": "u_aoStart",
+    "ao_step": "u_aoStep",
+    "ao_decay": "u_aoDecay",
+    "gamma": "u_gamma",
+    "depth_max": "u_depthMax",
 }
 
 
@@ -89,11 +122,34 @@ def _nice_max(v: float, floor: float) -> float:
     return float(math.ceil(need / mag) * mag)
 
 
-def _range(path, label, value, lo, hi, uniform, bind, *, step=None, log=False, help="",
-           kind="range", **extra):
-    c = {"path": path, "label": label, "kind": kind, "value": value, "min": lo, "max": hi,
-         "step": step if step is not None else (1 if kind == "int" else _step(lo, hi)),
-         "log": log, "uniform": uniform, "bind": bind, "help": help}
+def _range(
+    path,
+    label,
+    value,
+    lo,
+    hi,
+    uniform,
+    bind,
+    *,
+    step=None,
+    log=False,
+    help="",
+    kind="range",
+    **extra,
+):
+    c = {
+        "path": path,
+        "label": label,
+        "kind": kind,
+        "value": value,
+        "min": lo,
+        "max": hi,
+        "step": step if step is not None else (1 if kind == "int" else _step(lo, hi)),
+        "log": log,
+        "uniform": uniform,
+        "bind": bind,
+        "help": help,
+    }
     c.update(extra)
     return c
 
@@ -130,27 +186,53 @@ def build_controls(scene: Scene, compiled: CompiledScene | None = None) -> dict:
     sh, fog = scene.shading, scene.fog
     sections = []
 
-    view = [{"path": "view", "label": "view mode", "kind": "select", "value": "beauty",
-             "options": list(VIEWS), "labels": [VIEW_LABELS.get(v, v) for v in VIEWS],
-             "uniform": "u_view", "bind": [{"op": "index", "u": "u_view", "options": list(VIEWS)}],
-             "scene": False, "help": "keys 1-9 and 0 pick a view mode"}]
+    view = [
+        {
+            "path": "view",
+            "label": "view mode",
+            "kind": "select",
+            "value": "beauty",
+            "options": list(VIEWS),
+            "labels": [VIEW_LABELS.get(v, v) for v in VIEWS],
+            "uniform": "u_view",
+            "bind": [{"op": "index", "u": "u_view", "options": list(VIEWS)}],
+            "scene": False,
+            "help": "keys 1-9 and 0 pick a view mode",
+        }
+    ]
     sections.append({"id": "view", "title": "View", "open": True, "controls": view})
 
     toggles = []
     for i, name in enumerate(Shading.TOGGLES):
         label, help_text = TOGGLE_LABELS[name]
-        toggles.append({"path": f"shading.{name}", "label": label, "kind": "toggle",
-                        "value": bool(getattr(sh, name)), "uniform": f"u_features & {1 << i}",
-                        "bind": [{"op": "bit", "u": "u_features", "bit": 1 << i}],
-                        "help": help_text})
+        toggles.append(
+            {
+                "path": f"shading.{name}",
+                "label": label,
+                "kind": "toggle",
+                "value": bool(getattr(sh, name)),
+                "uniform": f"u_features & {1 << i}",
+                "bind": [{"op": "bit", "u": "u_features", "bit": 1 << i}],
+                "help": help_text,
+            }
+        )
     sections.append({"id": "features", "title": "Features", "open": True, "controls": toggles})
 
-    params = [_range(f"params.{prm.name}", prm.name, prm.value, prm.min, prm.max, prm.uniform,
-                     [_set(prm.uniform)], help=f"Param {prm.name!r} ({prm.min} .. {prm.max})")
-              for prm in scene.params()]
+    params = [
+        _range(
+            f"params.{prm.name}",
+            prm.name,
+            prm.value,
+            prm.min,
+            prm.max,
+            prm.uniform,
+            [_set(prm.uniform)],
+            help=f"Param {prm.name!r} ({prm.min} .. {prm.max})",
+        )
+        for prm in scene.params()
+    ]
     if params:
-        sections.append({"id": "params", "title": "Parameters", "open": True,
-                         "controls": params})
+        sections.append({"id": "params", "title": "Parameters", "open": True, "controls": params})
 
     lights = []
     for i, light in enumerate(scene.lights):
@@ -158,30 +240,90 @@ def build_controls(scene: Scene, compiled: CompiledScene | None = None) -> dict:
         p = f"lights[{i}]"
         if light.kind == "point":
             hi = _nice_max(max(abs(c) for c in light.position), 10.0)
-            lights.append(_range(f"{p}.position", "position", list(light.position), -hi, hi,
-                                 f"u_lightPos[{i}].xyz",
-                                 [{"op": "vec4", "u": "u_lightPos", "i": i, "w": 1.0}],
-                                 kind="vec3", group=group, help="where the point light is"))
+            lights.append(
+                _range(
+                    f"{p}.position",
+                    "position",
+                    list(light.position),
+                    -hi,
+                    hi,
+                    f"u_lightPos[{i}].xyz",
+                    [{"op": "vec4", "u": "u_lightPos", "i": i, "w": 1.0}],
+                    kind="vec3",
+                    group=group,
+                    help="where the point light is",
+                )
+            )
         else:
-            lights.append(_range(f"{p}.direction", "direction", list(light.direction), -1.0, 1.0,
-                                 f"u_lightPos[{i}].xyz",
-                                 [{"op": "vec4", "u": "u_lightPos", "i": i, "w": 0.0}],
-                                 kind="vec3", group=group, help="the way the light travels"))
-        colour_bind = [{"op": "product", "u": "u_lightColor", "i": i,
-                        "paths": [f"{p}.color", f"{p}.intensity"]}]
-        lights.append({"path": f"{p}.color", "label": "colour", "kind": "color",
-                       "value": list(light.color), "uniform": f"u_lightColor[{i}]",
-                       "bind": colour_bind, "group": group, "help": "linear RGB"})
-        lights.append(_range(f"{p}.intensity", "intensity", light.intensity, 0.0,
-                             _nice_max(light.intensity, 3.0), f"u_lightColor[{i}]", colour_bind,
-                             group=group, help="u_lightColor = colour * intensity"))
-        lights.append(_range(f"{p}.shadow_k", "shadow k", light.shadow_k, 1.0, 64.0,
-                             f"u_lightK[{i}]",
-                             [{"op": "fallback", "u": "u_lightK", "i": i,
-                               "paths": [f"{p}.shadow_k", "shading.shadow_k"]}],
-                             nullable=True, fallback="shading.shadow_k", group=group,
-                             help="res = min(res, k*h/t): small k = soft penumbra, "
-                                  "large k = sharp edge"))
+            lights.append(
+                _range(
+                    f"{p}.direction",
+                    "direction",
+                    list(light.direction),
+                    -1.0,
+                    1.0,
+                    f"u_lightPos[{i}].xyz",
+                    [{"op": "vec4", "u": "u_lightPos", "i": i, "w": 0.0}],
+                    kind="vec3",
+                    group=group,
+                    help="the way the light travels",
+                )
+            )
+        colour_bind = [
+            {
+                "op": "product",
+                "u": "u_lightColor",
+                "i": i,
+                "paths": [f"{p}.color", f"{p}.intensity"],
+            }
+        ]
+        lights.append(
+            {
+                "path": f"{p}.color",
+                "label": "colour",
+                "kind": "color",
+                "value": list(light.color),
+                "uniform": f"u_lightColor[{i}]",
+                "bind": colour_bind,
+                "group": group,
+                "help": "linear RGB",
+            }
+        )
+        lights.append(
+            _range(
+                f"{p}.intensity",
+                "intensity",
+                light.intensity,
+                0.0,
+                _nice_max(light.intensity, 3.0),
+                f"u_lightColor[{i}]",
+                colour_bind,
+                group=group,
+                help="u_lightColor = colour * intensity",
+            )
+        )
+        lights.append(
+            _range(
+                f"{p}.shadow_k",
+                "shadow k",
+                light.shadow_k,
+                1.0,
+                64.0,
+                f"u_lightK[{i}]",
+                [
+                    {
+                        "op": "fallback",
+                        "u": "u_lightK",
+                        "i": i,
+                        "paths": [f"{p}.shadow_k", "shading.shadow_k"],
+                    }
+                ],
+                nullable=True,
+                fallback="shading.shadow_k",
+                group=group,
+                help="res = min(res, k*h/t): small k = soft penumbra, large k = sharp edge",
+            )
+        )
     sections.append({"id": "lights", "title": "Lights", "open": True, "controls": lights})
 
     mats = []
@@ -189,57 +331,165 @@ def build_controls(scene: Scene, compiled: CompiledScene | None = None) -> dict:
         m = compiled.materials[i]
         group = f"Material {i} · {linear_to_srgb_hex(m.color)}" if i else "Default material"
         p = f"materials[{i}]"
-        mats.append({"path": f"{p}.color", "label": "colour", "kind": "color",
-                     "value": list(m.color), "uniform": f"u_matColor[{i}]",
-                     "bind": [_set("u_matColor", i)], "group": group, "help": "albedo"})
-        mats.append(_range(f"{p}.shininess", "shininess", m.shininess, 1.0,
-                           _nice_max(m.shininess, 256.0), f"u_matShininess[{i}]",
-                           [_set("u_matShininess", i)], log=True, group=group,
-                           help="Blinn-Phong exponent: low = broad highlight, high = tight"))
-        mats.append(_range(f"{p}.specular", "specular", m.specular, 0.0,
-                           _nice_max(m.specular, 2.0), f"u_matSpecular[{i}]",
-                           [_set("u_matSpecular", i)], group=group,
-                           help="strength of the highlight"))
+        mats.append(
+            {
+                "path": f"{p}.color",
+                "label": "colour",
+                "kind": "color",
+                "value": list(m.color),
+                "uniform": f"u_matColor[{i}]",
+                "bind": [_set("u_matColor", i)],
+                "group": group,
+                "help": "albedo",
+            }
+        )
+        mats.append(
+            _range(
+                f"{p}.shininess",
+                "shininess",
+                m.shininess,
+                1.0,
+                _nice_max(m.shininess, 256.0),
+                f"u_matShininess[{i}]",
+                [_set("u_matShininess", i)],
+                log=True,
+                group=group,
+                help="Blinn-Phong exponent: low = broad highlight, high = tight",
+            )
+        )
+        mats.append(
+            _range(
+                f"{p}.specular",
+                "specular",
+                m.specular,
+                0.0,
+                _nice_max(m.specular, 2.0),
+                f"u_matSpecular[{i}]",
+                [_set("u_matSpecular", i)],
+                group=group,
+                help="strength of the highlight",
+            )
+        )
     sections.append({"id": "materials", "title": "Materials", "open": False, "controls": mats})
 
-    shadow_bind = [{"op": "fallback", "u": "u_lightK", "i": j,
-                    "paths": [f"lights[{j}].shadow_k", "shading.shadow_k"]}
-                   for j in range(MAX_LIGHTS)]
-    sections.append({"id": "shadows", "title": "Shadows", "open": True, "controls": [
-        _range("shading.shadow_k", "default k", sh.shadow_k, 1.0, 64.0, "u_lightK[*]",
-               shadow_bind, help="soft shadow k of the lights set to 'auto' (no k of their "
-                                 "own): res = min(res, k*h/t)"),
-    ]})
-    sections.append({"id": "ao", "title": "Ambient occlusion", "open": True, "controls": [
-        _range("shading.ao_strength", "strength", sh.ao_strength, 0.0,
-               _nice_max(sh.ao_strength, 10.0), "u_aoStrength", [_set("u_aoStrength")],
-               help="ao = 1 - strength * occ"),
-        {"path": "ambient", "label": "ambient colour", "kind": "color",
-         "value": list(scene.ambient), "uniform": "u_ambient", "bind": [_set("u_ambient")],
-         "help": "ambient light (scaled by AO)"},
-    ]})
-    sections.append({"id": "fog", "title": "Fog", "open": True, "controls": [
-        _range("fog.density", "density", fog.density, 0.0, _nice_max(fog.density, 0.3),
-               "u_fogDensity", [_set("u_fogDensity")], step=0.001,
-               help="fogAmount = 1 - exp(-density * distance)"),
-        {"path": "fog.color", "label": "colour", "kind": "color", "value": list(fog.color),
-         "uniform": "u_fogColor", "bind": [_set("u_fogColor")], "help": "the fog's colour"},
-        {"path": "background", "label": "background", "kind": "color",
-         "value": list(scene.background), "uniform": "u_background",
-         "bind": [_set("u_background")], "help": "what a ray that hits nothing sees"},
-    ]})
+    shadow_bind = [
+        {
+            "op": "fallback",
+            "u": "u_lightK",
+            "i": j,
+            "paths": [f"lights[{j}].shadow_k", "shading.shadow_k"],
+        }
+        for j in range(MAX_LIGHTS)
+    ]
+    sections.append(
+        {
+            "id": "shadows",
+            "title": "Shadows",
+            "open": True,
+            "controls": [
+                _range(
+                    "shading.shadow_k",
+                    "default k",
+                    sh.shadow_k,
+                    1.0,
+                    64.0,
+                    "u_lightK[*]",
+                    shadow_bind,
+                    help="soft shadow k of the lights set to 'auto' (no k of their "
+                    "own): res = min(res, k*h/t)",
+                ),
+            ],
+        }
+    )
+    sections.append(
+        {
+            "id": "ao",
+            "title": "Ambient occlusion",
+            "open": True,
+            "controls": [
+                _range(
+                    "shading.ao_strength",
+                    "strength",
+                    sh.ao_strength,
+                    0.0,
+                    _nice_max(sh.ao_strength, 10.0),
+                    "u_aoStrength",
+                    [_set("u_aoStrength")],
+                    help="ao = 1 - strength * occ",
+                ),
+                {
+                    "path": "ambient",
+                    "label": "ambient colour",
+                    "kind": "color",
+                    "value": list(scene.ambient),
+                    "uniform": "u_ambient",
+                    "bind": [_set("u_ambient")],
+                    "help": "ambient light (scaled by AO)",
+                },
+            ],
+        }
+    )
+    sections.append(
+        {
+            "id": "fog",
+            "title": "Fog",
+            "open": True,
+            "controls": [
+                _range(
+                    "fog.density",
+                    "density",
+                    fog.density,
+                    0.0,
+                    _nice_max(fog.density, 0.3),
+                    "u_fogDensity",
+                    [_set("u_fogDensity")],
+                    step=0.001,
+                    help="fogAmount = 1 - exp(-density * distance)",
+                ),
+                {
+                    "path": "fog.color",
+                    "label": "colour",
+                    "kind": "color",
+                    "value": list(fog.color),
+                    "uniform": "u_fogColor",
+                    "bind": [_set("u_fogColor")],
+                    "help": "the fog's colour",
+                },
+                {
+                    "path": "background",
+                    "label": "background",
+                    "kind": "color",
+                    "value": list(scene.background),
+                    "uniform": "u_background",
+                    "bind": [_set("u_background")],
+                    "help": "what a ray that hits nothing sees",
+                },
+            ],
+        }
+    )
 
     advanced = []
-    for name, label, lo, hi, log in ADVANCED:
+    for name, group, label, lo, hi, log in ADVANCED:
         v = getattr(sh, name)
         is_int = isinstance(Shading.__dataclass_fields__[name].default, int)
         hi = max(hi, v)
         lo = min(lo, v)
-        advanced.append(_range(f"shading.{name}", label, v, lo, hi, ADVANCED_UNIFORMS[name],
-                               [_set(ADVANCED_UNIFORMS[name])], log=log and lo > 0,
-                               kind="int" if is_int else "range"))
-    sections.append({"id": "advanced", "title": "Advanced", "open": False,
-                     "controls": advanced})
+        advanced.append(
+            _range(
+                f"shading.{name}",
+                label,
+                v,
+                lo,
+                hi,
+                ADVANCED_UNIFORMS[name],
+                [_set(ADVANCED_UNIFORMS[name])],
+                log=log and lo > 0,
+                kind="int" if is_int else "range",
+                group=group,
+                help=ADVANCED_HELP.get(name, ""),
+            )
+        )
+    sections.append({"id": "advanced", "title": "Advanced", "open": False, "controls": advanced})
     return {"sections": sections}
 
 
@@ -254,6 +504,7 @@ def control_values(desc: dict) -> dict:
 
 
 # ---- applying values to a Scene ----------------------------------------------------------
+
 
 def apply_values(scene: Scene, values: dict, where: str | None = None) -> None:
     """Apply a {Scene.set path: value} mapping in place. ``materials[i].field`` paths replace
@@ -282,7 +533,7 @@ def apply_values(scene: Scene, values: dict, where: str | None = None) -> None:
 def _material_path(path: str) -> tuple[int, str]:
     head, _, fld = path.partition("].")
     try:
-        index = int(head[len("materials["):])
+        index = int(head[len("materials[") :])
     except ValueError:
         raise SceneError("not a material path (like materials[1].shininess)", path) from None
     names = [f.name for f in dataclasses.fields(Material)]
@@ -298,8 +549,9 @@ def _apply_materials(scene: Scene, changes: dict[int, dict]) -> None:
     for index, fields in changes.items():
         if index >= len(old):
             path = next(iter(fields.values()))[0]
-            raise SceneError(f"no such material (the scene has {len(old)}: 0..{len(old) - 1})",
-                             path)
+            raise SceneError(
+                f"no such material (the scene has {len(old)}: 0..{len(old) - 1})", path
+            )
         kw = {}
         for fld, (path, value) in fields.items():
             if isinstance(value, list):
@@ -321,13 +573,14 @@ def _apply_materials(scene: Scene, changes: dict[int, dict]) -> None:
         return SDF(node.op, args, kids)
 
     sdf = rebuild(scene.sdf)
-    if new[0] != old[0]:     # the default material: give unmaterialed shapes the new one
+    if new[0] != old[0]:  # the default material: give unmaterialed shapes the new one
         sdf = SDF("material", {"material": new[0]}, (sdf,))
     scene.sdf = sdf
     scene.validate()
 
 
 # ---- <scene>.view.json --------------------------------------------------------------------
+
 
 def view_file_for(scene_path: str | Path | None) -> Path:
     """Where Save writes: beside the scene (``still_life.py`` -> ``still_life.view.json``)."""
@@ -337,8 +590,9 @@ def view_file_for(scene_path: str | Path | None) -> Path:
     return p.with_name(p.stem + ".view.json")
 
 
-def view_document(values: dict, camera: dict, view: str = "beauty",
-                  scene_name: str | None = None) -> dict:
+def view_document(
+    values: dict, camera: dict, view: str = "beauty", scene_name: str | None = None
+) -> dict:
     doc = {"schema": VIEW_SCHEMA, "version": VIEW_VERSION}
     if scene_name:
         doc["scene"] = scene_name
@@ -351,8 +605,9 @@ def view_json(doc: dict) -> str:
 
 
 def camera_dict(camera: Camera) -> dict:
-    return {k: list(v) if isinstance(v, tuple) else v
-            for k, v in dataclasses.asdict(camera).items()}
+    return {
+        k: list(v) if isinstance(v, tuple) else v for k, v in dataclasses.asdict(camera).items()
+    }
 
 
 def apply_view_document(scene: Scene, doc, where: str | None = None) -> None:
@@ -360,8 +615,11 @@ def apply_view_document(scene: Scene, doc, where: str | None = None) -> None:
     if not isinstance(doc, dict) or doc.get("schema") != VIEW_SCHEMA:
         raise SceneError(f'not an sdfray view file (expected "schema": "{VIEW_SCHEMA}")', where)
     if doc.get("version") != VIEW_VERSION:
-        raise SceneError(f"view file version {doc.get('version')!r} is not supported "
-                         f"(this sdfray reads version {VIEW_VERSION})", where)
+        raise SceneError(
+            f"view file version {doc.get('version')!r} is not supported "
+            f"(this sdfray reads version {VIEW_VERSION})",
+            where,
+        )
     cam = doc.get("camera")
     if cam is not None:
         if not isinstance(cam, dict):

@@ -39,22 +39,27 @@ from . import controls as ctl
 
 log = logging.getLogger("sdfray.viewer")
 
-STATIC_FILES = {"index.html": "text/html; charset=utf-8",
-                "viewer.js": "text/javascript; charset=utf-8",
-                "style.css": "text/css; charset=utf-8"}
-MAX_MESSAGE = 64 * 1024        # bytes of one websocket message from the page
-MAX_VALUES = 1024              # entries of a save message's values
-MAX_PATH = 200                 # characters of one path
-CSP = ("default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
-       "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'")
+STATIC_FILES = {
+    "index.html": "text/html; charset=utf-8",
+    "viewer.js": "text/javascript; charset=utf-8",
+    "style.css": "text/css; charset=utf-8",
+}
+MAX_MESSAGE = 64 * 1024  # bytes of one websocket message from the page
+MAX_VALUES = 1024  # entries of a save message's values
+MAX_PATH = 200  # characters of one path
+CSP = (
+    "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
+    "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'"
+)
 
 
 def static_text(name: str) -> str:
     return resources.files("sdfray.viewer").joinpath("static", name).read_text()
 
 
-def scene_payload(scene: Scene, name: str, version: int = 1,
-                  compiled: codegen.CompiledScene | None = None) -> dict:
+def scene_payload(
+    scene: Scene, name: str, version: int = 1, compiled: codegen.CompiledScene | None = None
+) -> dict:
     """Everything the page needs to draw the scene: the composed WebGL2 shader, the controls
     panel, the uniforms for the scene's values, the camera."""
     compiled = compiled or codegen.compile_sdf(scene.sdf)
@@ -98,7 +103,7 @@ class Viewer:
     def load(self) -> bool:
         """(Re)load the scene; True on success. A failure keeps the last good payload."""
         with self._lock:
-            for mod in self._local_modules:     # a scene's helpers are re-imported fresh
+            for mod in self._local_modules:  # a scene's helpers are re-imported fresh
                 sys.modules.pop(mod, None)
             before = set(sys.modules)
             try:
@@ -191,11 +196,17 @@ class Viewer:
 
             waiter = asyncio.ensure_future(stop_or_restart())
             try:
-                async for _changes in awatch(*dirs, watch_filter=only_watched, debounce=400,
-                                             step=40, stop_event=restart, recursive=False):
+                async for _changes in awatch(
+                    *dirs,
+                    watch_filter=only_watched,
+                    debounce=400,
+                    step=40,
+                    stop_event=restart,
+                    recursive=False,
+                ):
                     await self.reload()
                     if {str(Path(p).parent) for p in self.watched} != watching:
-                        break      # a new local module in another folder: watch it too
+                        break  # a new local module in another folder: watch it too
             finally:
                 waiter.cancel()
 
@@ -204,8 +215,9 @@ class Viewer:
         """Validate the page's state against the scene, then write <scene>.view.json."""
         if self.scene is None:
             raise SceneError("the scene has not loaded yet; nothing to save")
-        doc = ctl.view_document(values, camera, view, self.scene_path.name
-                                if self.scene_path else None)
+        doc = ctl.view_document(
+            values, camera, view, self.scene_path.name if self.scene_path else None
+        )
         ctl.apply_view_document(copy_scene(self.scene), doc)
         out = ctl.view_file_for(self.scene_path)
         atomic_write_bytes(out, ctl.view_json(doc).encode())
@@ -216,12 +228,17 @@ def copy_scene(scene: Scene) -> Scene:
     """A copy whose settings can change without touching `scene` (the SDF tree is shared:
     applying values builds new nodes, it never edits them)."""
     return dataclasses.replace(
-        scene, camera=copy.copy(scene.camera), lights=[copy.copy(x) for x in scene.lights],
-        fog=copy.copy(scene.fog), shading=copy.copy(scene.shading),
-        param_values=dict(scene.param_values))
+        scene,
+        camera=copy.copy(scene.camera),
+        lights=[copy.copy(x) for x in scene.lights],
+        fog=copy.copy(scene.fog),
+        shading=copy.copy(scene.shading),
+        param_values=dict(scene.param_values),
+    )
 
 
 # ---- message validation -------------------------------------------------------------------
+
 
 class BadMessage(ValueError):
     pass
@@ -271,8 +288,9 @@ def parse_message(text) -> dict:
     if not isinstance(cam, dict) or set(cam) - {"position", "target", "up", "fov"}:
         raise BadMessage('"camera" must be an object of position, target, up, fov')
     for k in ("position", "target", "up"):
-        if k in cam and not (isinstance(cam[k], list) and len(cam[k]) == 3
-                             and all(_is_number(x) for x in cam[k])):
+        if k in cam and not (
+            isinstance(cam[k], list) and len(cam[k]) == 3 and all(_is_number(x) for x in cam[k])
+        ):
             raise BadMessage(f"camera.{k} must be 3 numbers")
     if "fov" in cam and not _is_number(cam["fov"]):
         raise BadMessage("camera.fov must be a number")
@@ -284,6 +302,7 @@ def parse_message(text) -> dict:
 
 
 # ---- the app --------------------------------------------------------------------------------
+
 
 def _is_loopback(host: str) -> bool:
     if host == "localhost":
@@ -304,15 +323,20 @@ def create_app(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True):
 
     loopback = _is_loopback(host)
     allowed_hosts = ["127.0.0.1", "localhost", "::1", "[::1]"] if loopback else ["*"]
-    headers = {"Content-Security-Policy": CSP, "X-Content-Type-Options": "nosniff",
-               "Cache-Control": "no-store", "Referrer-Policy": "no-referrer"}
+    headers = {
+        "Content-Security-Policy": CSP,
+        "X-Content-Type-Options": "nosniff",
+        "Cache-Control": "no-store",
+        "Referrer-Policy": "no-referrer",
+    }
 
     def not_found():
         return PlainTextResponse("not found", status_code=404, headers=headers)
 
     async def index(request):
-        return Response(static_text("index.html"), media_type=STATIC_FILES["index.html"],
-                        headers=headers)
+        return Response(
+            static_text("index.html"), media_type=STATIC_FILES["index.html"], headers=headers
+        )
 
     async def static(request):
         name = request.path_params["name"]
@@ -322,8 +346,9 @@ def create_app(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True):
 
     async def api_scene(request):
         if viewer.payload is None:
-            return JSONResponse({"type": "error", "message": viewer.error}, status_code=503,
-                                headers=headers)
+            return JSONResponse(
+                {"type": "error", "message": viewer.error}, status_code=503, headers=headers
+            )
         return JSONResponse(viewer.payload, headers=headers)
 
     async def fallback(request):
@@ -367,8 +392,7 @@ def create_app(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True):
         if msg["type"] == "ping":
             return {"type": "pong"}
         try:
-            out = await asyncio.to_thread(viewer.save, msg["values"], msg["camera"],
-                                          msg["view"])
+            out = await asyncio.to_thread(viewer.save, msg["values"], msg["camera"], msg["view"])
         except SceneError as e:
             return {"type": "save_failed", "message": str(e)}
         except OSError as e:
@@ -389,15 +413,23 @@ def create_app(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True):
                 with contextlib.suppress(asyncio.CancelledError, Exception):
                     await asyncio.wait_for(task, 3)
 
-    routes = [Route("/", index), Route("/index.html", index),
-              Route("/static/{name}", static), Route("/api/scene", api_scene),
-              WebSocketRoute("/ws", ws_endpoint),
-              Route("/{rest:path}", fallback)]
-    return Starlette(routes=routes, lifespan=lifespan,
-                     middleware=[Middleware(TrustedHostMiddleware, allowed_hosts=allowed_hosts)])
+    routes = [
+        Route("/", index),
+        Route("/index.html", index),
+        Route("/static/{name}", static),
+        Route("/api/scene", api_scene),
+        WebSocketRoute("/ws", ws_endpoint),
+        Route("/{rest:path}", fallback),
+    ]
+    return Starlette(
+        routes=routes,
+        lifespan=lifespan,
+        middleware=[Middleware(TrustedHostMiddleware, allowed_hosts=allowed_hosts)],
+    )
 
 
 # ---- running ----------------------------------------------------------------------------------
+
 
 def bind_socket(host: str, port: int) -> socket.socket:
     """A listening socket, so 'port in use' is a clear error before anything starts."""
@@ -418,9 +450,15 @@ def bind_socket(host: str, port: int) -> socket.socket:
 def make_server(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True):
     import uvicorn
 
-    config = uvicorn.Config(create_app(viewer, host, watch), log_level="warning",
-                            ws_max_size=4 * MAX_MESSAGE, ws_ping_interval=None,
-                            lifespan="on", timeout_graceful_shutdown=2, access_log=False)
+    config = uvicorn.Config(
+        create_app(viewer, host, watch),
+        log_level="warning",
+        ws_max_size=4 * MAX_MESSAGE,
+        ws_ping_interval=None,
+        lifespan="on",
+        timeout_graceful_shutdown=2,
+        access_log=False,
+    )
     return uvicorn.Server(config)
 
 
@@ -444,12 +482,14 @@ class RunningServer:
         self.viewer.close()
 
 
-def start_in_thread(viewer: Viewer, host: str = "127.0.0.1", port: int = 0,
-                    watch: bool = True) -> RunningServer:
+def start_in_thread(
+    viewer: Viewer, host: str = "127.0.0.1", port: int = 0, watch: bool = True
+) -> RunningServer:
     sock = bind_socket(host, port)
     server = make_server(viewer, host, watch)
-    thread = threading.Thread(target=lambda: asyncio.run(server.serve(sockets=[sock])),
-                              name="sdfray-view", daemon=True)
+    thread = threading.Thread(
+        target=lambda: asyncio.run(server.serve(sockets=[sock])), name="sdfray-view", daemon=True
+    )
     thread.start()
     while not server.started and thread.is_alive():
         threading.Event().wait(0.01)
@@ -458,17 +498,24 @@ def start_in_thread(viewer: Viewer, host: str = "127.0.0.1", port: int = 0,
     return RunningServer(viewer, server, thread, sock.getsockname()[1], host)
 
 
-def serve(scene_path: str | None, load: Callable[[], Scene], *, host: str = "127.0.0.1",
-          port: int = 8800, open_browser: bool = True) -> None:
+def serve(
+    scene_path: str | None,
+    load: Callable[[], Scene],
+    *,
+    host: str = "127.0.0.1",
+    port: int = 8800,
+    open_browser: bool = True,
+) -> None:
     """`sdfray view`: serve until Ctrl-C."""
     viewer = Viewer(scene_path, load)
     if not viewer.load():
-        print(f"sdfray view: {viewer.error} (fix the file; the page will update)",
-              file=sys.stderr)
+        print(f"sdfray view: {viewer.error} (fix the file; the page will update)", file=sys.stderr)
     if not _is_loopback(host):
-        print(f"sdfray view: warning: listening on {host}: anyone who can reach this machine "
-              f"can see the scene and save {ctl.view_file_for(scene_path).name}",
-              file=sys.stderr)
+        print(
+            f"sdfray view: warning: listening on {host}: anyone who can reach this machine "
+            f"can see the scene and save {ctl.view_file_for(scene_path).name}",
+            file=sys.stderr,
+        )
     sock = bind_socket(host, port)
     shown = host if ":" not in host else f"[{host}]"
     if host in ("0.0.0.0", "::"):

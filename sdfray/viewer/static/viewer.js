@@ -202,7 +202,8 @@ function draw(scale = currentScale()) {
   S.lastMs = performance.now() - t0;
   S.frames += 1;
   const frac = scale === 1 ? '' : ` @${scale === 0.5 ? '½' : scale === 0.25 ? '¼' : scale}`;
-  $('#fps').textContent = `${S.lastMs.toFixed(1)} ms · ${Math.min(999, 1000 / Math.max(S.lastMs, 1e-3)).toFixed(0)} fps · ${w}×${h}${frac}`;
+  const fps = Math.min(999, 1000 / Math.max(S.lastMs, 1e-3));
+  $('#fps').textContent = `${S.lastMs.toFixed(1)} ms · ${fps.toFixed(fps < 10 ? 1 : 0)} fps · ${w}×${h}${frac}`;
   return [w, h];
 }
 
@@ -382,14 +383,14 @@ function buildControl(c) {
     return v === null || v === undefined ? S.values[c.fallback] : v;
   };
   const pair = numberPair(c, effective, (v, source) => setValue(path, v, source));
-  const row = el('div', { class: 'row range', 'data-path': path, title }, el('label', { text: c.label }), pair.range, pair.num);
   let auto = null;
-  if (c.nullable) {
-    auto = el('button', { type: 'button', class: 'auto', title: `follow ${c.fallback}` , text: 'auto' });
+  let label = el('label', { text: c.label });
+  if (c.nullable) {   // "auto": follow the shared value (a light's k -> shading.shadow_k)
+    auto = el('button', { type: 'button', class: 'auto', title: `follow ${c.fallback}`, text: 'auto' });
     auto.addEventListener('click', () => setValue(path, null, 'input'));
-    row.append(auto);
-    row.classList.add('nullable');
+    label = el('div', { class: 'label-cell' }, label, auto);
   }
+  const row = el('div', { class: 'row range', 'data-path': path, title }, label, pair.range, pair.num);
   rows.set(path, { sync: (source) => {
     pair.sync(source);
     if (auto) auto.classList.toggle('on', S.values[path] === null || S.values[path] === undefined);

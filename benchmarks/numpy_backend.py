@@ -56,7 +56,8 @@ def main(argv=None) -> int:
         gl, renderer = None, f"unavailable ({e})"
     print(
         f"default scene; {platform.processor() or platform.machine()}, "
-        f"{os.cpu_count()} CPUs; numpy {np.__version__}; GL: {renderer}"
+        f"{os.cpu_count()} CPUs (load {os.getloadavg()[0]:.1f}); numpy {np.__version__}; "
+        f"GL: {renderer}"
     )
     rows = []
     for w, h in sizes:

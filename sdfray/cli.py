@@ -235,8 +235,16 @@ def run_sweep(args):
 
 # ---- view / export ----------------------------------------------------------------------
 
+def _hide_backend(p):
+    """view and export draw in the browser: --backend (shared with render) means nothing."""
+    for action in p._actions:
+        if "--backend" in action.option_strings:
+            action.help = argparse.SUPPRESS
+
+
 def configure_view(p):
     add_scene_arguments(p)
+    _hide_backend(p)
     p.add_argument("--host", default="127.0.0.1",
                    help="address to listen on (default 127.0.0.1: this machine only)")
     p.add_argument("--port", type=int, default=8800, help="port (default 8800; 0: any free one)")
@@ -257,6 +265,7 @@ def run_view(args):
 
 def configure_export(p):
     add_scene_arguments(p)
+    _hide_backend(p)
     p.add_argument("--html", metavar="FILE", help="one self-contained HTML viewer (file:// ok)")
     p.add_argument("--shadertoy", metavar="FILE", help="a Shadertoy image shader (mainImage)")
     p.add_argument("--glsl", metavar="FILE", help="a GLSL 4.30 fragment shader")

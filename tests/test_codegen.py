@@ -86,10 +86,18 @@ def test_single_primitive():
         "vec2 d1 = vec2(sdSphere(p, 2.0), 0.0);",
         "return d1;",
     ]
+    # no smooth boolean: the material is the nearest side's, read from sceneSDF's id
     assert body(compile_sdf(sr.sphere(2)).glsl, "Surface sceneMaterial") == [
-        "Surface d1 = surfaceOf(sdSphere(p, 2.0), 0);",
-        "return d1;",
+        "vec2 d = sceneSDF(p);",
+        "return surfaceOf(d.x, int(d.y));",
     ]
+
+
+def test_material_walk_only_when_a_smooth_boolean_blends():
+    hard = sr.sphere(1).material(color="#ff0000") | sr.box(1)
+    smooth = sr.union(sr.sphere(1), sr.box(1), k=sr.Param("k", 0.0, 0.0, 1.0))
+    assert "surfUnion" not in compile_sdf(hard).glsl
+    assert "surfSmoothUnion" in compile_sdf(smooth).glsl    # a Param k may become > 0
 
 
 def test_domain_operators_chain_points_and_bounds():

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 from _oracle import compare_distances, compare_images
 
-from sdfray.scene.scene import VIEWS
+from sdfray.scene.scene import VIEWS, Shading
 from sdfray.scene.sdf import OPS
 
 CORPUS_DIR = Path(__file__).parent / "corpus"
@@ -31,24 +31,30 @@ def load(name: str):
     return _loaded[name]
 
 
-def test_corpus_is_large_enough_and_covers_every_operation():
+def test_corpus_is_large_enough_and_covers_everything():
     assert len(CORPUS) >= 24
-    used, smooth, limited, euler_or_orient = set(), set(), False, set()
+    used, smooth, light_counts, kinds, off = set(), set(), set(), set(), set()
+    limited, params = False, 0
     for name in NAMES:
         scene, _ = load(name)
         for node in scene.sdf.walk():
             used.add(node.op)
-            if node.spec.kind == "combine" and (
-                not isinstance(node.args["k"], float) or node.args["k"] > 0
-            ):
+            k = node.args.get("k") if node.spec.kind == "combine" else 0.0
+            if not isinstance(k, float) or k > 0:
                 smooth.add(node.op)
-            if node.op == "repeat" and node.args["count"] is not None:
-                limited = True
+            limited |= node.op == "repeat" and node.args["count"] is not None
+        light_counts.add(len(scene.lights))
+        kinds |= {light.kind for light in scene.lights}
+        off |= {t for t in Shading.TOGGLES if getattr(scene.shading, t) != (t != "hard_shadows")}
+        params += bool(scene.params())
     ops = {n for n, s in OPS.items() if s.kind in ("primitive", "combine", "domain")}
     assert ops - used == set(), f"no corpus scene uses {sorted(ops - used)}"
     assert smooth == {"union", "intersection", "difference"}, smooth
     assert limited, "no corpus scene uses a limited repeat"
-    del euler_or_orient
+    assert {1, 2, 3, 4} <= light_counts and kinds == {"point", "directional"}
+    assert off == set(Shading.TOGGLES), f"toggles never flipped: {set(Shading.TOGGLES) - off}"
+    assert params, "no corpus scene has a Param"
+    # every view: test_view renders corpus/views.py in each of them
 
 
 @pytest.mark.parametrize("name", NAMES)

@@ -241,6 +241,23 @@ def test_number_keys_pick_view_modes(page, scene_file, key, view):
     assert_matches(view, page.capture(), headless(scene_file, view=view))
 
 
+def test_default_scene_matches_headless(browser):
+    """`sdfray view` with no SCENE: the built-in still life, every view a person picks first."""
+    from sdfray.default_scene import default_scene
+
+    running = start_in_thread(Viewer(None))
+    p = Page(new_context(browser), running.url + f"#size={W}x{H}")
+    try:
+        scene = default_scene()
+        for view in ("beauty", "normals", "shadow"):
+            p.js(f"window.sdfray.setValue('view', '{view}')")
+            assert_matches(f"default_{view}", p.capture(), scene.render(W, H, view=view))
+        assert p.errors == []
+    finally:
+        p.close()
+        running.stop()
+
+
 def test_browser_uniforms_equal_the_scenes(page, scene_file):
     """Every uniform the page sets equals what scene_uniforms gives for the Scene with the
     page's saved values applied (float32-exact): the browser state maps back exactly."""
@@ -308,6 +325,13 @@ def test_fog_slider_changes_far_pixels_more_than_near_ones(page, scene_file):
     near, far = change[depth < 6.5], change[(depth > 12) & (depth < 19)]
     assert near.size > 500 and far.size > 500
     assert far.mean() > 2.0 * near.mean() and far.mean() > 10, (far.mean(), near.mean())
+    # the slider keeps the focus; a number key still picks a view (7: the fog amount)
+    assert page.js("document.activeElement.type") == "range"
+    frames = page.js("window.sdfray.frames")
+    page.page.keyboard.press("7")
+    page.wait("n => window.sdfray.frames > n", frames)
+    assert page.js("document.activeElement.type") == "range"
+    assert_matches("fog_view", page.capture(), headless(scene_file, {"fog.density": 0.1}, "fog"))
 
 
 def test_material_slider_changes_only_that_material(page, scene_file):

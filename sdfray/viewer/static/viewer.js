@@ -512,8 +512,10 @@ canvas.addEventListener('wheel', (e) => {
 }, { passive: false });
 
 document.addEventListener('keydown', (e) => {
-  const t = e.target;
-  if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA')) return;
+  const t = e.target;   // digits typed into a number box or a list are theirs; after a slider not
+  const typing = t && (t.tagName === 'SELECT' || t.tagName === 'TEXTAREA'
+    || (t.tagName === 'INPUT' && !['range', 'checkbox', 'color', 'button'].includes(t.type)));
+  if (typing) return;
   if (e.ctrlKey || e.metaKey || e.altKey || !S.payload) return;
   if (/^[0-9]$/.test(e.key)) {
     const views = S.payload.views;

@@ -201,6 +201,7 @@ def full(args):
             c["fp32_card"], c["fp32_tflops"] = card, tflops
             c["fp32_bound_ms"] = c["total"] * CHAPTER_FLOPS_PER_EVAL / (tflops * 1e12) * 1e3
         results["counted"][size] = c
+    results["load_average_end"] = os.getloadavg()
     name = args.name or machine_name(renderer)
     RESULTS.mkdir(parents=True, exist_ok=True)
     (RESULTS / f"{name}.json").write_text(json.dumps(results, indent=2))
@@ -266,9 +267,14 @@ def report(results) -> str:
     s = "1920x1080"
     sc, hc = _run(results, "sdfray-compute", s), _run(results, "hand-compute", s)
     nb, npy = _run(results, "numba", s), _run(results, "numpy", s)
+    sb = _run(results, "sdfray-compute-baked", s)
     if sc and hc:
         ratio = sc["render_ms"]["median"] / hc["render_ms"]["median"]
         lines.append(f"- sdfray compute / hand-written compute = {ratio:.2f} (target <= 1.10)")
+    if sb and hc:
+        ratio = sb["render_ms"]["median"] / hc["render_ms"]["median"]
+        lines.append(f"- sdfray compute, specialised (--specialize) / hand-written compute = "
+                     f"{ratio:.2f}")
         lines.append(
             f"- sdfray frame-to-host = {sc['to_host_ms']['median']:.2f} ms "
             "(target <= 1.0 ms on the GPU)"
@@ -383,7 +389,15 @@ def main(argv=None):
     )
     ap.add_argument("--name", help="results file name (default: from the GL renderer)")
     ap.add_argument("--no-plot", action="store_true")
+    ap.add_argument("--report", metavar="JSON", help="rewrite the table and plot of a results file")
     args = ap.parse_args(argv)
+    if args.report:
+        path = Path(args.report)
+        results = json.loads(path.read_text())
+        path.with_suffix(".md").write_text(report(results))
+        plot(results, path.stem)
+        print(report(results))
+        return
     full(args) if args.full else quick(args)
 
 

@@ -16,10 +16,16 @@ STAGES = ("march", "normal", "shadow", "ao")
 
 def instrumented_source(scene) -> str:
     compiled = codegen.compile_sdf(scene.sdf)
-    glsl = compiled.glsl.replace("vec2 sceneSDF(vec3 p) {", "vec2 sceneSDFUncounted(vec3 p) {")
-    glsl += (
-        "\nint g_evals = 0;\nvec2 sceneSDF(vec3 p) { g_evals++; return sceneSDFUncounted(p); }\n"
+    counter = (
+        "int g_evals = 0;\nvec2 sceneSDF(vec3 p) { g_evals++; return sceneSDFUncounted(p); }\n\n"
     )
+    glsl = compiled.glsl.replace("vec2 sceneSDF(vec3 p) {", "vec2 sceneSDFUncounted(vec3 p) {")
+    # the counting wrapper goes before sceneMaterial, which may call sceneSDF
+    glsl = glsl.replace(
+        "Surface sceneMaterial(vec3 p) {", counter + "Surface sceneMaterial(vec3 p) {"
+    )
+    if "g_evals++" not in glsl:
+        raise RuntimeError("the generated scene no longer has the shape count.py expects")
     counted = replace(compiled, glsl=glsl)
     main = (Path(__file__).parent / "peers" / "count_main.glsl").read_text()
     parts = [

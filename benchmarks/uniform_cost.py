@@ -30,15 +30,19 @@ GROUPS = {
         "u_maxDist",
     ],
     "features+view": ["u_features", "u_view"],
+    "march/shadow/AO constants": ["u_maxSteps", "u_shadowSteps", "u_aoSamples", "u_lightCount",
+                                  "u_shadowMint", "u_shadowMinStep", "u_shadowMaxStep",
+                                  "u_shadowHitEps", "u_hitEps", "u_maxDist", "u_normalEps",
+                                  "u_aoStart", "u_aoStep", "u_aoDecay", "u_aoStrength",
+                                  "u_shadowMaxDist"],
 }
 
 
 # structural experiments: what else costs, beyond uniforms (text substitutions)
 STRUCTURAL = {
-    "material from id": ("    Surface s = sceneMaterial(p);",
-                         "    Surface s = surfaceOf(0.0, int(sceneSDF(p).y));"),
-    "no Lighting struct": ("    r.shadow = u_lightCount > 0 ? r.shadow / float(u_lightCount) : 1.0;",
-                           "    r.shadow = 1.0; r.diffuse = vec3(0.0); r.specular = vec3(0.0);"),
+    "one light accumulator": (open(".exp/old_shade.txt").read(), open(".exp/new_shade.txt").read()),
+    "no shadow view sum": ("    r.shadow = shadowWeight > 0.0 ? r.shadow / shadowWeight : 1.0;",
+                           "    r.shadow = 1.0;"),
 }
 
 
@@ -73,6 +77,7 @@ def main(argv=None):
     for name, (old, new) in STRUCTURAL.items():
         if old in base:
             variants[f"baked + {name}"] = bake(base.replace(old, new), u, scalars)
+            variants[f"uniforms + {name}"] = base.replace(old, new)
     variants["hand-written"] = hand
     tex = ctx.texture((w, h), 4, dtype="f1")
     progs = {}

@@ -11,23 +11,10 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from sdfray.viewer import headless
 from sdfray.viewer.server import Viewer, start_in_thread
 
 OUT = Path(__file__).parent / "images" / "viewer.png"
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = [
-    "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader",
-    "--no-sandbox",
-    "--disable-gpu-sandbox",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--disable-quic",
-    "--disable-default-apps",
-    "--hide-scrollbars",
-]
 VIEWPORT = {"width": 1280, "height": 720}
 
 
@@ -37,7 +24,7 @@ def main() -> int:
     running = start_in_thread(Viewer(None))
     try:
         with sync_playwright() as pw:
-            browser = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+            browser = headless.launch(pw)
             page = browser.new_page(viewport=VIEWPORT, device_scale_factor=1)
             errors = []
             page.on("console", lambda m: m.type == "error" and errors.append(m.text))

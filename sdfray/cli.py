@@ -102,6 +102,9 @@ def configure_render(p):
                    help="image size in pixels (default: 1280x720)")
     p.add_argument("--view", default="beauty", choices=VIEWS,
                    help="what to show: the lit picture or one technique alone")
+    p.add_argument("--specialize", action="store_true",
+                   help="bake every scalar setting into the GL shader: faster frames for big "
+                        "renders, one compile per set of values")
 
 
 def run_render(args):
@@ -112,7 +115,8 @@ def run_render(args):
     out = check_output(args.output)
     w, h = args.size
     t0 = time.perf_counter()
-    image = render_scene(scene, w, h, view=args.view, backend=args.backend)
+    image = render_scene(scene, w, h, view=args.view, backend=args.backend,
+                         specialize=args.specialize)
     try:
         write_png(out, image)
     except OSError as e:   # permissions, a full disk: the old file is kept (atomic write)

@@ -36,6 +36,23 @@ def gl(gl_renderer):
     assert err == "GL_NO_ERROR", f"GL error after test: {err}"
 
 
+def glslang_check(path, stage: str | None = None) -> None:
+    """Compile a shader file with glslangValidator (Debian: glslang-tools, which `make test`
+    installs) and fail the test with its log when the shader is rejected."""
+    import shutil
+    import subprocess
+
+    exe = shutil.which("glslangValidator")
+    if exe is None:
+        pytest.fail(
+            "glslangValidator is required (Debian/Ubuntu: apt-get install glslang-tools; "
+            "`make test` installs it)"
+        )
+    cmd = [exe] + (["-S", stage] if stage else []) + [str(path)]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, f"glslangValidator rejected {path}:\n{res.stdout}{res.stderr}"
+
+
 def psnr(a: np.ndarray, b: np.ndarray) -> float:
     mse = np.mean((a.astype(np.float64) - b.astype(np.float64)) ** 2)
     return float("inf") if mse == 0 else 10.0 * np.log10(255.0**2 / mse)

@@ -5,10 +5,8 @@ hard requirement: without it this test fails, it is not skipped."""
 
 from __future__ import annotations
 
-import shutil
-import subprocess
-
 import pytest
+from conftest import glslang_check
 
 import sdfray as sr
 from sdfray import codegen
@@ -79,16 +77,6 @@ def test_the_scene_uses_everything():
         assert fn in glsl, fn
 
 
-def glslang() -> str:
-    exe = shutil.which("glslangValidator")
-    if exe is None:
-        pytest.fail(
-            "glslangValidator is required (Debian/Ubuntu: apt-get install glslang-tools; "
-            "`make test` installs it)"
-        )
-    return exe
-
-
 @pytest.mark.parametrize(
     ("entry", "stage", "version"),
     [
@@ -102,10 +90,7 @@ def test_composed_shader_compiles_with_glslang(tmp_path, entry, stage, version):
     assert source.startswith(version + "\n")
     path = tmp_path / f"everything_{entry}.{stage}"
     path.write_text(source)
-    res = subprocess.run([glslang(), str(path)], capture_output=True, text=True, timeout=120)
-    assert res.returncode == 0, (
-        f"glslangValidator failed on the {entry} shader:\n{res.stdout}{res.stderr}"
-    )
+    glslang_check(path)
 
 
 @pytest.mark.parametrize("entry", ["compute", "webgl"])
@@ -115,8 +100,7 @@ def test_large_scene_compiles_with_glslang(tmp_path, entry):
     source = codegen.compose(codegen.compile_sdf(tree), entry)
     path = tmp_path / f"large.{'comp' if entry == 'compute' else 'frag'}"
     path.write_text(source)
-    res = subprocess.run([glslang(), str(path)], capture_output=True, text=True, timeout=120)
-    assert res.returncode == 0, f"{res.stdout}{res.stderr}"
+    glslang_check(path)
 
 
 def test_glslang_rejects_a_broken_shader(tmp_path):
@@ -125,8 +109,8 @@ def test_glslang_rejects_a_broken_shader(tmp_path):
     broken = source + "\nfloat bad() { return 1; }\n"  # fine in GLSL 4.30, not in ES
     path = tmp_path / "broken.frag"
     path.write_text(broken)
-    res = subprocess.run([glslang(), str(path)], capture_output=True, text=True, timeout=120)
-    assert res.returncode != 0 and "ERROR" in res.stdout
+    with pytest.raises(AssertionError, match="ERROR"):
+        glslang_check(path)
 
 
 def test_the_gl_driver_compiles_it_too(gl):

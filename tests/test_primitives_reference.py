@@ -12,13 +12,12 @@ from __future__ import annotations
 
 import math
 import re
-import shutil
-import subprocess
 import zlib
 from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import glslang_check
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -654,10 +653,6 @@ def _shader_300es():
     "filename,source", [("prims.comp", _shader_430), ("prims.frag", _shader_300es)]
 )
 def test_glsl_compiles(tmp_path, filename, source):
-    exe = shutil.which("glslangValidator")
-    if exe is None:
-        pytest.skip("glslangValidator not found on PATH (Debian/Ubuntu: apt install glslang-tools)")
     path = tmp_path / filename
     path.write_text(source(), encoding="utf-8")
-    res = subprocess.run([exe, str(path)], capture_output=True, text=True, timeout=60)
-    assert res.returncode == 0, f"glslangValidator failed on {filename}:\n{res.stdout}{res.stderr}"
+    glslang_check(path)

@@ -250,3 +250,26 @@ def test_save_writes_a_png(tmp_path, gl):
     assert np.array_equal(read_png(tmp_path / "x.png"), s.render(40, 24))
     png = s._repr_png_()
     assert png.startswith(b"\x89PNG\r\n\x1a\n")
+
+
+def test_specialized_program_bakes_settings_and_gives_the_same_picture(gl):
+    scene = default_scene()
+    live = scene.render(160, 90)
+    before = gl.compile_count
+    baked = scene.render(160, 90, specialize=True)
+    assert gl.compile_count == before + 1          # a program of its own
+    assert psnr(live, baked) >= 50, "baking constants must not change the picture"
+    scene.shading.ao_strength = 0.0                # a baked value changed: a new program
+    scene.render(160, 90, specialize=True)
+    assert gl.compile_count == before + 2
+    scene.render(160, 90)                          # the live program just takes the uniform
+    assert gl.compile_count == before + 2
+
+
+def test_bake_constants_turns_scalar_uniforms_into_consts():
+    from sdfray import codegen
+
+    src = "uniform float u_a;\nuniform int u_n;\nuniform vec3 u_v;\nuniform float u_keep;\n"
+    out = codegen.bake_constants(src, {"u_a": 0.5, "u_n": 64, "u_v": 1.0})
+    assert out == ("const float u_a = 0.5;\nconst int u_n = 64;\nuniform vec3 u_v;\n"
+                   "uniform float u_keep;\n")

@@ -22,31 +22,12 @@ from sdfray.loader import load_scene
 from sdfray.render.image import read_png
 from sdfray.scene.color import parse_color
 from sdfray.viewer import controls as ctl
+from sdfray.viewer import headless as chromium
 from sdfray.viewer.server import Viewer, start_in_thread
 
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = [
-    "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader",
-    "--no-sandbox",
-    "--disable-gpu-sandbox",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--disable-quic",
-    "--disable-default-apps",
-    "--disable-extensions",
-    "--mute-audio",
-]
 W, H = 320, 180
 MIN_PSNR = 40.0
 SCREENSHOTS = FAILURES / "screenshots"  # kept out of git with tests/_failures/
-
-pytestmark = pytest.mark.skipif(
-    not os.path.exists(CHROMIUM),
-    reason="Debian's chromium is not installed (make test installs it)",
-)
 
 SCENE = """\
 import sdfray as sr
@@ -76,7 +57,7 @@ def browser():
     from playwright.sync_api import sync_playwright
 
     pw = sync_playwright().start()
-    b = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+    b = chromium.launch(pw)
     yield b
     b.close()
     pw.stop()

@@ -6,11 +6,10 @@ from __future__ import annotations
 
 import json
 import re
-import shutil
-import subprocess
 
 import numpy as np
 import pytest
+from conftest import glslang_check
 
 import sdfray as sr
 from sdfray import codegen
@@ -325,7 +324,6 @@ def test_good_messages_parse():
 
 # ---- exports ----------------------------------------------------------------------------------
 
-GLSLANG = shutil.which("glslangValidator")
 SHADERTOY_HEADER = """#version 300 es
 precision highp float;
 precision highp int;
@@ -338,13 +336,9 @@ SHADERTOY_FOOTER = "\nvoid main() { mainImage(sdfrayShadertoyOut, gl_FragCoord.x
 
 
 def _validate(path):
-    r = subprocess.run(
-        [GLSLANG, "-S", "frag", str(path)], capture_output=True, text=True, timeout=60
-    )
-    assert r.returncode == 0, r.stdout + r.stderr
+    glslang_check(path, "frag")
 
 
-@pytest.mark.skipif(GLSLANG is None, reason="glslangValidator (Debian glslang-tools) missing")
 def test_exported_glsl_and_shadertoy_compile(param_scene_file, tmp_path, capsys):
     frag, toy = tmp_path / "s.frag", tmp_path / "s.glsl"
     assert (
@@ -388,7 +382,6 @@ def test_exported_glsl_and_shadertoy_compile(param_scene_file, tmp_path, capsys)
     _validate(wrapped)
 
 
-@pytest.mark.skipif(GLSLANG is None, reason="glslangValidator (Debian glslang-tools) missing")
 def test_webgl_shader_of_default_scene_is_valid_essl(tmp_path):
     scene = default_scene()
     src = tmp_path / "webgl.frag"

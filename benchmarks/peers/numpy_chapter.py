@@ -1,5 +1,6 @@
-"""The chapter scene in plain NumPy, as a Python user would write it: every pixel at once, a
-mask for the rays still marching. Same objects and constants as chapter.glsl."""
+"""The chapter scene in plain NumPy, as a Python user would write it: every pixel at once, and
+the marching loops work on the indices of the rays still going (so finished rays cost nothing).
+Same objects and constants as chapter.glsl."""
 
 from __future__ import annotations
 
@@ -18,18 +19,24 @@ def norm(v):
     return np.sqrt(np.sum(v * v, axis=-1))
 
 
-def scene_sdf_id(p):
+def object_distances(p):
+    """Ground plane, unit sphere, box, small sphere."""
     d0 = p[..., 1] + F(1.0)
     d1 = norm(p) - F(1.0)
     q = np.abs(p - np.array([-2.2, -0.4, 0.3], F)) - F(0.6)
     d2 = norm(np.maximum(q, F(0))) + np.minimum(np.max(q, axis=-1), F(0))
     d3 = norm(p - np.array([1.7, -0.6, 0.9], F)) - F(0.4)
-    ds = np.stack([d0, d1, d2, d3])
-    return ds.min(axis=0), ds.argmin(axis=0)
+    return d0, d1, d2, d3
 
 
 def scene_sdf(p):
-    return scene_sdf_id(p)[0]
+    d0, d1, d2, d3 = object_distances(p)
+    return np.minimum(np.minimum(d0, d1), np.minimum(d2, d3))
+
+
+def scene_sdf_id(p):
+    ds = np.stack(object_distances(p))
+    return ds.min(axis=0), ds.argmin(axis=0)
 
 
 def get_normal(p):
@@ -47,13 +54,13 @@ def get_normal(p):
 def soft_shadow(ro, rd, mint, maxt, k):
     res = np.ones(len(ro), F)
     t = np.full(len(ro), mint, F)
-    active = np.ones(len(ro), bool)
+    idx = np.arange(len(ro))
     for _ in range(64):
-        h = scene_sdf(ro + rd * t[:, None])
-        res = np.where(active, np.minimum(res, k * h / t), res)
-        t = np.where(active, t + np.clip(h, F(0.02), F(0.1)), t)
-        active &= ~((h < F(0.001)) | (t > maxt))
-        if not active.any():
+        h = scene_sdf(ro[idx] + rd[idx] * t[idx, None])
+        res[idx] = np.minimum(res[idx], k * h / t[idx])
+        t[idx] += np.clip(h, F(0.02), F(0.1))
+        idx = idx[~((h < F(0.001)) | (t[idx] > maxt[idx]))]
+        if len(idx) == 0:
             break
     return np.clip(res, F(0), F(1))
 
@@ -84,15 +91,14 @@ def render(width: int, height: int) -> np.ndarray:
     n_rays = len(rd)
     t = np.zeros(n_rays, F)
     hit = np.zeros(n_rays, bool)
-    active = np.ones(n_rays, bool)
+    idx = np.arange(n_rays)
     for _ in range(256):
-        h = scene_sdf(CAM + rd * t[:, None])
-        newly = active & (h < F(0.001))
-        hit |= newly
-        active &= ~newly
-        t = np.where(active, t + h, t)
-        active &= t <= F(100.0)
-        if not active.any():
+        h = scene_sdf(CAM + rd[idx] * t[idx, None])
+        hit[idx[h < F(0.001)]] = True
+        idx = idx[h >= F(0.001)]
+        t[idx] += h[h >= F(0.001)]
+        idx = idx[t[idx] <= F(100.0)]
+        if len(idx) == 0:
             break
     color = np.tile(FOG_COLOR, (n_rays, 1))
     idx = np.nonzero(hit)[0]

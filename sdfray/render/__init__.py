@@ -5,7 +5,8 @@ from __future__ import annotations
 BACKENDS = ("gl", "gl-compute", "gl-fragment", "numpy", "auto")
 
 
-def render_scene(scene, width: int, height: int, *, view: str = "beauty", backend: str = "gl"):
+def render_scene(scene, width: int, height: int, *, view: str = "beauty", backend: str = "gl",
+                 specialize: bool = False):
     from ..scene.errors import SceneError
     from ..scene.scene import VIEWS
 
@@ -33,6 +34,7 @@ def render_scene(scene, width: int, height: int, *, view: str = "beauty", backen
 
             print(f"sdfray: {e}; using the NumPy backend", file=sys.stderr)
             return render_reference(scene, width, height, view=view)
-        return renderer.render(scene, width, height, view=view)
+        return renderer.render(scene, width, height, view=view, specialize=specialize)
     mode = {"gl": "auto", "gl-compute": "compute", "gl-fragment": "fragment"}[backend]
-    return GLRenderer.shared().render(scene, width, height, view=view, mode=mode)
+    return GLRenderer.shared().render(scene, width, height, view=view, mode=mode,
+                                      specialize=specialize)

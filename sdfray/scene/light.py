@@ -15,6 +15,18 @@ def _vec(v, where):
     return tuple(float(x) for x in value_of(check_vector(v, 3, where)))
 
 
+def _validate_emission(light, where: str) -> None:
+    """Colour, intensity and shadow k: what every kind of light has."""
+    light.color = parse_color(value_of(light.color), f"{where}.color")
+    light.intensity = float(
+        value_of(check_number(light.intensity, f"{where}.intensity", nonnegative=True))
+    )
+    if light.shadow_k is not None:
+        light.shadow_k = float(
+            value_of(check_number(light.shadow_k, f"{where}.shadow_k", positive=True))
+        )
+
+
 @dataclass
 class PointLight:
     position: tuple = (4.0, 6.0, 3.0)
@@ -26,14 +38,7 @@ class PointLight:
 
     def validate(self, where: str):
         self.position = _vec(self.position, f"{where}.position")
-        self.color = parse_color(value_of(self.color), f"{where}.color")
-        self.intensity = float(
-            value_of(check_number(self.intensity, f"{where}.intensity", nonnegative=True))
-        )
-        if self.shadow_k is not None:
-            self.shadow_k = float(
-                value_of(check_number(self.shadow_k, f"{where}.shadow_k", positive=True))
-            )
+        _validate_emission(self, where)
 
 
 @dataclass
@@ -49,14 +54,7 @@ class DirectionalLight:
         self.direction = _vec(self.direction, f"{where}.direction")
         if sum(c * c for c in self.direction) < 1e-12:
             raise SceneError("must not be zero", f"{where}.direction")
-        self.color = parse_color(value_of(self.color), f"{where}.color")
-        self.intensity = float(
-            value_of(check_number(self.intensity, f"{where}.intensity", nonnegative=True))
-        )
-        if self.shadow_k is not None:
-            self.shadow_k = float(
-                value_of(check_number(self.shadow_k, f"{where}.shadow_k", positive=True))
-            )
+        _validate_emission(self, where)
 
 
 LIGHT_TYPES = {"point": PointLight, "directional": DirectionalLight}

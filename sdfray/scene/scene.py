@@ -188,18 +188,24 @@ class Scene:
 
     # ---- rendering (delegated to the runtimes) --------------------------------------------
     def render(self, width: int = 640, height: int = 360, *, view: str = "beauty",
-               backend: str = "gl"):
-        """The picture as a uint8 array (height, width, 3); row 0 is the top row."""
+               backend: str = "gl", specialize: bool = False):
+        """The picture as a uint8 array (height, width, 3); row 0 is the top row.
+
+        backend: "gl" (compute shader, fragment when GL < 4.3), "gl-compute", "gl-fragment",
+        "numpy" (no GL) or "auto". specialize=True bakes every scalar setting into the GL
+        program: faster frames, one compile per set of values (README "Performance")."""
         from ..render import render_scene
 
-        return render_scene(self, width, height, view=view, backend=backend)
+        return render_scene(self, width, height, view=view, backend=backend,
+                            specialize=specialize)
 
     def save(self, path, width: int = 1280, height: int = 720, *, view: str = "beauty",
-             backend: str = "gl"):
+             backend: str = "gl", specialize: bool = False):
         """Render and write a PNG atomically (a temporary file, then rename)."""
         from ..render.image import write_png
 
-        write_png(path, self.render(width, height, view=view, backend=backend))
+        write_png(path, self.render(width, height, view=view, backend=backend,
+                                    specialize=specialize))
 
     # ---- queries (NumPy, no GL) --------------------------------------------------------------
     def distance(self, points):

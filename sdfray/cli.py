@@ -102,9 +102,10 @@ def configure_render(p):
                    help="image size in pixels (default: 1280x720)")
     p.add_argument("--view", default="beauty", choices=VIEWS,
                    help="what to show: the lit picture or one technique alone")
-    p.add_argument("--specialize", action="store_true",
-                   help="bake every scalar setting into the GL shader: faster frames for big "
-                        "renders, one compile per set of values")
+    p.add_argument("--specialize", action=argparse.BooleanOptionalAction, default=True,
+                   help="bake the scene's scalar settings into the GL shader as constants "
+                        "(default: on; one frame per run has no program to reuse, and the "
+                        "frame is faster); --no-specialize keeps them uniforms")
 
 
 def run_render(args):

@@ -67,7 +67,9 @@ def test_render_a_python_scene(folder, capsys, gl):
     assert img.shape == (27, 48, 3)
     from sdfray.loader import load_scene
 
-    assert np.array_equal(img, load_scene("scene.py").render(48, 27))  # the scene, exactly
+    assert np.array_equal(
+        img, load_scene("scene.py").render(48, 27, specialize=True)
+    )  # the scene, exactly
 
 
 def test_render_the_default_scene(folder, capsys, gl):
@@ -75,7 +77,9 @@ def test_render_the_default_scene(folder, capsys, gl):
     assert code == 0
     from sdfray.default_scene import default_scene
 
-    assert np.array_equal(read_png(folder / "d.png"), default_scene().render(64, 36))
+    assert np.array_equal(
+        read_png(folder / "d.png"), default_scene().render(64, 36, specialize=True)
+    )
 
 
 def test_render_a_json_scene(folder, capsys, gl):
@@ -146,7 +150,7 @@ def test_set_changes_the_image(folder, capsys, gl):
     scene.camera.fov = 30.0
     scene.ambient = 0.4
     scene.validate()
-    assert np.array_equal(read_png(folder / "two.png"), scene.render(48, 27))
+    assert np.array_equal(read_png(folder / "two.png"), scene.render(48, 27, specialize=True))
 
 
 @pytest.mark.parametrize("flag", list(cli.TOGGLE_FLAGS))
@@ -413,7 +417,7 @@ def test_json_output_of_the_api_is_a_cli_input(folder, capsys, gl):
     (folder / "box.json").write_text(scene.to_json())
     assert json.loads((folder / "box.json").read_text())["schema"] == "sdfray.scene"
     assert run(["render", "box.json", "-o", "box.png", *SMALL], capsys)[0] == 0
-    assert np.array_equal(read_png(folder / "box.png"), scene.render(48, 27))
+    assert np.array_equal(read_png(folder / "box.png"), scene.render(48, 27, specialize=True))
 
 
 def test_a_syntax_error_in_an_imported_module_names_that_module(folder, capsys):
@@ -423,3 +427,18 @@ def test_a_syntax_error_in_an_imported_module_names_that_module(folder, capsys):
     line = one_line_error(err)
     assert code == 2
     assert line.startswith(f"sdfray: {folder / 'helper2.py'}:1: SyntaxError: "), line
+
+
+def test_render_specializes_by_default_and_can_keep_uniforms(folder):
+    """One frame per run: the CLI bakes the settings (same picture as the API's specialised
+    render); --no-specialize gives exactly the live-uniform program's picture."""
+    assert cli.main(["render", "-o", str(folder / "baked.png"), "--size", "64x36"]) == 0
+    assert (
+        cli.main(["render", "-o", str(folder / "live.png"), "--size", "64x36", "--no-specialize"])
+        == 0
+    )
+    from sdfray.default_scene import default_scene
+
+    scene = default_scene()
+    assert np.array_equal(read_png(folder / "baked.png"), scene.render(64, 36, specialize=True))
+    assert np.array_equal(read_png(folder / "live.png"), scene.render(64, 36))

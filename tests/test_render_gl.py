@@ -254,12 +254,13 @@ def test_save_writes_a_png(tmp_path, gl):
 
 def test_specialized_program_bakes_settings_and_gives_the_same_picture(gl):
     scene = default_scene()
+    scene.shading.ao_strength = 2.875   # a value no other test bakes: this program is new
     live = scene.render(160, 90)
     before = gl.compile_count
     baked = scene.render(160, 90, specialize=True)
     assert gl.compile_count == before + 1          # a program of its own
     assert psnr(live, baked) >= 50, "baking constants must not change the picture"
-    scene.shading.ao_strength = 0.0                # a baked value changed: a new program
+    scene.shading.ao_strength = 2.625              # a baked value changed: a new program
     scene.render(160, 90, specialize=True)
     assert gl.compile_count == before + 2
     scene.render(160, 90)                          # the live program just takes the uniform

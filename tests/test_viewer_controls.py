@@ -229,7 +229,7 @@ def test_render_params_applies_the_saved_file(param_scene_file, tmp_path, capsys
     expected = load(param_scene_file)
     ctl.apply_view_document(expected, doc)
     assert expected.camera.position == (1.5, 2.5, 6.0)
-    assert np.array_equal(read_png(out), expected.render(96, 54))
+    assert np.array_equal(read_png(out), expected.render(96, 54, specialize=True))
     assert not np.array_equal(read_png(out), load(param_scene_file).render(96, 54))
     # --set comes after --params
     assert (
@@ -250,7 +250,7 @@ def test_render_params_applies_the_saved_file(param_scene_file, tmp_path, capsys
         == 0
     )
     expected.set("params.radius", 0.5)
-    assert np.array_equal(read_png(out), expected.render(96, 54))
+    assert np.array_equal(read_png(out), expected.render(96, 54, specialize=True))
 
 
 @pytest.mark.parametrize(

@@ -273,8 +273,8 @@ def report(results) -> str:
         lines.append(f"- sdfray compute / hand-written compute = {ratio:.2f} (target <= 1.10)")
     if sb and hc:
         ratio = sb["render_ms"]["median"] / hc["render_ms"]["median"]
-        lines.append(f"- sdfray compute, specialised (--specialize) / hand-written compute = "
-                     f"{ratio:.2f}")
+        lines.append(f"- sdfray compute, specialised / hand-written compute = {ratio:.2f}")
+    if sc:
         lines.append(
             f"- sdfray frame-to-host = {sc['to_host_ms']['median']:.2f} ms "
             "(target <= 1.0 ms on the GPU)"
@@ -341,10 +341,12 @@ def plot(results, name):
     axes[0].set(
         xscale="log",
         yscale="log",
-        xlabel="megapixels",
+        xlabel="image size",
         ylabel="ms",
         title="Chapter scene: time vs resolution",
     )
+    axes[0].set_xticks(px, sizes, fontsize=7)
+    axes[0].minorticks_off()
     axes[0].legend(fontsize=7)
     g = results["growth"].get("primitives", [])
     if g:
@@ -365,6 +367,8 @@ def plot(results, name):
             ylabel="ms",
             title="sdfray compute, 640x360: step cap",
         )
+        axes[2].set_xticks([x["max_steps"] for x in g], [str(x["max_steps"]) for x in g])
+        axes[2].minorticks_off()
     fig.suptitle(results["renderer"], fontsize=9)
     fig.tight_layout()
     IMAGES.mkdir(parents=True, exist_ok=True)

@@ -30,19 +30,33 @@ GROUPS = {
         "u_maxDist",
     ],
     "features+view": ["u_features", "u_view"],
-    "march/shadow/AO constants": ["u_maxSteps", "u_shadowSteps", "u_aoSamples", "u_lightCount",
-                                  "u_shadowMint", "u_shadowMinStep", "u_shadowMaxStep",
-                                  "u_shadowHitEps", "u_hitEps", "u_maxDist", "u_normalEps",
-                                  "u_aoStart", "u_aoStep", "u_aoDecay", "u_aoStrength",
-                                  "u_shadowMaxDist"],
+    "march/shadow/AO constants": [
+        "u_maxSteps",
+        "u_shadowSteps",
+        "u_aoSamples",
+        "u_lightCount",
+        "u_shadowMint",
+        "u_shadowMinStep",
+        "u_shadowMaxStep",
+        "u_shadowHitEps",
+        "u_hitEps",
+        "u_maxDist",
+        "u_normalEps",
+        "u_aoStart",
+        "u_aoStep",
+        "u_aoDecay",
+        "u_aoStrength",
+        "u_shadowMaxDist",
+    ],
 }
 
 
 # structural experiments: what else costs, beyond uniforms (text substitutions)
 STRUCTURAL = {
-    "one light accumulator": (open(".exp/old_shade.txt").read(), open(".exp/new_shade.txt").read()),
-    "no shadow view sum": ("    r.shadow = shadowWeight > 0.0 ? r.shadow / shadowWeight : 1.0;",
-                           "    r.shadow = 1.0;"),
+    "no shadow view sum": (
+        "    r.shadow = shadowWeight > 0.0 ? r.shadow / shadowWeight : 1.0;",
+        "    r.shadow = 1.0;",
+    ),
 }
 
 

@@ -12,6 +12,7 @@ import sys
 import jinja2
 import numpy as np
 import pytest
+from _trees import everything
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -97,7 +98,7 @@ def test_material_walk_only_when_a_smooth_boolean_blends():
     hard = sr.sphere(1).material(color="#ff0000") | sr.box(1)
     smooth = sr.union(sr.sphere(1), sr.box(1), k=sr.Param("k", 0.0, 0.0, 1.0))
     assert "surfUnion" not in compile_sdf(hard).glsl
-    assert "surfSmoothUnion" in compile_sdf(smooth).glsl    # a Param k may become > 0
+    assert "surfSmoothUnion" in compile_sdf(smooth).glsl  # a Param k may become > 0
 
 
 def test_domain_operators_chain_points_and_bounds():
@@ -309,50 +310,6 @@ def test_material_uniforms():
 # ---- determinism --------------------------------------------------------------------------------
 
 
-def every_node_tree():
-    P = sr.Param
-    shapes = [
-        sr.sphere(P("r", 0.5, 0.1, 1.0)),
-        sr.box((1, 2, 3)),
-        sr.rounded_box(1, 0.1),
-        sr.plane(y=-1),
-        sr.torus(),
-        sr.capsule(),
-        sr.cylinder(),
-        sr.cone(),
-        sr.ellipsoid(),
-        sr.octahedron(),
-        sr.hex_prism(),
-        sr.tri_prism(),
-        sr.link(),
-        sr.capped_torus(),
-        sr.box_frame(),
-        sr.pyramid(),
-    ]
-    ops = [
-        lambda s: s.translate(x=1),
-        lambda s: s.rotate(30, (1, 1, 0)),
-        lambda s: s.rotate(euler=(10, 20, 30)),
-        lambda s: s.scale(P("s", 2.0, 0.5, 3.0)),
-        lambda s: s.orient("x"),
-        lambda s: s.repeat(3),
-        lambda s: s.repeat(3, count=(1, 0, 1)),
-        lambda s: s.mirror("xy"),
-        lambda s: s.twist(0.3),
-        lambda s: s.bend(0.2),
-        lambda s: s.elongate((0.5, 0, 0)),
-        lambda s: s.round(0.05),
-        lambda s: s.shell(0.02),
-        lambda s: s.material(color="#336699"),
-    ]
-    shapes = [op(s) for op, s in zip(ops * 2, shapes)]
-    tree = shapes[0]
-    for i, s in enumerate(shapes[1:]):
-        fn = (sr.union, sr.intersection, sr.difference)[i % 3]
-        tree = fn(tree, s, k=P("k", 0.2, 0.0, 1.0) if i % 2 else 0.0)
-    return tree
-
-
 DETERMINISM_SCRIPT = """
 import sys
 from sdfray import Scene, codegen
@@ -362,17 +319,17 @@ print(codegen.source_hash(codegen.compose(codegen.compile_sdf(tree))))
 
 
 def test_same_tree_same_source_same_hash():
-    a, b = compile_sdf(every_node_tree()), compile_sdf(every_node_tree())
+    a, b = compile_sdf(everything()), compile_sdf(everything())
     assert a.glsl == b.glsl and a.materials == b.materials and a.params == b.params
     assert codegen.source_hash(compose(a)) == codegen.source_hash(compose(b))
     assert len(codegen.source_hash(compose(a))) == 16
-    changed = compile_sdf(every_node_tree() | sr.sphere(1))
+    changed = compile_sdf(everything() | sr.sphere(1))
     assert codegen.source_hash(compose(changed)) != codegen.source_hash(compose(a))
 
 
 def test_source_is_the_same_in_every_process():
     """No dict/set ordering, id() or hash randomisation leaks into the generated code."""
-    tree = every_node_tree()
+    tree = everything()
     here = codegen.source_hash(compose(compile_sdf(tree)))
     text = sr.Scene(tree).to_json()
     for seed in ("1", "12345"):

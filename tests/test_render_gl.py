@@ -127,7 +127,11 @@ def test_8k_render(gl):
     img = scene.render(7680, 4320)
     seconds = time.perf_counter() - t0
     assert img.shape == (4320, 7680, 3) and img.dtype == np.uint8
-    assert np.array_equal(img, img[:, ::-1]), "the left and right halves differ"
+    # exact on llvmpipe; on a GPU fused multiply-adds can round x and -x differently (the exact
+    # check failed on an NVIDIA H200): allow a little, far less than a misplaced tile gives
+    mirror = np.abs(img.astype(np.int16) - img[:, ::-1]).max(axis=2)
+    print(f"mirror asymmetry: max {mirror.max()}, {(mirror > 0).mean():.2e} of pixels")
+    assert mirror.max() <= 2 and (mirror > 0).mean() < 1e-3, "the left and right halves differ"
     small = scene.render(960, 540)
     box = img.reshape(540, 8, 960, 8, 3).mean(axis=(1, 3)).round().astype(np.uint8)
     if psnr(box, small) < 35.0:

@@ -148,7 +148,9 @@ def test_normals_of_a_large_scene_match_a_small_one(gl):
     dirs = unit(np.random.default_rng(5).normal(size=(500, 3)))
     small_n = gl_normals(gl.ctx, sr.sphere(1.0), dirs)
     large_n = gl_normals(gl.ctx, large, dirs)
-    assert np.abs(large_n - small_n).max() < 1e-6
+    # bit-equal on llvmpipe; a GPU driver may round length() differently in the two programs,
+    # which the finite difference magnifies (3.7e-5 seen on an NVIDIA H200)
+    assert np.abs(large_n - small_n).max() < 1e-4
     assert np.linalg.norm(large_n - dirs, axis=1).max() < 1e-3
 
 

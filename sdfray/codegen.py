@@ -259,6 +259,11 @@ def scene_uniforms(scene: Scene, compiled: CompiledScene, width: int, height: in
     if view not in VIEWS:
         raise ValueError(f"unknown view {view!r}")
     sh, cam, fog = scene.shading, scene.camera, scene.fog
+    # the scene's own material values, slot 0 its default material (uniforms like the rest:
+    # changing one recompiles nothing and shifts no id)
+    materials = scene.materials()
+    if len(materials) != len(compiled.materials):
+        raise ShaderComposeError("the scene's materials do not match the compiled tree's")
     light_pos = [(0.0, 0.0, 0.0, 0.0)] * MAX_LIGHTS
     light_color = [(0.0, 0.0, 0.0)] * MAX_LIGHTS
     light_k = [sh.shadow_k] * MAX_LIGHTS
@@ -285,9 +290,9 @@ def scene_uniforms(scene: Scene, compiled: CompiledScene, width: int, height: in
         "u_fogDensity": fog.density, "u_fogColor": fog.color, "u_background": scene.background,
         "u_gamma": sh.gamma, "u_features": sh.features, "u_view": VIEWS.index(view),
         "u_depthMax": sh.depth_max,
-        "u_matColor": [m.color for m in compiled.materials],
-        "u_matShininess": [m.shininess for m in compiled.materials],
-        "u_matSpecular": [m.specular for m in compiled.materials],
+        "u_matColor": [m.color for m in materials],
+        "u_matShininess": [m.shininess for m in materials],
+        "u_matSpecular": [m.specular for m in materials],
     }
     for prm in scene.params():
         u[prm.uniform] = prm.value

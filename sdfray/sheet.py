@@ -158,7 +158,6 @@ class _Renderer:
         self.backend = backend
         self.gl = None
         if backend in ("gl", "gl-compute", "gl-fragment", "auto"):
-            from . import codegen
             from .render.gl import GLRenderer, GLUnavailable
 
             try:
@@ -174,13 +173,12 @@ class _Renderer:
                     "gl-compute": "compute",
                     "gl-fragment": "fragment",
                 }[backend]
-                self.compiled = codegen.compile_sdf(scene.sdf)
 
     def __call__(self, scene: Scene, width: int, height: int, view: str) -> np.ndarray:
         if self.gl is not None:
-            return self.gl.render(
-                scene, width, height, view=view, mode=self.mode, compiled=self.compiled
-            )
+            # every tile's tree compiles to the same source, so the GL program cache hands
+            # back one program; each tile's own settings and materials become its uniforms
+            return self.gl.render(scene, width, height, view=view, mode=self.mode)
         from .render import render_scene
 
         return render_scene(scene, width, height, view=view, backend=self.backend)

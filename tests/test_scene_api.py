@@ -395,3 +395,31 @@ def test_validate_normalises_types():
     assert scene.camera.position == (0.0, 1.0, 5.0) and scene.camera.target == (0.0, 0.0, 0.0)
     assert type(scene.camera.fov) is float and scene.ambient == (0.25, 0.25, 0.25)
     assert math.isclose(scene.camera.fov, 45.0)
+
+
+def test_materials_are_settable_by_id_in_codegen_order():
+    """materials[i].field paths (--set, sweep, the viewer's values) follow codegen's numbering;
+    the default material (id 0) is a slot of its own, so setting it shifts no id."""
+    from sdfray import codegen
+
+    red = sr.sphere(1).material(color=(1.0, 0.0, 0.0), shininess=8)
+    blue = sr.box(1).translate(x=2).material(color=(0.0, 0.0, 1.0))
+    scene = sr.Scene(red | blue | sr.plane(y=-1))
+    compiled = codegen.compile_sdf(scene.sdf)
+    assert scene.materials() == list(compiled.materials)
+    scene.set("materials[1].shininess", "64")
+    scene.set("materials[0].color", "#ff8000")
+    scene.set("materials[2].specular", "0")
+    mats = scene.materials()
+    assert mats[1].shininess == 64 and mats[1].color == (1.0, 0.0, 0.0)
+    assert mats[2].specular == 0 and mats[0].color[0] == 1.0
+    assert codegen.compile_sdf(scene.sdf).glsl == compiled.glsl       # uniforms only
+    u = codegen.scene_uniforms(scene, codegen.compile_sdf(scene.sdf), 8, 8)
+    assert u["u_matColor"][0] == mats[0].color and u["u_matShininess"][1] == 64
+    assert sr.Scene.from_json(scene.to_json()).materials() == mats
+    for path, value, message in [("materials[3].shininess", "1", "no such material"),
+                                 ("materials[1].glow", "1", "not a material setting"),
+                                 ("materials[1].shininess", "-1", "positive")]:
+        with pytest.raises(sr.SceneError, match=message):
+            scene.set(path, value)
+    assert scene.materials() == mats                                   # failures change nothing

@@ -163,7 +163,8 @@ def test_material_values_follow_compile_order(param_scene_file):
             "materials[2].specular": 0.0,
         },
     )
-    mats = codegen.compile_sdf(scene.sdf).materials
+    mats = scene.materials()
+    assert len(mats) == len(codegen.compile_sdf(scene.sdf).materials)  # ids never shift
     shininess = {m.shininess for m in mats}
     assert 5.0 in shininess and 64.0 not in shininess
     assert any(m.color == (1.0, 0.0, 0.0) for m in mats)

@@ -12,8 +12,9 @@ from .camera import Camera
 from .color import parse_color
 from .errors import SceneError
 from .light import MAX_LIGHTS, DirectionalLight, PointLight
+from .material import DEFAULT_MATERIAL, Material
 from .params import Param, check_number, value_of
-from .sdf import SDF, require_sdf
+from .sdf import SDF, deep_recursion, require_sdf
 
 
 @dataclass
@@ -108,6 +109,7 @@ class Scene:
     ambient: tuple | float = 0.15
     background: tuple | None = None      # None: the fog colour
     param_values: dict = field(default_factory=dict)   # overrides of Param values by name
+    default_material: Material = DEFAULT_MATERIAL   # material 0: shapes that have none
 
     def __post_init__(self):
         self.validate()
@@ -117,6 +119,9 @@ class Scene:
         for name, cls in (("camera", Camera), ("fog", Fog), ("shading", Shading)):
             if not isinstance(getattr(self, name), cls):
                 raise SceneError(f"expected a {cls.__name__}, got {getattr(self, name)!r}", name)
+        if not isinstance(self.default_material, Material):
+            raise SceneError(f"expected a Material, got {self.default_material!r}",
+                             "default_material")
         self.camera.validate()
         self.fog.validate()
         self.shading.validate()
@@ -150,8 +155,10 @@ class Scene:
 
     def set(self, path: str, value) -> None:
         """Set one value by path, as ``--set`` does: ``lights[0].position``, ``shading.shadow_k``,
-        ``camera.fov``, ``fog.density``, ``ambient``, ``params.radius``. Strings are parsed.
-        A value that fails validation raises SceneError and leaves the scene as it was."""
+        ``camera.fov``, ``fog.density``, ``ambient``, ``params.radius``, and
+        ``materials[i].shininess`` (i = the material id, as `materials()` lists them). Strings
+        are parsed. A value that fails validation raises SceneError and leaves the scene as
+        it was."""
         trial = copy.copy(self)   # try it on a copy first: validate() may reject it
         for name in ("camera", "lights", "fog", "shading", "param_values"):
             setattr(trial, name, copy.deepcopy(getattr(self, name)))
@@ -163,6 +170,9 @@ class Scene:
         if parts[0] == "params" and len(parts) == 2:
             self.param_values[parts[1]] = _parse_value(value, 0.0, path)
             self.validate()
+            return
+        if parts[0] == "materials":
+            self._set_material(parts, value, path)
             return
         obj, owner, key = self, None, None
         for part in parts:
@@ -184,6 +194,38 @@ class Scene:
             owner[key] = new
         else:
             setattr(owner, key, new)
+        self.validate()
+
+    def materials(self) -> list[Material]:
+        """The material table: id 0 is the default material, then each material of the tree
+        in the order codegen numbers them (first use, depth first)."""
+        tree = []   # as codegen numbers them: a tree material equal to the default is id 0
+        for node in self.sdf.walk():
+            m = node.args["material"] if node.op == "material" else None
+            if m is not None and m != DEFAULT_MATERIAL and m not in tree:
+                tree.append(m)
+        return [self.default_material, *tree]
+
+    def _set_material(self, parts: list, value, path: str) -> None:
+        names = [f.name for f in dataclasses.fields(Material)]
+        if len(parts) != 3 or not isinstance(parts[1], int) or parts[2] not in names:
+            raise SceneError(f"not a material setting (like materials[1].shininess; fields: "
+                             f"{', '.join(names)})", path)
+        index, name = parts[1], parts[2]
+        table = self.materials()
+        if index >= len(table):
+            raise SceneError(f"no such material (the scene has {len(table)}: "
+                             f"0..{len(table) - 1})", path)
+        old = table[index]
+        new_value = _parse_value(value, getattr(old, name), path)
+        try:
+            new = dataclasses.replace(old, **{name: new_value})
+        except SceneError as e:
+            raise SceneError(str(e).split(": ", 1)[-1], path) from None
+        if index == 0:   # the default material is a uniform slot of its own: ids never shift
+            self.default_material = new
+        else:
+            self.sdf = _replace_material(self.sdf, old, new)
         self.validate()
 
     # ---- rendering (delegated to the runtimes) --------------------------------------------
@@ -251,6 +293,18 @@ def _split_path(path: str) -> list:
     if not isinstance(parts[0], str):
         raise SceneError("not a setting path (like lights[0].position or shading.shadow_k)", path)
     return parts
+
+
+def _replace_material(node: SDF, old: Material, new: Material) -> SDF:
+    """The tree with every use of material `old` made `new` (unchanged subtrees are shared)."""
+    with deep_recursion():
+        kids = tuple(_replace_material(c, old, new) for c in node.children)
+    args = node.args
+    if node.op == "material" and args["material"] == old:
+        args = {"material": new}
+    if kids == node.children and args is node.args:
+        return node
+    return SDF(node.op, args, kids)
 
 
 def _field_names(obj) -> list[str]:

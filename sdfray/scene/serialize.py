@@ -85,6 +85,7 @@ def scene_to_dict(scene) -> dict:
         "ambient": list(scene.ambient),
         "background": list(scene.background),
         "params": dict(scene.param_values),
+        "default_material": dataclasses.asdict(scene.default_material),
     }
 
 
@@ -133,6 +134,7 @@ def scene_from_dict(d):
         ambient=d.get("ambient", 0.15),
         background=d.get("background"),
         param_values=dict(params),
+        default_material=_build(Material, d.get("default_material", {}), "default_material"),
     )
 
 

@@ -31,7 +31,6 @@ from ..codegen import MAX_LIGHTS, CompiledScene, compile_sdf
 from ..scene.camera import Camera
 from ..scene.color import linear_to_srgb_hex
 from ..scene.errors import SceneError
-from ..scene.material import Material
 from ..scene.scene import VIEWS, Scene, Shading
 from ..scene.sdf import SDF
 
@@ -327,8 +326,9 @@ def build_controls(scene: Scene, compiled: CompiledScene | None = None) -> dict:
     sections.append({"id": "lights", "title": "Lights", "open": True, "controls": lights})
 
     mats = []
+    table = scene.materials()
     for i in used_materials(scene.sdf, compiled):
-        m = compiled.materials[i]
+        m = table[i]
         group = f"Material {i} · {linear_to_srgb_hex(m.color)}" if i else "Default material"
         p = f"materials[{i}]"
         mats.append(
@@ -507,76 +507,19 @@ def control_values(desc: dict) -> dict:
 
 
 def apply_values(scene: Scene, values: dict, where: str | None = None) -> None:
-    """Apply a {Scene.set path: value} mapping in place. ``materials[i].field`` paths replace
-    the materials of the SDF tree (ids as `compile_sdf` numbers them); all other paths go
-    through `Scene.set`. Errors name the file (`where`) and the path."""
+    """Apply a {Scene.set path: value} mapping in place (``materials[i].field`` included).
+    Errors name the file (`where`) and the path."""
     if not isinstance(values, dict):
         raise SceneError("values must be an object of path: value", where)
-    material_changes: dict[int, dict] = {}
     try:
         for path, value in values.items():
             if not isinstance(path, str):
                 raise SceneError("paths must be strings", where)
-            if path.startswith("materials["):
-                index, fld = _material_path(path)
-                material_changes.setdefault(index, {})[fld] = (path, value)
-            else:
-                scene.set(path, value)
-        if material_changes:
-            _apply_materials(scene, material_changes)
+            scene.set(path, tuple(value) if isinstance(value, list) else value)
     except SceneError as e:
         if where:
             raise SceneError(str(e), where) from None
         raise
-
-
-def _material_path(path: str) -> tuple[int, str]:
-    head, _, fld = path.partition("].")
-    try:
-        index = int(head[len("materials[") :])
-    except ValueError:
-        raise SceneError("not a material path (like materials[1].shininess)", path) from None
-    names = [f.name for f in dataclasses.fields(Material)]
-    if fld not in names or index < 0:
-        raise SceneError(f"no such setting (known: {', '.join(names)})", path)
-    return index, fld
-
-
-def _apply_materials(scene: Scene, changes: dict[int, dict]) -> None:
-    compiled = compile_sdf(scene.sdf)
-    old = list(compiled.materials)
-    new = list(old)
-    for index, fields in changes.items():
-        if index >= len(old):
-            path = next(iter(fields.values()))[0]
-            raise SceneError(
-                f"no such material (the scene has {len(old)}: 0..{len(old) - 1})", path
-            )
-        kw = {}
-        for fld, (path, value) in fields.items():
-            if isinstance(value, list):
-                value = tuple(value)
-            kw[fld] = value
-            try:
-                Material(**{fld: value})
-            except SceneError as e:
-                raise SceneError(str(e).split(": ", 1)[-1], path) from None
-        new[index] = dataclasses.replace(old[index], **kw)
-
-    def rebuild(node: SDF) -> SDF:
-        kids = tuple(rebuild(c) for c in node.children)
-        args = node.args
-        if node.op == "material":
-            args = {"material": new[old.index(node.args["material"])]}
-        if kids == node.children and args is node.args:
-            return node
-        return SDF(node.op, args, kids)
-
-    sdf = rebuild(scene.sdf)
-    if new[0] != old[0]:  # the default material: give unmaterialed shapes the new one
-        sdf = SDF("material", {"material": new[0]}, (sdf,))
-    scene.sdf = sdf
-    scene.validate()
 
 
 # ---- <scene>.view.json --------------------------------------------------------------------

@@ -13,6 +13,7 @@ it sits where the half vector meets the normal.
     sdfray sweep examples/chapter/03_specular.py --view beauty,specular \
         --param 'lights[0].position=-4,3,4;0,3,5;4,3,4'
     sdfray render examples/chapter/03_specular.py --view specular
+    sdfray sweep examples/chapter/03_specular.py --param 'materials[1].shininess=4,32,256'
 """
 
 import sdfray as sr

@@ -128,7 +128,8 @@ def test_8k_render(gl):
     seconds = time.perf_counter() - t0
     assert img.shape == (4320, 7680, 3) and img.dtype == np.uint8
     # exact on llvmpipe; on a GPU fused multiply-adds can round x and -x differently (the exact
-    # check failed on an NVIDIA H200): allow a little, far less than a misplaced tile gives
+    # check failed on an NVIDIA H200): allow a little, far less than a misplaced tile gives.
+    # This tolerance itself has not been run on a GPU yet.
     mirror = np.abs(img.astype(np.int16) - img[:, ::-1]).max(axis=2)
     print(f"mirror asymmetry: max {mirror.max()}, {(mirror > 0).mean():.2e} of pixels")
     assert mirror.max() <= 2 and (mirror > 0).mean() < 1e-3, "the left and right halves differ"

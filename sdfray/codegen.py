@@ -8,6 +8,7 @@ surfUnion & co (blended materials; it runs once per pixel). Same tree, same orde
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import math
 import re
@@ -199,7 +200,9 @@ _TEMPLATE = _env.from_string(
 )
 
 
+@functools.cache
 def library_source(name: str) -> str:
+    """One file of the GLSL library (read once per process)."""
     try:
         return resources.files("sdfray.glsl").joinpath(f"{name}.glsl").read_text()
     except FileNotFoundError:

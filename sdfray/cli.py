@@ -82,6 +82,19 @@ def scene_from_args(args):
     return scene
 
 
+def terminal_progress(label: str):
+    """A progress callback that redraws one line on a terminal's stderr (None elsewhere, so
+    logs and pipes stay clean)."""
+    if not sys.stderr.isatty():
+        return None
+
+    def show(fraction: float) -> None:
+        end = "\n" if fraction >= 1.0 else ""
+        print(f"\rrendering {label}: {fraction:4.0%}", end=end, file=sys.stderr, flush=True)
+
+    return show
+
+
 def check_output(path: str) -> Path:
     out = Path(path)
     if out.is_dir():
@@ -117,7 +130,7 @@ def run_render(args):
     w, h = args.size
     t0 = time.perf_counter()
     image = render_scene(scene, w, h, view=args.view, backend=args.backend,
-                         specialize=args.specialize)
+                         specialize=args.specialize, progress=terminal_progress(f"{w}x{h}"))
     try:
         write_png(out, image)
     except OSError as e:   # permissions, a full disk: the old file is kept (atomic write)

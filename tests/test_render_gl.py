@@ -279,3 +279,16 @@ def test_bake_constants_turns_scalar_uniforms_into_consts():
     out = codegen.bake_constants(src, {"u_a": 0.5, "u_n": 64, "u_v": 1.0})
     assert out == ("const float u_a = 0.5;\nconst int u_n = 64;\nuniform vec3 u_v;\n"
                    "uniform float u_keep;\n")
+
+
+@pytest.mark.parametrize("backend", ["gl", "numpy"])
+def test_progress_reports_each_tile_up_to_one(gl, monkeypatch, backend):
+    from sdfray import reference
+    from sdfray.render import render_scene
+
+    monkeypatch.setattr(glmod, "TILE", 32)
+    monkeypatch.setattr(reference, "TILE_RAYS", 64 * 8)
+    seen = []
+    scene = sr.Scene(sr.sphere(1.0), shading=sr.Shading(shadows=False, ao=False))
+    render_scene(scene, 64, 40, backend=backend, progress=seen.append)
+    assert len(seen) > 1 and seen == sorted(seen) and seen[-1] == 1.0

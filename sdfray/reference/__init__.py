@@ -56,9 +56,11 @@ def quantize(color) -> np.ndarray:
     return np.rint(np.clip(x, 0.0, 1.0) * F32(255.0)).astype(np.uint8)
 
 
-def render_reference(scene, width: int, height: int, view: str = "beauty") -> np.ndarray:
+def render_reference(scene, width: int, height: int, view: str = "beauty",
+                     progress: Callable[[float], None] | None = None) -> np.ndarray:
     """The picture as uint8 (height, width, 3), row 0 = top: main_compute.glsl's twin.
-    Every knob is read from codegen.scene_uniforms, the dict the GL backend consumes."""
+    Every knob is read from codegen.scene_uniforms, the dict the GL backend consumes.
+    progress(fraction) is called after each batch of rows."""
     from .. import codegen
 
     compiled = codegen.compile_sdf(scene.sdf)
@@ -74,6 +76,8 @@ def render_reference(scene, width: int, height: int, view: str = "beauty") -> np
         fragCoord = np.stack([px + 0.5, g.u_resolution[1] - py - 0.5], axis=-1).reshape(-1, 2)
         color = views.renderPixel(g, fragCoord)
         out[y0 : y0 + len(ys)] = quantize(color).reshape(len(ys), width, 3)
+        if progress is not None:
+            progress((y0 + len(ys)) / height)
     return out
 
 

@@ -6,7 +6,9 @@ BACKENDS = ("gl", "gl-compute", "gl-fragment", "numpy", "auto")
 
 
 def render_scene(scene, width: int, height: int, *, view: str = "beauty", backend: str = "gl",
-                 specialize: bool = False):
+                 specialize: bool = False, progress=None):
+    """The picture as uint8 (height, width, 3). progress(fraction), if given, is called as
+    tiles (GL) or row batches (NumPy) finish."""
     from ..scene.errors import SceneError
     from ..scene.scene import VIEWS
 
@@ -21,7 +23,7 @@ def render_scene(scene, width: int, height: int, *, view: str = "beauty", backen
     if backend == "numpy":
         from ..reference import render_reference
 
-        return render_reference(scene, width, height, view=view)
+        return render_reference(scene, width, height, view=view, progress=progress)
     from .gl import GLRenderer, GLUnavailable
 
     if backend == "auto":
@@ -33,8 +35,9 @@ def render_scene(scene, width: int, height: int, *, view: str = "beauty", backen
             from ..reference import render_reference
 
             print(f"sdfray: {e}; using the NumPy backend", file=sys.stderr)
-            return render_reference(scene, width, height, view=view)
-        return renderer.render(scene, width, height, view=view, specialize=specialize)
+            return render_reference(scene, width, height, view=view, progress=progress)
+        return renderer.render(scene, width, height, view=view, specialize=specialize,
+                               progress=progress)
     mode = {"gl": "auto", "gl-compute": "compute", "gl-fragment": "fragment"}[backend]
     return GLRenderer.shared().render(scene, width, height, view=view, mode=mode,
-                                      specialize=specialize)
+                                      specialize=specialize, progress=progress)

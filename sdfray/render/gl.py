@@ -113,7 +113,7 @@ class GLRenderer:
 
     def render(self, scene, width: int, height: int, *, view: str = "beauty",
                mode: str = "auto", compiled: codegen.CompiledScene | None = None,
-               specialize: bool = False) -> np.ndarray:
+               specialize: bool = False, progress=None) -> np.ndarray:
         """uint8 (height, width, 3), row 0 = top. Large images are rendered in tiles."""
         frame = self.prepare(scene, width, height, view=view, mode=mode, compiled=compiled,
                              specialize=specialize)
@@ -124,6 +124,8 @@ class GLRenderer:
         for i, (x0, y0, tw, th) in enumerate(frame.tiles):
             frame.draw(i)
             out[y0 : y0 + th, x0 : x0 + tw] = frame.read(i)[:, :, :3]
+            if progress is not None:
+                progress((i + 1) / len(frame.tiles))
         return out
 
     def prepare(self, scene, width: int, height: int, *, view: str = "beauty",

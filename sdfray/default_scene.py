@@ -22,7 +22,7 @@ def default_scene() -> sr.Scene:
         .material(color="#2a9d8f", shininess=32, specular=0.5)
     )
     blob = sr.union(orange, teal, k=0.35)
-    # a matte rounded block with a torus leaning on it: corners and crevices for AO
+    # a matte rounded block and a standing brass ring: edges, a hole and floor contacts for AO
     block = (
         sr.rounded_box((1.1, 1.1, 1.1), 0.08)
         .rotate(30, "y")
@@ -48,12 +48,12 @@ def default_scene() -> sr.Scene:
         camera=sr.Camera(position=(0.6, 2.3, 6.6), target=(0.0, 0.6, -0.4), fov=42),
         lights=[
             sr.PointLight(
-                position=(4.0, 6.0, 4.0), color=(1.0, 0.93, 0.82), intensity=1.0, shadow_k=12
+                position=(4.0, 6.0, 4.0), color=(1.0, 0.93, 0.82), intensity=1.25, shadow_k=12
             ),
             sr.DirectionalLight(
-                direction=(0.6, -0.5, -0.4), color=(0.55, 0.65, 0.85), intensity=0.35, shadow_k=6
+                direction=(0.6, -0.5, -0.4), color=(0.55, 0.65, 0.85), intensity=0.3, shadow_k=6
             ),
         ],
-        fog=sr.Fog(density=0.03, color=(0.72, 0.78, 0.86)),
-        ambient=(0.1, 0.11, 0.13),
+        fog=sr.Fog(density=0.018, color=(0.72, 0.78, 0.86)),
+        ambient=(0.06, 0.065, 0.08),
     )

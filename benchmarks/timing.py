@@ -1,29 +1,13 @@
-"""Timing helpers: GL timer queries where the driver has them (NVIDIA), else the wall clock
-around ctx.finish() (llvmpipe's timer queries read ~0)."""
+"""Timing helpers. GPU time comes from sdfray.bench.time_gl (GL timer queries where the driver
+has them, else the wall clock around ctx.finish()), so `sdfray bench` and the full suite time
+frames the same way."""
 
 from __future__ import annotations
 
 import statistics
 import time
 
-
-def uses_timer_queries(ctx) -> bool:
-    return "llvmpipe" not in ctx.info["GL_RENDERER"].lower()
-
-
-def time_gl(ctx, fn) -> float:
-    """Milliseconds of GPU work issued by fn()."""
-    if uses_timer_queries(ctx):
-        q = ctx.query(time=True)
-        with q:
-            fn()
-        ctx.finish()
-        return q.elapsed / 1e6
-    ctx.finish()
-    t0 = time.perf_counter()
-    fn()
-    ctx.finish()
-    return (time.perf_counter() - t0) * 1e3
+from sdfray.bench import time_gl, uses_timer_queries  # noqa: F401 - one implementation
 
 
 def time_wall(fn) -> float:

@@ -19,28 +19,22 @@ from sdfray.render.gl import GLRenderer
 from . import timing
 from .chapter_scene import chapter_scene
 
+LOOP_COUNTS = ["u_maxSteps", "u_shadowSteps", "u_aoSamples", "u_lightCount"]
+MARCH_SHADOW_FLOATS = [
+    "u_shadowMint",
+    "u_shadowMinStep",
+    "u_shadowMaxStep",
+    "u_shadowHitEps",
+    "u_hitEps",
+    "u_maxDist",
+]
 GROUPS = {
-    "loop counts": ["u_maxSteps", "u_shadowSteps", "u_aoSamples", "u_lightCount"],
-    "march+shadow floats": [
-        "u_shadowMint",
-        "u_shadowMinStep",
-        "u_shadowMaxStep",
-        "u_shadowHitEps",
-        "u_hitEps",
-        "u_maxDist",
-    ],
+    "loop counts": LOOP_COUNTS,
+    "march+shadow floats": MARCH_SHADOW_FLOATS,
     "features+view": ["u_features", "u_view"],
-    "march/shadow/AO constants": [
-        "u_maxSteps",
-        "u_shadowSteps",
-        "u_aoSamples",
-        "u_lightCount",
-        "u_shadowMint",
-        "u_shadowMinStep",
-        "u_shadowMaxStep",
-        "u_shadowHitEps",
-        "u_hitEps",
-        "u_maxDist",
+    "march/shadow/AO constants": LOOP_COUNTS
+    + MARCH_SHADOW_FLOATS
+    + [
         "u_normalEps",
         "u_aoStart",
         "u_aoStep",

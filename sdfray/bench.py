@@ -13,23 +13,30 @@ from .render.gl import GLRenderer
 SIZES = ((640, 360), (1280, 720), (1920, 1080))
 
 
+def uses_timer_queries(ctx) -> bool:
+    """GL timer queries work on real GPUs; llvmpipe's read ~0, so it gets the wall clock."""
+    return "llvmpipe" not in ctx.info["GL_RENDERER"].lower()
+
+
+def time_gl(ctx, fn) -> float:
+    """Milliseconds of GPU work issued by fn()."""
+    if uses_timer_queries(ctx):
+        q = ctx.query(time=True)
+        with q:
+            fn()
+        ctx.finish()
+        return q.elapsed / 1e6
+    ctx.finish()
+    t0 = time.perf_counter()
+    fn()
+    ctx.finish()
+    return (time.perf_counter() - t0) * 1e3
+
+
 def _median_ms(renderer: GLRenderer, frame, repeats: int) -> tuple[float, float]:
-    ctx = renderer.ctx
-    timer = "llvmpipe" not in renderer.info["renderer"].lower()
     draws, reads = [], []
     for _ in range(repeats):
-        ctx.finish()
-        if timer:   # GL timer queries on real GPUs; llvmpipe's read ~0
-            q = ctx.query(time=True)
-            with q:
-                frame.draw(0)
-            ctx.finish()
-            draws.append(q.elapsed / 1e6)
-        else:
-            t0 = time.perf_counter()
-            frame.draw(0)
-            ctx.finish()
-            draws.append((time.perf_counter() - t0) * 1e3)
+        draws.append(time_gl(renderer.ctx, lambda: frame.draw(0)))
         t0 = time.perf_counter()
         frame.read(0)
         reads.append((time.perf_counter() - t0) * 1e3)
@@ -42,8 +49,10 @@ def run_bench(repeats: int = 5, out=print) -> list[dict]:
     modes = (("compute", False), ("compute", True), ("fragment", False))
     if not renderer.has_compute:
         modes = (("fragment", False),)
-    out(f"sdfray bench: default scene on {renderer.info['renderer']}; median of {repeats} "
-        "(ms, GPU time; read = frame to host)")
+    out(
+        f"sdfray bench: default scene on {renderer.info['renderer']}; median of {repeats} "
+        "(ms, GPU time; read = frame to host)"
+    )
     names = [f"{m}{' baked' if s else ''}" for m, s in modes]
     out(f"{'size':>10} " + " ".join(f"{n:>15}" for n in names) + f" {'read':>7}")
     rows = []
@@ -52,11 +61,10 @@ def run_bench(repeats: int = 5, out=print) -> list[dict]:
         read = 0.0
         for (mode, specialize), name in zip(modes, names):
             frame = renderer.prepare(scene, w, h, mode=mode, specialize=specialize)
-            frame.draw(0)   # warm-up (and compile)
+            frame.draw(0)  # warm-up (and compile)
             row[name], r = _median_ms(renderer, frame, repeats)
             read = read or r
         row["read"] = read
         rows.append(row)
-        out(f"{row['size']:>10} " + " ".join(f"{row[n]:>15.2f}" for n in names)
-            + f" {read:>7.2f}")
+        out(f"{row['size']:>10} " + " ".join(f"{row[n]:>15.2f}" for n in names) + f" {read:>7.2f}")
     return rows

@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/numpy_backend.py [--sizes 320x180,1280x720] [--repeats 3]
 
-For each size: the NumPy backend's wall time (sdfray.reference.render_reference, every pixel)
+For each size: the NumPy backend's wall time (sdfray.library.render_reference, every pixel)
 and the GL backend's (GLRenderer.render, compile excluded: one warm-up render first; the
 read-back makes the wall clock honest on llvmpipe, whose timer queries read ~0). Prints a
 table with the machine, the GL renderer and the agreement (PSNR) of the two pictures.
@@ -22,7 +22,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from sdfray.default_scene import default_scene  # noqa: E402
-from sdfray.reference import render_reference  # noqa: E402
+from sdfray.library import render_reference  # noqa: E402
 
 
 def _best(fn, repeats: int) -> tuple[float, np.ndarray]:

@@ -162,7 +162,7 @@ def main(argv=None):
         elif peer == "numba":
             from .peers.numba_chapter import render as fn
         else:
-            from sdfray.reference import render_reference
+            from sdfray.library import render_reference
 
             scene = make_scene(a.scene, a.max_steps)
             fn = lambda w, h: render_reference(scene, w, h)  # noqa: E731

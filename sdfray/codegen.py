@@ -204,7 +204,7 @@ _TEMPLATE = _env.from_string(
 def library_source(name: str) -> str:
     """One file of the GLSL library (read once per process)."""
     try:
-        return resources.files("sdfray.glsl").joinpath(f"{name}.glsl").read_text()
+        return resources.files("sdfray.library").joinpath(f"{name}.glsl").read_text()
     except FileNotFoundError:
         raise ShaderComposeError(f"Cannot compose shader: no GLSL file {name}.glsl") from None
 

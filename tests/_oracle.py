@@ -12,7 +12,7 @@ import math
 import numpy as np
 from conftest import psnr, save_failure
 
-from sdfray.reference import render_reference, scene_distance, scene_material_at
+from sdfray.library import render_reference, scene_distance, scene_material_at
 from sdfray.render.points import gl_scene_sdf
 
 WIDTH, HEIGHT = 160, 90

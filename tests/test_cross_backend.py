@@ -4,7 +4,7 @@ transform, domain operator, material case, light setup, feature toggle and view 
 
 For each scene: the 160x90 picture (PSNR and per-pixel thresholds) and the distances and
 material ids of sceneSDF at 10,000 random points in the scene's bounds (main_points.glsl vs
-sdfray.reference). A corpus file defines `scene`, and may define `bounds = (lo, hi)`.
+sdfray.library). A corpus file defines `scene`, and may define `bounds = (lo, hi)`.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Tests of the NumPy twins in sdfray/reference/primitives.py (and a compile check of the GLSL).
+"""Tests of the NumPy twins in sdfray/library/primitives.py (and a compile check of the GLSL).
 
 - analytic values: at least one known distance per primitive;
 - Lipschitz: every primitive is 1-Lipschitz for random valid parameters (hypothesis);
@@ -21,10 +21,10 @@ from conftest import glslang_check
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sdfray.reference import primitives as prim
-from sdfray.reference.primitives import PRIMITIVES
+from sdfray.library import primitives as prim
+from sdfray.library.primitives import PRIMITIVES
 
-GLSL_DIR = Path(prim.__file__).resolve().parents[1] / "glsl"
+GLSL_DIR = Path(prim.__file__).resolve().parent
 F32 = np.float32
 
 

@@ -1,4 +1,4 @@
-"""The NumPy twin (sdfray/reference) without GL: every GLSL function has a twin of the same
+"""The NumPy twin (sdfray/library) without GL: every GLSL function has a twin of the same
 name, every operation the registry can emit has its twins, the constants agree with the GLSL,
 the vectorized loops agree with the GLSL loops written out one ray at a time, and the public
 queries (Scene.distance, Scene.material_at, backend="numpy") behave."""
@@ -13,9 +13,9 @@ import pytest
 
 import sdfray as sr
 from sdfray import codegen
-from sdfray.reference import TWINS, evaluate, quantize, render_reference, uniforms, views
-from sdfray.reference import march as M
-from sdfray.reference import shading as S
+from sdfray.library import TWINS, evaluate, quantize, render_reference, uniforms, views
+from sdfray.library import march as M
+from sdfray.library import shading as S
 from sdfray.scene.scene import VIEWS, Shading
 from sdfray.scene.sdf import OPS
 
@@ -30,12 +30,12 @@ NO_TWIN = {
 
 
 def _glsl_files() -> dict[str, str]:
-    folder = resources.files("sdfray.glsl")
+    folder = resources.files("sdfray.library")
     return {f.name: f.read_text() for f in folder.iterdir() if f.name.endswith(".glsl")}
 
 
 def glsl_functions() -> dict[str, str]:
-    """Every function defined in sdfray/glsl/*.glsl -> the file that defines it."""
+    """Every function defined in sdfray/library/*.glsl -> the file that defines it."""
     files = _glsl_files()
     structs = {s for text in files.values() for s in re.findall(r"\bstruct\s+(\w+)", text)}
     types = r"void|bool|int|uint|float|[biu]?vec[234]|mat[234]|" + "|".join(sorted(structs))
@@ -61,7 +61,7 @@ def test_the_glsl_parser_finds_the_library():
 def test_every_glsl_function_has_a_twin():
     missing = sorted(f"{fn} ({file})" for fn, file in glsl_functions().items()
                      if fn not in TWINS and fn not in NO_TWIN)  # fmt: skip
-    assert not missing, f"GLSL functions with no NumPy twin in sdfray/reference: {missing}"
+    assert not missing, f"GLSL functions with no NumPy twin in sdfray/library: {missing}"
     assert NO_TWIN <= set(glsl_functions()), "NO_TWIN lists a function that no longer exists"
 
 
@@ -175,7 +175,7 @@ def test_shadow_loops_match_the_loop_ray_by_ray(hard):
 
 
 def test_tiles_do_not_change_the_picture(monkeypatch):
-    import sdfray.reference as ref
+    import sdfray.library as ref
 
     whole = render_reference(SCENE, 40, 30)
     monkeypatch.setattr(ref, "TILE_RAYS", 100)  # 2 rows per tile, 15 tiles
@@ -282,7 +282,7 @@ def test_numpy_backend_through_scene_render():
 
 
 def test_opRotate_is_opRotateAxis_as_a_matrix():
-    from sdfray.reference import operators as O
+    from sdfray.library import operators as O
 
     axis, angle = np.array([1.0, 2.0, 2.0]) / 3.0, 0.7
     k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])

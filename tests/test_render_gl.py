@@ -283,7 +283,7 @@ def test_bake_constants_turns_scalar_uniforms_into_consts():
 
 @pytest.mark.parametrize("backend", ["gl", "numpy"])
 def test_progress_reports_each_tile_up_to_one(gl, monkeypatch, backend):
-    from sdfray import reference
+    from sdfray import library as reference
     from sdfray.render import render_scene
 
     monkeypatch.setattr(glmod, "TILE", 32)

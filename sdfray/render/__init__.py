@@ -21,7 +21,7 @@ def render_scene(scene, width: int, height: int, *, view: str = "beauty", backen
         raise SceneError(f"unknown backend {backend!r} (choose from {', '.join(BACKENDS)})",
                          "backend")
     if backend == "numpy":
-        from ..reference import render_reference
+        from ..library import render_reference
 
         return render_reference(scene, width, height, view=view, progress=progress)
     from .gl import GLRenderer, GLUnavailable
@@ -32,7 +32,7 @@ def render_scene(scene, width: int, height: int, *, view: str = "beauty", backen
         except GLUnavailable as e:
             import sys
 
-            from ..reference import render_reference
+            from ..library import render_reference
 
             print(f"sdfray: {e}; using the NumPy backend", file=sys.stderr)
             return render_reference(scene, width, height, view=view, progress=progress)

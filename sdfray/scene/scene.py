@@ -252,13 +252,13 @@ class Scene:
     # ---- queries (NumPy, no GL) --------------------------------------------------------------
     def distance(self, points):
         """Signed distances at points, an array of shape (..., 3): float32, shape (...)."""
-        from ..reference import scene_distance
+        from ..library import scene_distance
 
         return scene_distance(self, points)
 
     def material_at(self, points):
         """Material ids at points (..., 3): int32, shape (...); 0 is the default material."""
-        from ..reference import scene_material_at
+        from ..library import scene_material_at
 
         return scene_material_at(self, points)
 

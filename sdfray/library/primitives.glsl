@@ -5,7 +5,7 @@
 // Common subset of GLSL 4.30 and GLSL ES 3.00; concatenated after conventions.glsl.
 // Every object is centred on the origin; every result is a lower bound of the true
 // Euclidean distance, exact where the comment says so.
-// NumPy twins: sdfray/reference/primitives.py (same names, same order; keep them in step).
+// NumPy twins: primitives.py beside this file (same names, same order; keep them in step).
 
 // Sphere of radius r. Exact.
 float sdSphere(vec3 p, float r)

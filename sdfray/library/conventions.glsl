@@ -14,6 +14,6 @@
 //   u_xxx           uniforms set by the runtime; prm_xxx user Params.
 // Distances: every sdXxx returns a lower bound of the true Euclidean distance (it never
 //   overestimates) and is exact where its comment says so. The NumPy twin of each function
-//   (sdfray/reference/, same name) follows it line by line; float32 everywhere.
+//   (the .py file of the same name beside it) follows it line by line; float32 everywhere.
 precision highp float;
 precision highp int;

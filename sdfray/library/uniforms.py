@@ -1,4 +1,4 @@
-"""NumPy twin of sdfray/glsl/uniforms.glsl: the GLSL globals every twin reads.
+"""NumPy twin of sdfray/library/uniforms.glsl: the GLSL globals every twin reads.
 
 GLSL functions read uniforms (``u_maxSteps``) and call the generated ``sceneSDF`` as globals.
 Their twins take one explicit first argument ``g`` instead, a :class:`Globals` holding the same
@@ -31,7 +31,7 @@ ZERO = 0
 
 
 def _glsl_int_uniforms() -> frozenset[str]:
-    text = resources.files("sdfray.glsl").joinpath("uniforms.glsl").read_text()
+    text = resources.files("sdfray.library").joinpath("uniforms.glsl").read_text()
     return frozenset(re.findall(r"^\s*uniform\s+int\s+(\w+)", text, re.MULTILINE))
 
 
@@ -43,7 +43,7 @@ class Globals:
     """The uniforms of one frame as attributes, plus what codegen generates: the scene
     functions (``sceneSDF``, ``sceneMaterial``) and the ``#define``s of the scene code
     (``MATERIAL_COUNT``, ``UNROLL_NORMALS``), set by
-    :func:`sdfray.reference.evaluate.scene_globals`."""
+    :func:`sdfray.library.evaluate.scene_globals`."""
 
     UNROLL_NORMALS = 1
 

@@ -1,4 +1,4 @@
-"""NumPy twins of sdfray/glsl/march.glsl: camera rays and sphere tracing.
+"""NumPy twins of sdfray/library/march.glsl: camera rays and sphere tracing.
 
 Vectorized over rays: ``fragCoord`` is (N, 2), ``rd`` (N, 3). ``g`` holds the uniforms and the
 scene (see uniforms.py). The march loop keeps the GLSL loop's semantics exactly (the same break

@@ -1,4 +1,4 @@
-"""NumPy twins of sdfray/glsl/shading.glsl: the chapter's six techniques, one function each,
+"""NumPy twins of sdfray/library/shading.glsl: the chapter's six techniques, one function each,
 with the chapter's names and defaults (the constants are uniforms: ``g.u_normalEps``, ...).
 
 Vectorized over points: ``p``, ``n``, ``rd`` are (N, 3); scalars per point are (N,).

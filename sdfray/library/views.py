@@ -1,4 +1,4 @@
-"""NumPy twins of sdfray/glsl/views.glsl: the view modes and ``renderPixel``.
+"""NumPy twins of sdfray/library/views.glsl: the view modes and ``renderPixel``.
 
 ``renderPixel`` is vectorized over pixels. Its branches on the view mode and the toggles are
 uniform, so they are Python ``if``s; its branch on the march result (``t < 0.0``: the ray missed)

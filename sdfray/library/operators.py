@@ -1,4 +1,4 @@
-"""NumPy twins of sdfray/glsl/operators.glsl; same names, same order; keep them in step.
+"""NumPy twins of sdfray/library/operators.glsl; same names, same order; keep them in step.
 
 Combinations of the (distance, id) algebra take and return ``vec2`` values: float32 arrays of
 shape (..., 2), ``a[..., 0]`` = distance (``a.x``), ``a[..., 1]`` = material id (``a.y``).

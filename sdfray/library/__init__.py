@@ -1,16 +1,17 @@
-"""The NumPy oracle: a float32 twin of every function of the GLSL library (sdfray/glsl/), with
-the same names and constants, following the GLSL line by line. It is the test oracle of the
-GL runtimes, the engine of ``Scene.distance`` / ``Scene.material_at``, and the no-GL backend
+"""The GLSL shading library and its NumPy twin, side by side: each ``name.glsl`` here has a
+``name.py`` beside it holding a float32 twin of every function of the GLSL file, with the same
+names and constants, following the GLSL line by line. The twin is the test oracle of the GL
+runtimes, the engine of ``Scene.distance`` / ``Scene.material_at``, and the no-GL backend
 (``backend="numpy"``).
 
-    glsl/uniforms.glsl    reference/uniforms.py    Globals (the uniforms as g.u_xxx), featureOn
-    glsl/primitives.glsl  reference/primitives.py  sdSphere, sdBox, ...
-    glsl/operators.glsl   reference/operators.py   opUnion, opSmoothUnion, opTwist, surfUnion, ...
-    (generated)           reference/evaluate.py    sceneSDF, sceneMaterial, surfaceOf
-    glsl/march.glsl       reference/march.py       cameraRay, march
-    glsl/shading.glsl     reference/shading.py     getNormal, softShadow, ambientOcclusion, ...
-    glsl/views.glsl       reference/views.py       renderPixel, heatRamp, materialColor
-    glsl/main_compute.glsl  render_reference below: one renderPixel per pixel, RGBA8 output
+    uniforms.glsl     uniforms.py     Globals (the uniforms as g.u_xxx), featureOn
+    primitives.glsl   primitives.py   sdSphere, sdBox, ...
+    operators.glsl    operators.py    opUnion, opSmoothUnion, opTwist, surfUnion, ...
+    (generated)       evaluate.py     sceneSDF, sceneMaterial, surfaceOf
+    march.glsl        march.py        cameraRay, march
+    shading.glsl      shading.py      getNormal, softShadow, ambientOcclusion, ...
+    views.glsl        views.py        renderPixel, heatRamp, materialColor
+    main_compute.glsl render_reference below: one renderPixel per pixel, RGBA8 output
 
 How close to GL (Mesa llvmpipe, measured): llvmpipe does not contract a*b+c into an FMA and
 divides exactly, as NumPy does; its RGBA8 store rounds ties to even (``quantize``). What still
@@ -45,7 +46,7 @@ def _twins() -> dict[str, Callable]:
     return out
 
 
-#: every twin by its GLSL name (functions defined in the reference modules)
+#: every twin by its GLSL name (functions defined in the twin modules)
 TWINS: dict[str, Callable] = _twins()
 
 

@@ -1,4 +1,4 @@
-"""NumPy twins of sdfray/glsl/primitives.glsl; same names, same order; keep them in step.
+"""NumPy twins of sdfray/library/primitives.glsl; same names, same order; keep them in step.
 
 Each ``sdXxx`` follows its GLSL namesake line by line, with the same intermediate names, and
 is vectorized over points: ``p`` is an (N, 3) array (any leading shape works), vector

@@ -20,6 +20,7 @@ import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
 from .scene.errors import SceneError
+from .scene.paths import get_path
 from .scene.scene import VIEWS, Scene
 
 FONT_DIR = Path("/usr/share/fonts/truetype/dejavu")
@@ -375,17 +376,9 @@ def parse_sweep(text: str, scene: Scene | None = None) -> tuple[str, list[str]]:
 
 def _current_value(scene: Scene, path: str):
     """The value a setting path names, or None where it names none (Scene.set will say why)."""
-    from .scene.scene import _split_path
-
     try:
-        parts = _split_path(path)
-        if parts[0] == "params":
-            return None
-        obj = scene
-        for part in parts:
-            obj = obj[part] if isinstance(part, int) else getattr(obj, part)
-        return obj
-    except (SceneError, AttributeError, IndexError, KeyError, TypeError):
+        return get_path(scene, path)
+    except SceneError:
         return None
 
 

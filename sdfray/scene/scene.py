@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import copy
 import dataclasses
-import math
-import re
 from dataclasses import dataclass, field
 
 from .camera import Camera
@@ -14,7 +12,8 @@ from .errors import SceneError
 from .light import MAX_LIGHTS, DirectionalLight, PointLight
 from .material import DEFAULT_MATERIAL, Material
 from .params import Param, check_number, value_of
-from .sdf import SDF, deep_recursion, require_sdf
+from .paths import set_path
+from .sdf import SDF, require_sdf
 
 
 @dataclass
@@ -162,39 +161,8 @@ class Scene:
         trial = copy.copy(self)   # try it on a copy first: validate() may reject it
         for name in ("camera", "lights", "fog", "shading", "param_values"):
             setattr(trial, name, copy.deepcopy(getattr(self, name)))
-        trial._set(path, value)
-        self._set(path, value)
-
-    def _set(self, path: str, value) -> None:
-        parts = _split_path(path)
-        if parts[0] == "params" and len(parts) == 2:
-            self.param_values[parts[1]] = _parse_value(value, 0.0, path)
-            self.validate()
-            return
-        if parts[0] == "materials":
-            self._set_material(parts, value, path)
-            return
-        obj, owner, key = self, None, None
-        for part in parts:
-            owner, key = obj, part
-            try:
-                if isinstance(part, int):
-                    obj = obj[part]
-                elif dataclasses.is_dataclass(obj) and part in _field_names(obj):
-                    obj = getattr(obj, part)
-                else:
-                    raise KeyError(part)
-            except (KeyError, IndexError, TypeError):
-                raise SceneError(f"no such setting ({_known(owner)})", path) from None
-        new = _parse_value(value, obj, path)
-        if isinstance(key, int) and not isinstance(owner, list):
-            raise SceneError("set the whole value (like ambient=0.1,0.1,0.1), not one component",
-                             path)
-        if isinstance(key, int):
-            owner[key] = new
-        else:
-            setattr(owner, key, new)
-        self.validate()
+        set_path(trial, path, value)
+        set_path(self, path, value)
 
     def materials(self) -> list[Material]:
         """The material table: id 0 is the default material, then each material of the tree
@@ -205,28 +173,6 @@ class Scene:
             if m is not None and m != DEFAULT_MATERIAL and m not in tree:
                 tree.append(m)
         return [self.default_material, *tree]
-
-    def _set_material(self, parts: list, value, path: str) -> None:
-        names = [f.name for f in dataclasses.fields(Material)]
-        if len(parts) != 3 or not isinstance(parts[1], int) or parts[2] not in names:
-            raise SceneError(f"not a material setting (like materials[1].shininess; fields: "
-                             f"{', '.join(names)})", path)
-        index, name = parts[1], parts[2]
-        table = self.materials()
-        if index >= len(table):
-            raise SceneError(f"no such material (the scene has {len(table)}: "
-                             f"0..{len(table) - 1})", path)
-        old = table[index]
-        new_value = _parse_value(value, getattr(old, name), path)
-        try:
-            new = dataclasses.replace(old, **{name: new_value})
-        except SceneError as e:
-            raise SceneError(str(e).split(": ", 1)[-1], path) from None
-        if index == 0:   # the default material is a uniform slot of its own: ids never shift
-            self.default_material = new
-        else:
-            self.sdf = _replace_material(self.sdf, old, new)
-        self.validate()
 
     # ---- rendering (delegated to the runtimes) --------------------------------------------
     def render(self, width: int = 640, height: int = 360, *, view: str = "beauty",
@@ -278,70 +224,3 @@ class Scene:
 
         return scene_from_json(text)
 
-
-_PATH_PART = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
-
-
-def _split_path(path: str) -> list:
-    parts = []
-    for token in path.split("."):
-        matches = list(_PATH_PART.finditer(token))
-        if not token or "".join(m.group(0) for m in matches) != token:
-            raise SceneError("not a setting path (like lights[0].position or shading.shadow_k)",
-                             path)
-        parts += [m.group(1) if m.group(1) is not None else int(m.group(2)) for m in matches]
-    if not isinstance(parts[0], str):
-        raise SceneError("not a setting path (like lights[0].position or shading.shadow_k)", path)
-    return parts
-
-
-def _replace_material(node: SDF, old: Material, new: Material) -> SDF:
-    """The tree with every use of material `old` made `new` (unchanged subtrees are shared)."""
-    with deep_recursion():
-        kids = tuple(_replace_material(c, old, new) for c in node.children)
-    args = node.args
-    if node.op == "material" and args["material"] == old:
-        args = {"material": new}
-    if kids == node.children and args is node.args:
-        return node
-    return SDF(node.op, args, kids)
-
-
-def _field_names(obj) -> list[str]:
-    return [f.name for f in dataclasses.fields(obj) if f.name != "param_values"]
-
-
-def _known(obj) -> str:
-    if dataclasses.is_dataclass(obj):
-        extra = ", params" if isinstance(obj, Scene) else ""
-        return "known: " + ", ".join(_field_names(obj)) + extra
-    if isinstance(obj, list):
-        return f"there are {len(obj)}"
-    return "it has no fields"
-
-
-def _parse_value(text, current, where):
-    """Parse a --set value to the type of the value it replaces."""
-    if not isinstance(text, str):
-        return text
-    s = text.strip()
-    if isinstance(current, bool):
-        if s.lower() in ("1", "true", "yes", "on"):
-            return True
-        if s.lower() in ("0", "false", "no", "off"):
-            return False
-        raise SceneError(f"expected true or false, got {text!r}", where)
-    if s.startswith("#"):
-        return s
-    try:
-        nums = [float(x) for x in s.split(",")]
-    except ValueError:
-        raise SceneError(f"expected a number or numbers separated by commas, got {text!r}",
-                         where) from None
-    if any(not math.isfinite(x) for x in nums):
-        raise SceneError(f"must be finite, got {text!r}", where)
-    if len(nums) > 1:   # one number stays a scalar: vectors broadcast it (ambient=0.2)
-        return tuple(nums)
-    if isinstance(current, int) and nums[0] == int(nums[0]):
-        return int(nums[0])
-    return nums[0]

@@ -67,7 +67,7 @@ def scene_from_args(args):
 
     scene = load_scene(args.scene)
     if getattr(args, "params", None):
-        from .viewer.controls import apply_view_file
+        from .viewfile import apply_view_file
 
         apply_view_file(scene, args.params)
     for item in args.set:

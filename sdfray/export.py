@@ -161,7 +161,7 @@ def _num(x) -> str:
 
 def html_source(scene: Scene, name: str = "scene") -> str:
     """The viewer as one HTML file: script, style and scene inlined; works from file://."""
-    from .viewer.server import scene_payload, static_text
+    from .viewer.payload import scene_payload, static_text
 
     payload = scene_payload(scene, name)
     html = static_text("index.html")

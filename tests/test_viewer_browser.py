@@ -16,12 +16,11 @@ import numpy as np
 import pytest
 from conftest import FAILURES, psnr, save_failure
 
-from sdfray import codegen
+from sdfray import codegen, viewfile
 from sdfray.cli import main
 from sdfray.loader import load_scene
 from sdfray.render.image import read_png
 from sdfray.scene.color import parse_color
-from sdfray.viewer import controls as ctl
 from sdfray.viewer import headless as chromium
 from sdfray.viewer.server import Viewer, start_in_thread
 
@@ -156,7 +155,7 @@ def page(shared_page):
 def headless(scene_file, values=None, view="beauty", camera=None) -> np.ndarray:
     scene = load_scene(str(scene_file))
     if camera is not None or values:
-        ctl.apply_view_document(scene, ctl.view_document(values or {}, camera, view))
+        viewfile.apply_view_document(scene, viewfile.view_document(values or {}, camera, view))
     return scene.render(W, H, view=view)
 
 
@@ -260,7 +259,8 @@ def test_browser_uniforms_equal_the_scenes(page, scene_file):
     assert msg["values"]["params.radius"] == 1.05 and msg["view"] == "specular"
     js = page.js("window.sdfray.uniforms()")
     scene = load_scene(str(scene_file))
-    ctl.apply_view_document(scene, ctl.view_document(msg["values"], msg["camera"], msg["view"]))
+    doc = viewfile.view_document(msg["values"], msg["camera"], msg["view"])
+    viewfile.apply_view_document(scene, doc)
     py = codegen.scene_uniforms(scene, codegen.compile_sdf(scene.sdf), W, H, msg["view"])
     assert py["u_lightK"][0] == 20.0 and py["u_features"] & 16 == 0
     for name, value in py.items():

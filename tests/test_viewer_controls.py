@@ -6,13 +6,15 @@ from __future__ import annotations
 
 import json
 import re
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 from conftest import glslang_check
 
 import sdfray as sr
-from sdfray import codegen
+from sdfray import codegen, viewfile
 from sdfray.cli import main
 from sdfray.default_scene import default_scene
 from sdfray.export import glsl_source, html_source, shadertoy_source
@@ -131,7 +133,7 @@ def test_each_control_changes_exactly_its_uniform(scene_name, param_scene_file):
         if c.get("scene", True) is False:  # the view mode is a render argument
             continue
         scene = make()
-        ctl.apply_values(scene, {c["path"]: _perturbed(c)})
+        viewfile.apply_values(scene, {c["path"]: _perturbed(c)})
         after = uniforms_of(scene)
         changed = {k for k in base if base[k] != after[k]}
         named = {b["u"] for b in c["bind"]}
@@ -148,14 +150,14 @@ def test_own_values_round_trip_exactly(param_scene_file):
     scene = load(param_scene_file)
     values = ctl.control_values(ctl.build_controls(scene))
     other = load(param_scene_file)
-    ctl.apply_values(other, values)
+    viewfile.apply_values(other, values)
     assert uniforms_of(other) == uniforms_of(scene)
     assert codegen.compile_sdf(other.sdf).glsl == codegen.compile_sdf(scene.sdf).glsl
 
 
 def test_material_values_follow_compile_order(param_scene_file):
     scene = load(param_scene_file)
-    ctl.apply_values(
+    viewfile.apply_values(
         scene,
         {
             "materials[1].shininess": 5.0,
@@ -170,7 +172,7 @@ def test_material_values_follow_compile_order(param_scene_file):
     assert any(m.color == (1.0, 0.0, 0.0) for m in mats)
     # the box (no material of its own, right of centre) now has the red default
     before = load(param_scene_file)
-    ctl.apply_values(before, {"materials[1].shininess": 5.0, "materials[2].specular": 0.0})
+    viewfile.apply_values(before, {"materials[1].shininess": 5.0, "materials[2].specular": 0.0})
     a, b = before.render(96, 54).astype(int), scene.render(96, 54).astype(int)
     changed = np.abs(a - b).max(axis=2) > 10
     assert changed.any() and not changed[:, :48].any()
@@ -180,21 +182,21 @@ def test_material_values_follow_compile_order(param_scene_file):
 def test_bad_values_name_the_path(param_scene_file):
     scene = load(param_scene_file)
     with pytest.raises(sr.SceneError, match=r"lights\[5\]"):
-        ctl.apply_values(scene, {"lights[5].position": [1, 2, 3]})
+        viewfile.apply_values(scene, {"lights[5].position": [1, 2, 3]})
     with pytest.raises(sr.SceneError, match=r"materials\[9\]"):
-        ctl.apply_values(scene, {"materials[9].shininess": 3})
+        viewfile.apply_values(scene, {"materials[9].shininess": 3})
     with pytest.raises(sr.SceneError, match=r"materials\[1\].shininess.*positive"):
-        ctl.apply_values(scene, {"materials[1].shininess": -3})
+        viewfile.apply_values(scene, {"materials[1].shininess": -3})
     with pytest.raises(sr.SceneError, match=r"x.view.json: materials\[1\].glow"):
-        ctl.apply_values(scene, {"materials[1].glow": 3}, "x.view.json")
+        viewfile.apply_values(scene, {"materials[1].glow": 3}, "x.view.json")
 
 
 def _view_doc(scene, **changes):
     values = ctl.control_values(ctl.build_controls(scene))
     values.update(changes)
-    camera = ctl.camera_dict(scene.camera)
+    camera = viewfile.camera_dict(scene.camera)
     camera["position"] = [1.5, 2.5, 6.0]
-    return ctl.view_document(values, camera, "beauty", "balls.py")
+    return viewfile.view_document(values, camera, "beauty", "balls.py")
 
 
 def test_render_params_applies_the_saved_file(param_scene_file, tmp_path, capsys):
@@ -208,9 +210,9 @@ def test_render_params_applies_the_saved_file(param_scene_file, tmp_path, capsys
             "shading.ao": False,
         },
     )
-    view_file = ctl.view_file_for(param_scene_file)
+    view_file = viewfile.view_file_for(param_scene_file)
     assert view_file == tmp_path / "balls.view.json"
-    view_file.write_text(ctl.view_json(doc))
+    view_file.write_text(viewfile.view_json(doc))
     out = tmp_path / "out.png"
     assert (
         main(
@@ -228,7 +230,7 @@ def test_render_params_applies_the_saved_file(param_scene_file, tmp_path, capsys
         == 0
     )
     expected = load(param_scene_file)
-    ctl.apply_view_document(expected, doc)
+    viewfile.apply_view_document(expected, doc)
     assert expected.camera.position == (1.5, 2.5, 6.0)
     assert np.array_equal(read_png(out), expected.render(96, 54, specialize=True))
     assert not np.array_equal(read_png(out), load(param_scene_file).render(96, 54))
@@ -280,6 +282,22 @@ def test_render_params_errors_are_one_line(param_scene_file, tmp_path, capsys, c
     assert len(err.splitlines()) == 1 and "Traceback" not in err
     assert re.search(message, err), err
     assert not (tmp_path / "x.png").exists()
+
+
+def test_render_params_needs_no_viewer(param_scene_file, tmp_path):
+    """--params reads the view file without importing the viewer or its web stack."""
+    view_file = viewfile.view_file_for(param_scene_file)
+    view_file.write_text(viewfile.view_json(_view_doc(load(param_scene_file))))
+    code = (
+        "import sys\n"
+        "from sdfray.cli import _Parser, add_scene_arguments, scene_from_args\n"
+        "p = _Parser(); add_scene_arguments(p)\n"
+        f"scene_from_args(p.parse_args([{str(param_scene_file)!r}, '--params', "
+        f"{str(view_file)!r}]))\n"
+        "print(sorted(m for m in sys.modules if m.startswith(('sdfray.viewer', 'starlette'))))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout + out.stderr
 
 
 # ---- websocket message validation ------------------------------------------------------------

@@ -12,6 +12,7 @@ import pytest
 from websockets.exceptions import ConnectionClosed, InvalidStatus
 from websockets.sync.client import connect
 
+from sdfray import viewfile
 from sdfray.viewer import controls as ctl
 from sdfray.viewer.server import MAX_MESSAGE, Viewer, start_in_thread
 
@@ -163,7 +164,7 @@ def test_save_writes_view_json_beside_the_scene(served):
     source = scene.read_bytes()
     values = ctl.control_values(ctl.build_controls(running.viewer.scene))
     values["params.radius"] = 1.1
-    camera = ctl.camera_dict(running.viewer.scene.camera)
+    camera = viewfile.camera_dict(running.viewer.scene.camera)
     with ws_connect(running) as ws:
         recv_json(ws, "scene")
         ws.send(json.dumps({"type": "save", "values": values, "camera": camera, "view": "normals"}))

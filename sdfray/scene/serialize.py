@@ -93,13 +93,18 @@ def scene_to_json(scene) -> str:
     return json.dumps(scene_to_dict(scene), indent=2)
 
 
-def _build(cls, d, where):
+def check_fields(cls, d, where) -> None:
+    """SceneError unless `d` is an object whose keys are all fields of the dataclass `cls`."""
     if not isinstance(d, dict):
         raise SceneError("expected an object", where)
     names = {f.name for f in dataclasses.fields(cls)}
     unknown = sorted(set(d) - names)
     if unknown:
         raise SceneError(f"unknown field {unknown[0]!r} (known: {', '.join(sorted(names))})", where)
+
+
+def _build(cls, d, where):
+    check_fields(cls, d, where)
     return cls(**d)
 
 

@@ -4,7 +4,8 @@ matches the scene.
 Every control names
 - its ``path``: the ``Scene.set`` path it edits (``lights[0].position``, ``shading.shadow_k``,
   ``params.radius``; materials, which live in the SDF tree, are ``materials[i].shininess`` and are
-  applied by `apply_values`), so the browser's state maps back onto the Scene exactly;
+  applied by `sdfray.viewfile.apply_values`), so the browser's state maps back onto the Scene
+  exactly;
 - its ``uniform``: the GLSL uniform it drives (for people and tests);
 - its ``bind``: how the page turns the state into that uniform's value. The ops mirror
   `sdfray.codegen.scene_uniforms` line by line:
@@ -16,26 +17,17 @@ Every control names
   ``bit``      set or clear `bit` of u[name]                    (feature toggles)
   ``index``    u[name] = options.index(value)                   (view mode)
 
-The same module reads and writes ``<scene>.view.json`` (the viewer's Save) and applies it to a
-Scene (``sdfray render --params``).
+The viewer's Save, ``<scene>.view.json``, is read and written by `sdfray.viewfile`.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import json
 import math
-from pathlib import Path
 
 from ..codegen import MAX_LIGHTS, CompiledScene, compile_sdf
-from ..scene.camera import Camera
 from ..scene.color import linear_to_srgb_hex
-from ..scene.errors import SceneError
 from ..scene.scene import VIEWS, Scene, Shading
 from ..scene.sdf import SDF
-
-VIEW_SCHEMA = "sdfray.view"
-VIEW_VERSION = 1
 
 TOGGLE_LABELS = {
     "diffuse": ("diffuse", "Lambert: max(dot(n, l), 0)"),
@@ -502,102 +494,3 @@ def control_values(desc: dict) -> dict:
     """{path: value} of every control that edits the Scene (not the view mode)."""
     return {c["path"]: c["value"] for c in iter_controls(desc) if c.get("scene", True)}
 
-
-# ---- applying values to a Scene ----------------------------------------------------------
-
-
-def apply_values(scene: Scene, values: dict, where: str | None = None) -> None:
-    """Apply a {Scene.set path: value} mapping in place (``materials[i].field`` included).
-    Errors name the file (`where`) and the path."""
-    if not isinstance(values, dict):
-        raise SceneError("values must be an object of path: value", where)
-    try:
-        for path, value in values.items():
-            if not isinstance(path, str):
-                raise SceneError("paths must be strings", where)
-            scene.set(path, tuple(value) if isinstance(value, list) else value)
-    except SceneError as e:
-        if where:
-            raise SceneError(str(e), where) from None
-        raise
-
-
-# ---- <scene>.view.json --------------------------------------------------------------------
-
-
-def view_file_for(scene_path: str | Path | None) -> Path:
-    """Where Save writes: beside the scene (``still_life.py`` -> ``still_life.view.json``)."""
-    if scene_path is None:
-        return Path("default_scene.view.json")
-    p = Path(scene_path)
-    return p.with_name(p.stem + ".view.json")
-
-
-def view_document(
-    values: dict, camera: dict, view: str = "beauty", scene_name: str | None = None
-) -> dict:
-    doc = {"schema": VIEW_SCHEMA, "version": VIEW_VERSION}
-    if scene_name:
-        doc["scene"] = scene_name
-    doc.update({"view": view, "camera": camera, "values": values})
-    return doc
-
-
-def view_json(doc: dict) -> str:
-    return json.dumps(doc, indent=2) + "\n"
-
-
-def camera_dict(camera: Camera) -> dict:
-    return {
-        k: list(v) if isinstance(v, tuple) else v for k, v in dataclasses.asdict(camera).items()
-    }
-
-
-def apply_view_document(scene: Scene, doc, where: str | None = None) -> None:
-    """Apply a parsed view document (camera + values) to the scene in place."""
-    if not isinstance(doc, dict) or doc.get("schema") != VIEW_SCHEMA:
-        raise SceneError(f'not an sdfray view file (expected "schema": "{VIEW_SCHEMA}")', where)
-    if doc.get("version") != VIEW_VERSION:
-        raise SceneError(
-            f"view file version {doc.get('version')!r} is not supported "
-            f"(this sdfray reads version {VIEW_VERSION})",
-            where,
-        )
-    cam = doc.get("camera")
-    if cam is not None:
-        if not isinstance(cam, dict):
-            raise SceneError("camera must be an object", where)
-        names = {f.name for f in dataclasses.fields(Camera)}
-        unknown = sorted(set(cam) - names)
-        if unknown:
-            raise SceneError(f"camera: unknown field {unknown[0]!r}", where)
-        fields = dataclasses.asdict(scene.camera)
-        fields.update({k: tuple(v) if isinstance(v, list) else v for k, v in cam.items()})
-        try:
-            camera = Camera(**fields)
-            camera.validate()
-        except SceneError as e:
-            raise SceneError(str(e), where) from None
-        except TypeError as e:
-            raise SceneError(f"camera: {e}", where) from None
-        scene.camera = camera
-    apply_values(scene, doc.get("values", {}), where)
-
-
-def load_view_file(path) -> dict:
-    p = Path(path)
-    try:
-        text = p.read_text()
-    except FileNotFoundError:
-        raise SceneError("no such file", str(path)) from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise SceneError(f"cannot read: {e}", str(path)) from None
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as e:
-        raise SceneError(f"invalid JSON: {e.msg}", f"{path}:{e.lineno}") from None
-
-
-def apply_view_file(scene: Scene, path) -> None:
-    """``sdfray render --params FILE``: the browser's saved camera and values."""
-    apply_view_document(scene, load_view_file(path), str(path))

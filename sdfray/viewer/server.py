@@ -27,15 +27,21 @@ import sys
 import threading
 import traceback
 from collections.abc import Callable
-from importlib import resources
 from pathlib import Path
 from urllib.parse import urlsplit
 
-from .. import codegen
+from starlette.applications import Starlette
+from starlette.middleware import Middleware
+from starlette.middleware.trustedhost import TrustedHostMiddleware
+from starlette.responses import JSONResponse, PlainTextResponse, Response
+from starlette.routing import Route, WebSocketRoute
+from starlette.websockets import WebSocket, WebSocketDisconnect
+
+from .. import codegen, viewfile
 from ..render.image import atomic_write_bytes
 from ..scene.errors import SceneError
 from ..scene.scene import VIEWS, Scene
-from . import controls as ctl
+from .payload import scene_payload, static_text
 
 log = logging.getLogger("sdfray.viewer")
 
@@ -51,30 +57,13 @@ CSP = (
     "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
     "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'"
 )
-
-
-def static_text(name: str) -> str:
-    return resources.files("sdfray.viewer").joinpath("static", name).read_text()
-
-
-def scene_payload(
-    scene: Scene, name: str, version: int = 1, compiled: codegen.CompiledScene | None = None
-) -> dict:
-    """Everything the page needs to draw the scene: the composed WebGL2 shader, the controls
-    panel, the uniforms for the scene's values, the camera."""
-    compiled = compiled or codegen.compile_sdf(scene.sdf)
-    shader = codegen.compose(compiled, "webgl")
-    return {
-        "type": "scene",
-        "version": version,
-        "name": name,
-        "shader": shader,
-        "hash": codegen.source_hash(shader),
-        "controls": ctl.build_controls(scene, compiled),
-        "uniforms": codegen.scene_uniforms(scene, compiled, 1, 1),
-        "camera": ctl.camera_dict(scene.camera),
-        "views": list(VIEWS),
-    }
+HEADERS = {  # on every HTTP response
+    "Content-Security-Policy": CSP,
+    "X-Content-Type-Options": "nosniff",
+    "Cache-Control": "no-store",
+    "Referrer-Policy": "no-referrer",
+}
+LOOPBACK_HOSTS = ["127.0.0.1", "localhost", "::1", "[::1]"]  # Host headers a loopback bind takes
 
 
 class Viewer:
@@ -215,12 +204,12 @@ class Viewer:
         """Validate the page's state against the scene, then write <scene>.view.json."""
         if self.scene is None:
             raise SceneError("the scene has not loaded yet; nothing to save")
-        doc = ctl.view_document(
+        doc = viewfile.view_document(
             values, camera, view, self.scene_path.name if self.scene_path else None
         )
-        ctl.apply_view_document(copy_scene(self.scene), doc)
-        out = ctl.view_file_for(self.scene_path)
-        atomic_write_bytes(out, ctl.view_json(doc).encode())
+        viewfile.apply_view_document(copy_scene(self.scene), doc)
+        out = viewfile.view_file_for(self.scene_path)
+        atomic_write_bytes(out, viewfile.view_json(doc).encode())
         return out
 
 
@@ -313,63 +302,59 @@ def _is_loopback(host: str) -> bool:
         return False
 
 
-def create_app(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True):
-    from starlette.applications import Starlette
-    from starlette.middleware import Middleware
-    from starlette.middleware.trustedhost import TrustedHostMiddleware
-    from starlette.responses import JSONResponse, PlainTextResponse, Response
-    from starlette.routing import Route, WebSocketRoute
-    from starlette.websockets import WebSocket, WebSocketDisconnect
+def _origin_ok(ws: WebSocket) -> bool:
+    """Only the page this server sent may open the websocket: its Origin must be this host
+    (another site's page, open in the same browser, has its own Origin)."""
+    origin = ws.headers.get("origin")
+    host_header = ws.headers.get("host")
+    if not origin or not host_header:
+        return False
+    parts = urlsplit(origin)
+    return parts.scheme in ("http", "https") and parts.netloc.lower() == host_header.lower()
 
-    loopback = _is_loopback(host)
-    allowed_hosts = ["127.0.0.1", "localhost", "::1", "[::1]"] if loopback else ["*"]
-    headers = {
-        "Content-Security-Policy": CSP,
-        "X-Content-Type-Options": "nosniff",
-        "Cache-Control": "no-store",
-        "Referrer-Policy": "no-referrer",
-    }
 
-    def not_found():
-        return PlainTextResponse("not found", status_code=404, headers=headers)
+def _not_found() -> Response:
+    return PlainTextResponse("not found", status_code=404, headers=HEADERS)
 
-    async def index(request):
-        return Response(
-            static_text("index.html"), media_type=STATIC_FILES["index.html"], headers=headers
-        )
 
-    async def static(request):
+def _page_file(name: str) -> Response:
+    return Response(static_text(name), media_type=STATIC_FILES[name], headers=HEADERS)
+
+
+class _Handlers:
+    """The app's routes and lifespan, for one Viewer."""
+
+    def __init__(self, viewer: Viewer, watch: bool):
+        self.viewer = viewer
+        self.watch = watch
+
+    async def index(self, request):
+        return _page_file("index.html")
+
+    async def static(self, request):
         name = request.path_params["name"]
         if name not in STATIC_FILES or name == "index.html":
-            return not_found()
-        return Response(static_text(name), media_type=STATIC_FILES[name], headers=headers)
+            return _not_found()
+        return _page_file(name)
 
-    async def api_scene(request):
-        if viewer.payload is None:
+    async def api_scene(self, request):
+        if self.viewer.payload is None:
             return JSONResponse(
-                {"type": "error", "message": viewer.error}, status_code=503, headers=headers
+                {"type": "error", "message": self.viewer.error}, status_code=503, headers=HEADERS
             )
-        return JSONResponse(viewer.payload, headers=headers)
+        return JSONResponse(self.viewer.payload, headers=HEADERS)
 
-    async def fallback(request):
-        return not_found()
+    async def fallback(self, request):
+        return _not_found()
 
-    def origin_ok(ws) -> bool:
-        origin = ws.headers.get("origin")
-        host_header = ws.headers.get("host")
-        if not origin or not host_header:
-            return False
-        parts = urlsplit(origin)
-        return parts.scheme in ("http", "https") and parts.netloc.lower() == host_header.lower()
-
-    async def ws_endpoint(ws: WebSocket):
-        if not origin_ok(ws):
+    async def websocket(self, ws: WebSocket):
+        if not _origin_ok(ws):
             await ws.close(code=1008, reason="origin not allowed")
             return
         await ws.accept()
-        viewer.clients.add(ws)
+        self.viewer.clients.add(ws)
         try:
-            for m in viewer.current_messages():
+            for m in self.viewer.current_messages():
                 await ws.send_text(json.dumps(m))
             while True:
                 message = await ws.receive()
@@ -378,13 +363,14 @@ def create_app(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True):
                 text = message.get("text")
                 if text is None:
                     text = message.get("bytes")
-                await ws.send_text(json.dumps(await handle(text)))
+                await ws.send_text(json.dumps(await self.answer(text)))
         except WebSocketDisconnect:
             pass
         finally:
-            viewer.clients.discard(ws)
+            self.viewer.clients.discard(ws)
 
-    async def handle(text) -> dict:
+    async def answer(self, text) -> dict:
+        """The reply to one message from the page."""
         try:
             msg = parse_message(text)
         except BadMessage as e:
@@ -392,7 +378,9 @@ def create_app(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True):
         if msg["type"] == "ping":
             return {"type": "pong"}
         try:
-            out = await asyncio.to_thread(viewer.save, msg["values"], msg["camera"], msg["view"])
+            out = await asyncio.to_thread(
+                self.viewer.save, msg["values"], msg["camera"], msg["view"]
+            )
         except SceneError as e:
             return {"type": "save_failed", "message": str(e)}
         except OSError as e:
@@ -400,11 +388,11 @@ def create_app(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True):
         return {"type": "saved", "path": str(out), "name": out.name}
 
     @contextlib.asynccontextmanager
-    async def lifespan(app):
+    async def lifespan(self, app):
         stop = asyncio.Event()
-        if viewer.payload is None and viewer.error is None:
-            await asyncio.to_thread(viewer.load)
-        task = asyncio.ensure_future(viewer.watch(stop)) if watch else None
+        if self.viewer.payload is None and self.viewer.error is None:
+            await asyncio.to_thread(self.viewer.load)
+        task = asyncio.ensure_future(self.viewer.watch(stop)) if self.watch else None
         try:
             yield
         finally:
@@ -413,17 +401,23 @@ def create_app(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True):
                 with contextlib.suppress(asyncio.CancelledError, Exception):
                     await asyncio.wait_for(task, 3)
 
+
+def create_app(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True) -> Starlette:
+    """The starlette app. Bound to loopback, it takes only loopback Host headers, so a page
+    of another site cannot reach it by pointing its own name at 127.0.0.1 (DNS rebinding)."""
+    h = _Handlers(viewer, watch)
     routes = [
-        Route("/", index),
-        Route("/index.html", index),
-        Route("/static/{name}", static),
-        Route("/api/scene", api_scene),
-        WebSocketRoute("/ws", ws_endpoint),
-        Route("/{rest:path}", fallback),
+        Route("/", h.index),
+        Route("/index.html", h.index),
+        Route("/static/{name}", h.static),
+        Route("/api/scene", h.api_scene),
+        WebSocketRoute("/ws", h.websocket),
+        Route("/{rest:path}", h.fallback),
     ]
+    allowed_hosts = LOOPBACK_HOSTS if _is_loopback(host) else ["*"]
     return Starlette(
         routes=routes,
-        lifespan=lifespan,
+        lifespan=h.lifespan,
         middleware=[Middleware(TrustedHostMiddleware, allowed_hosts=allowed_hosts)],
     )
 
@@ -513,7 +507,7 @@ def serve(
     if not _is_loopback(host):
         print(
             f"sdfray view: warning: listening on {host}: anyone who can reach this machine "
-            f"can see the scene and save {ctl.view_file_for(scene_path).name}",
+            f"can see the scene and save {viewfile.view_file_for(scene_path).name}",
             file=sys.stderr,
         )
     sock = bind_socket(host, port)

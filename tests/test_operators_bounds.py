@@ -365,9 +365,10 @@ EXACT = [
     ("elongate side", S.elongate((1, 0, 0)), (0.5, 2, 0), 1.0),
     ("round", sr.box(1).round(0.2), (2, 0, 0), 1.3),
     ("round corner", sr.box(1).round(0.2), (1.5, 1.5, 0), R2 - 0.2),
-    ("shell centre", S.shell(0.1), (0, 0, 0), 0.9),
-    ("shell wall", S.shell(0.1), (1, 0, 0), -0.1),
-    ("shell outside", S.shell(0.1), (0, 0, 2), 0.9),
+    # shell(t): a skin t thick centred on the surface, |d| - t / 2
+    ("shell centre", S.shell(0.1), (0, 0, 0), 0.95),
+    ("shell wall", S.shell(0.1), (1, 0, 0), -0.05),
+    ("shell outside", S.shell(0.1), (0, 0, 2), 0.95),
 ]
 
 
@@ -378,6 +379,20 @@ def test_exact_values(gl):
         if not abs(d - expected) <= 2e-6 + 2e-6 * abs(expected):
             failures.append(f"{label}: d{point} = {d!r}, expected {expected!r}")
     assert not failures, "\n".join(failures)
+
+
+@pytest.mark.parametrize("runtime", ["gl", "numpy"])
+@pytest.mark.parametrize("thickness", [0.1, 0.3])
+def test_shell_of_a_sphere_is_a_skin_thickness_thick(request, runtime, thickness):
+    """sphere(1).shell(t) is the skin 1 - t/2 <= |p| <= 1 + t/2: d = ||p| - 1| - t/2."""
+    radii = np.array([0.0, 0.5, 1.0 - thickness / 2, 0.98, 1.0, 1.0 + thickness / 2, 1.1, 2.0])
+    points = radii[:, None] * np.array([0.6, 0.0, 0.8])  # |p| = radius
+    tree = S.shell(thickness)
+    if runtime == "gl":
+        d = Field(request.getfixturevalue("gl").ctx, tree).distance(points)
+    else:
+        d = sr.Scene(tree).distance(points)
+    np.testing.assert_allclose(d, np.abs(radii - 1.0) - thickness / 2, rtol=0, atol=2e-6)
 
 
 def test_params_are_uniforms_of_the_field(gl):

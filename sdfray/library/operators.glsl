@@ -113,4 +113,5 @@ float opBendBound(float d, vec3 p, float k) {
 // stretch the child by h on each axis (exact outside)
 vec3 opElongate(vec3 p, vec3 h) { return p - clamp(p, -h, h); }
 float opRound(float d, float r) { return d - r; }
-float opShell(float d, float thickness) { return abs(d) - thickness; }
+// a skin `thickness` thick, half of it each side of the child's surface
+float opShell(float d, float thickness) { return abs(d) - 0.5 * thickness; }

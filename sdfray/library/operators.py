@@ -324,7 +324,7 @@ def opRound(d, r):
 
 
 def opShell(d, thickness):
-    return np.abs(d) - F32(thickness)
+    return np.abs(d) - F32(0.5) * F32(thickness)
 
 
 #: GLSL function name -> NumPy twin, in operators.glsl order.

@@ -116,7 +116,8 @@ def hex_prism(radius=0.5, height=1.0):
 
 @primitive("sdTriPrism", lambda a: [(a["radius"], scaled(a["height"], 0.5))])
 def tri_prism(radius=0.5, height=1.0):
-    """A triangular prism along z."""
+    """A triangular prism along z, `height` long; radius is the circumradius (centre to each
+    vertex, one vertex toward +y), so the flat sides are radius / 2 from the centre."""
     return {"radius": _pos(radius, "tri_prism.radius"), "height": _pos(height, "tri_prism.height")}
 
 

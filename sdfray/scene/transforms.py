@@ -145,5 +145,6 @@ def round(child, radius):  # noqa: A001 - fogleman/sdf's name
 
 @domain(bound="opShell", bound_pack=lambda a: [a["thickness"]])
 def shell(child, thickness):
-    """Hollow the shape into a skin `thickness` thick (centred on the old surface)."""
+    """Hollow the shape into a skin `thickness` thick, centred on the old surface (half of it
+    inside, half outside)."""
     return {"thickness": check_number(thickness, "shell.thickness", positive=True)}

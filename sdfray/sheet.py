@@ -4,8 +4,8 @@
     sweep(scene, "shading.shadow_k", [2, 8, 32])    one tile per value of a setting path
 
 All tiles of a sheet are drawn by one compiled program: views, toggles and every setting a path
-can reach are uniforms (DESIGN.md contract 1). Labels are drawn with Pillow, in DejaVu Sans where
-Debian's fonts-dejavu-core is installed, else Pillow's own font at the same size.
+can reach are uniforms, so switching them never recompiles. Labels are drawn with Pillow, in
+DejaVu Sans where Debian's fonts-dejavu-core is installed, else Pillow's own font at the same size.
 """
 
 from __future__ import annotations

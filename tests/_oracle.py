@@ -1,6 +1,6 @@
 """The GL-vs-NumPy comparisons shared by test_cross_backend.py and test_chaos.py.
 
-Thresholds (issue 3): images at 160x90, PSNR >= 40 dB and >= 99.5 % of pixels within 3/255 on
+Thresholds: images at 160x90, PSNR >= 40 dB and >= 99.5 % of pixels within 3/255 on
 every channel; distances on 10,000 random points in the scene's bounds, max |GL - NumPy| <=
 1e-5 * scale, scale = the largest edge of the sampled box; material ids equal at every point.
 """

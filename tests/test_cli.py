@@ -1,5 +1,6 @@
 """The `sdfray` command: exit codes, outputs, options, and one-line errors for bad input
-(DESIGN.md contract 5: `scene.py:12: ...`, exit 2, no traceback; outputs written atomically).
+(a mistake prints one line saying where, like `scene.py:12: ...`, and exits with status 2, no
+traceback; outputs are written atomically).
 
 Most cases call `sdfray.cli.main([...])` in-process (fast, shares the GL context); a few run the
 real entry points in a subprocess."""

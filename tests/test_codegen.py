@@ -1,6 +1,6 @@
-"""Codegen on exact strings, without GL (DESIGN.md example 5): generated sceneSDF and
-sceneMaterial, float literals, Params as uniforms, the material table, determinism, shader
-composition and the uniform values of a frame."""
+"""Codegen on exact strings, without GL (a small tree's whole output, then line by line):
+generated sceneSDF and sceneMaterial, float literals, Params as uniforms, the material table,
+determinism, shader composition and the uniform values of a frame."""
 
 from __future__ import annotations
 

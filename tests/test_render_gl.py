@@ -156,7 +156,8 @@ def test_rerendering_does_not_recompile(gl):
 
 
 def test_uniform_changes_do_not_recompile(gl):
-    """Contract 1: lights, camera, shading knobs, toggles, fog, views and Params are uniforms."""
+    """Lights, camera, shading knobs, toggles, fog, views and Params are uniforms: changing
+    them never recompiles."""
     radius = sr.Param("radius", 0.8, 0.2, 1.5)
     s = sr.Scene(sr.sphere(radius) | sr.plane(y=-1), lights=[sr.PointLight()])
     images = [gl.render(s, 24, 16)]

@@ -474,7 +474,7 @@ def test_depth_view_for_a_plane_at_known_distance(gl):
 
 
 # --------------------------------------------------------------------------------------------
-# Coordinates (contract 3)
+# Coordinates: right-handed, +y up; a camera on +z sees +x on the right, +y at the top
 # --------------------------------------------------------------------------------------------
 
 

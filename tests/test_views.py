@@ -19,7 +19,7 @@ def render(gl, scene, view="beauty", size=(W, H)):
     return np.array(gl.render(scene, size[0], size[1], view=view), dtype=np.int32)
 
 
-# ---- camera helpers: the coordinates contract (DESIGN.md 3), written out in NumPy ----------
+# ---- camera helpers: right = forward x up, up' = right x forward (as cameraRay), in NumPy ---
 
 
 def _basis(cam):
@@ -294,7 +294,7 @@ def test_turning_shadows_off_never_darkens_a_pixel(gl, still_life_views):
     assert np.any(img > base["beauty"] + 10)
 
 
-# ---- contract 1: views and toggles are uniforms ------------------------------------------------
+# ---- views and toggles are uniforms: switching never recompiles ---------------------------------
 
 
 def test_switching_views_and_toggles_reuses_the_compiled_program(gl):

@@ -1,7 +1,8 @@
 // Camera rays and sphere tracing.
 
 // Ray direction through fragCoord (pixels, origin bottom-left, y up, as gl_FragCoord).
-// Basis per the coordinates contract: right = normalize(cross(forward, up)), up' = cross(right, forward).
+// Right-handed (a camera on +z sees +x on the right): right = normalize(cross(forward, up)),
+// up' = cross(right, forward).
 vec3 cameraRay(vec2 fragCoord) {
     vec3 forward = normalize(u_camTarget - u_camPos);
     vec3 right = normalize(cross(forward, u_camUp));

@@ -21,7 +21,7 @@ __all__ = ["cameraRay", "march"]
 
 def cameraRay(g: Globals, fragCoord) -> np.ndarray:
     """Ray direction through fragCoord (pixels, origin bottom-left, y up, as gl_FragCoord).
-    Basis per the coordinates contract: right = normalize(cross(forward, up)),
+    Right-handed (a camera on +z sees +x on the right): right = normalize(cross(forward, up)),
     up' = cross(right, forward)."""
     fragCoord = _f(fragCoord)
     forward = normalize(g.u_camTarget - g.u_camPos)

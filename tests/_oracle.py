@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from conftest import psnr, save_failure
+from _util import psnr, save_failure
 
 from sdfray.library import render_reference, scene_distance, scene_material_at
 from sdfray.render.points import gl_scene_sdf

@@ -1,14 +1,14 @@
 """Test fixtures: one GL context for the whole session (per xdist worker), checked for GL
-errors around every test that uses it; a folder for images written when a comparison fails."""
+errors around every test that uses it, and `backend`, a render function on each backend.
+
+Markers (registered in pyproject.toml) follow from the fixtures a test uses, so a new test
+cannot forget them: `gl` for the GL context (the gl or gl_renderer fixture, or the "gl" case of
+backend), `browser` for Chromium (the browser fixture of test_viewer_browser.py). Shared helpers
+live in _util.py."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
-import numpy as np
 import pytest
-
-FAILURES = Path(__file__).parent / "_failures"
 
 
 def pytest_addoption(parser):
@@ -18,6 +18,16 @@ def pytest_addoption(parser):
         default=False,
         help="rewrite the stored images in tests/golden/ instead of comparing",
     )
+
+
+@pytest.hookimpl(tryfirst=True)  # before -m deselects by marker
+def pytest_collection_modifyitems(items):
+    for item in items:
+        used = set(getattr(item, "fixturenames", ()))
+        if used & {"gl", "gl_renderer"}:
+            item.add_marker(pytest.mark.gl)
+        if "browser" in used:
+            item.add_marker(pytest.mark.browser)
 
 
 @pytest.fixture(scope="session")
@@ -36,37 +46,16 @@ def gl(gl_renderer):
     assert err == "GL_NO_ERROR", f"GL error after test: {err}"
 
 
-def glslang_check(path, stage: str | None = None) -> None:
-    """Compile a shader file with glslangValidator (Debian: glslang-tools, which `make test`
-    installs) and fail the test with its log when the shader is rejected."""
-    import shutil
-    import subprocess
+@pytest.fixture(params=[pytest.param("gl", marks=pytest.mark.gl), "numpy"])
+def backend(request):
+    """render(scene, width, height, view="beauty") on each backend in turn (Scene.render's
+    backend=); its .name is the backend's. The GL case is checked for GL errors as `gl` is."""
+    name = request.param
+    if name == "gl":
+        request.getfixturevalue("gl")
 
-    exe = shutil.which("glslangValidator")
-    if exe is None:
-        pytest.fail(
-            "glslangValidator is required (Debian/Ubuntu: apt-get install glslang-tools; "
-            "`make test` installs it)"
-        )
-    cmd = [exe] + (["-S", stage] if stage else []) + [str(path)]
-    res = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-    assert res.returncode == 0, f"glslangValidator rejected {path}:\n{res.stdout}{res.stderr}"
+    def render(scene, width, height, view="beauty"):
+        return scene.render(width, height, view=view, backend=name)
 
-
-def psnr(a: np.ndarray, b: np.ndarray) -> float:
-    mse = np.mean((a.astype(np.float64) - b.astype(np.float64)) ** 2)
-    return float("inf") if mse == 0 else 10.0 * np.log10(255.0**2 / mse)
-
-
-def save_failure(name: str, **images: np.ndarray) -> Path:
-    """Write the images of a failed comparison (and their difference) next to the report."""
-    from sdfray.render.image import write_png
-
-    FAILURES.mkdir(exist_ok=True)
-    arrays = list(images.values())
-    for label, img in images.items():
-        write_png(FAILURES / f"{name}.{label}.png", img)
-    if len(arrays) == 2:
-        diff = np.abs(arrays[0].astype(np.int16) - arrays[1].astype(np.int16))
-        write_png(FAILURES / f"{name}.diff.png", np.clip(diff * 8, 0, 255).astype(np.uint8))
-    return FAILURES
+    render.name = name
+    return render

@@ -187,6 +187,7 @@ def test_generator_is_deterministic_and_varied():
     assert len(ops) >= 20, sorted(ops)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", SEEDS)
 def test_chaos(gl, seed):
     scene = random_scene(seed)

@@ -372,6 +372,7 @@ def sdfray_script() -> str:
     return str(script)
 
 
+@pytest.mark.gl  # renders on GL
 def test_console_script_renders_the_default_scene_to_out_png(tmp_path):
     p = subprocess.run(
         [sdfray_script(), "render", "--size", "40x24"],
@@ -430,6 +431,7 @@ def test_a_syntax_error_in_an_imported_module_names_that_module(folder, capsys):
     assert line.startswith(f"sdfray: {folder / 'helper2.py'}:1: SyntaxError: "), line
 
 
+@pytest.mark.gl  # renders on GL
 def test_render_specializes_by_default_and_can_keep_uniforms(folder):
     """One frame per run: the CLI bakes the settings (same picture as the API's specialised
     render); --no-specialize gives exactly the live-uniform program's picture."""

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import pytest
 from _trees import everything
-from conftest import glslang_check
+from _util import glslang_check
 
 import sdfray as sr
 from sdfray import codegen

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import psnr, save_failure
+from _util import psnr, save_failure
 
 from sdfray.default_scene import default_scene
 from sdfray.render.image import read_png, write_png

@@ -381,7 +381,7 @@ def test_exact_values(gl):
     assert not failures, "\n".join(failures)
 
 
-@pytest.mark.parametrize("runtime", ["gl", "numpy"])
+@pytest.mark.parametrize("runtime", [pytest.param("gl", marks=pytest.mark.gl), "numpy"])
 @pytest.mark.parametrize("thickness", [0.1, 0.3])
 def test_shell_of_a_sphere_is_a_skin_thickness_thick(request, runtime, thickness):
     """sphere(1).shell(t) is the skin 1 - t/2 <= |p| <= 1 + t/2: d = ||p| - 1| - t/2."""

@@ -7,11 +7,13 @@ import time
 
 import numpy as np
 import pytest
-from conftest import psnr, save_failure
+from _util import psnr, save_failure
 
 import sdfray as sr
 from sdfray.default_scene import default_scene
 from sdfray.render import gl as glmod
+
+pytestmark = pytest.mark.gl  # every test here runs the GL renderer
 
 
 def small_scene():
@@ -113,6 +115,7 @@ def test_tiles_cover_the_image_once(monkeypatch):
     assert (cover == 1).all() and len(frame.tiles) == 9
 
 
+@pytest.mark.slow
 def test_8k_render(gl):
     """7680x4320 works (several tiles of TILE=4096, the last ones partial). The scene is
     mirror-symmetric in x, and the tile boundaries are not, so a misplaced tile would show;

@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from _primitives import RECORDS
 
 import sdfray as sr
 from sdfray.scene.color import linear_to_srgb_hex, srgb_to_linear
@@ -41,24 +42,7 @@ def test_primitive_sizes_are_stored_as_given():
 
 
 def test_every_primitive_factory_exists_with_defaults():
-    names = [
-        "sphere",
-        "box",
-        "rounded_box",
-        "plane",
-        "torus",
-        "capsule",
-        "cylinder",
-        "cone",
-        "ellipsoid",
-        "octahedron",
-        "hex_prism",
-        "tri_prism",
-        "link",
-        "capped_torus",
-        "box_frame",
-        "pyramid",
-    ]
+    names = [rec.name for rec in RECORDS]
     for name in names:
         node = getattr(sr, name)()
         assert isinstance(node, sr.SDF) and node.op == name and node.spec.kind == "primitive"

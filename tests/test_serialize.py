@@ -1,11 +1,12 @@
 """Scene <-> JSON: round trips of scenes using every primitive, operator and transform, Params
-and materials; bad JSON gives a SceneError that says where."""
+and materials (_trees.everything); bad JSON gives a SceneError that says where."""
 
 from __future__ import annotations
 
 import json
 
 import pytest
+from _trees import everything
 
 import sdfray as sr
 from sdfray import codegen
@@ -15,62 +16,9 @@ from sdfray.scene.serialize import SCHEMA, VERSION
 P = sr.Param
 
 
-def every_primitive():
-    return [
-        sr.sphere(P("radius", 0.5, 0.1, 1.0)),
-        sr.box((1, 2, 3)),
-        sr.rounded_box((1, 1, 2), 0.2),
-        sr.plane(normal=(1, 2, 2), offset=-0.5),
-        sr.plane(y=-1),
-        sr.torus(1.0, 0.2),
-        sr.capsule((0, 0, 0), (1, 1, 0), 0.3),
-        sr.cylinder(0.4, 1.5),
-        sr.cone(1.2, 0.5, 0.1),
-        sr.ellipsoid((1, 0.5, 0.25)),
-        sr.octahedron(0.8),
-        sr.hex_prism(0.4, 1.0),
-        sr.tri_prism(0.5, 0.8),
-        sr.link(0.6, 0.4, 0.1),
-        sr.capped_torus(200, 1.0, 0.15),
-        sr.box_frame((1, 1.5, 1), 0.08),
-        sr.pyramid(1.3),
-    ]
-
-
-def every_operator_tree():
-    k = P("blend", 0.3, 0.0, 1.0)
-    s = every_primitive()
-    parts = [
-        s[0].translate(x=P("x", 1.0, -2.0, 2.0)).material(color="#cc8040", shininess=64),
-        s[1]
-        .rotate(P("angle", 30.0, -180.0, 180.0), axis=(1, 1, 0))
-        .material(color=(0.1, 0.2, 0.3)),
-        s[2].rotate(euler=(10, 20, 30)),
-        s[3].scale(P("s", 2.0, 0.5, 3.0)),
-        s[4].orient((1, 1, 1)),
-        s[5].repeat((2, 0, 3)),
-        s[6].repeat(2.5, count=(1, 0, 2)),
-        s[7].mirror("xz"),
-        s[8].mirror(y=True, x=False),
-        s[9].twist(0.4),
-        s[10].bend(-0.3),
-        s[11].elongate((0.5, 0, 0.25)),
-        s[12].round(0.05),
-        s[13].shell(0.02).material(sr.Material((1, 1, 1), 8, 0.1)),
-        s[14],
-        s[15],
-        s[16],
-    ]
-    tree = parts[0]
-    for i, part in enumerate(parts[1:]):
-        fn = (sr.union, sr.intersection, sr.difference)[i % 3]
-        tree = fn(tree, part, k=(k if i % 4 == 1 else 0.25 if i % 4 == 2 else 0.0))
-    return tree
-
-
 def full_scene():
     return sr.Scene(
-        every_operator_tree(),
+        everything(),
         camera=sr.Camera(position=(1, 2, 7), target=(0, 0.5, 0), up=(0, 1, 0.1), fov=55),
         lights=[
             sr.PointLight(position=(3, 5, 2), color="#ffeecc", intensity=1.2, shadow_k=16),
@@ -87,7 +35,7 @@ def full_scene():
 
 
 def test_every_operation_is_in_the_round_trip_scene():
-    ops = {node.op for node in every_operator_tree().walk()}
+    ops = {node.op for node in everything().walk()}
     registered = {name for name, spec in sr.OPS.items() if spec.kind != "method"}
     # orient and rotate(euler=...) are conveniences that build rotate nodes
     assert ops == registered, sorted(registered - ops)

@@ -1,4 +1,4 @@
-"""Analytic checks of each technique of the chapter, rendered on GL.
+"""Analytic checks of each technique of the chapter, rendered on each backend (GL and NumPy).
 
 Scenes are chosen so the answer is known in closed form; gamma = 1, ambient = 0 and the feature
 toggles isolate one term; the views (normals, diffuse, specular, shadow, ao, fog) read a term
@@ -13,17 +13,13 @@ import math
 
 import numpy as np
 import pytest
+from _util import Pinhole, unit
 
 import sdfray as sr
 from sdfray import codegen
 
 F32 = np.float32
 LSB = 1.0 / 255.0
-
-
-def unit(v):
-    v = np.asarray(v, np.float64)
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
 def isolated(**toggles) -> sr.Shading:
@@ -35,35 +31,6 @@ def isolated(**toggles) -> sr.Shading:
 
 def value(img) -> np.ndarray:
     return img.astype(np.float64) / 255.0
-
-
-class Pinhole:
-    """The camera of march.glsl (cameraRay) in NumPy: rays per pixel, projection of points."""
-
-    def __init__(self, cam: sr.Camera, width: int, height: int):
-        self.pos = np.asarray(cam.position, np.float64)
-        self.fwd = unit(np.subtract(cam.target, cam.position))
-        self.right = unit(np.cross(self.fwd, cam.up))
-        self.up = np.cross(self.right, self.fwd)
-        self.focal = 1.0 / math.tan(math.radians(cam.fov) / 2.0)
-        self.w, self.h = width, height
-
-    def rays(self) -> np.ndarray:
-        """(h, w, 3) unit directions; row 0 = top."""
-        cols, rows = np.meshgrid(np.arange(self.w), np.arange(self.h))
-        fx, fy = cols + 0.5, self.h - rows - 0.5
-        ux = (2.0 * fx - self.w) / self.h
-        uy = (2.0 * fy - self.h) / self.h
-        d = ux[..., None] * self.right + uy[..., None] * self.up + self.focal * self.fwd
-        return unit(d)
-
-    def project(self, point) -> tuple[float, float]:
-        """(column, row) of a world point, in pixel units (pixel centres at integers)."""
-        rel = np.asarray(point, np.float64) - self.pos
-        x, y, z = rel @ self.right, rel @ self.up, rel @ self.fwd
-        ux, uy = self.focal * x / z, self.focal * y / z
-        fx, fy = (ux * self.h + self.w) / 2.0, (uy * self.h + self.h) / 2.0
-        return fx - 0.5, self.h - fy - 0.5
 
 
 def sphere_hits(cam: Pinhole, radius=1.0):
@@ -164,11 +131,11 @@ def test_normal_eps_is_a_uniform_of_getnormal(gl):
     assert coarse[1] > 0.2 and coarse[0] > 0.5
 
 
-def test_normals_view_shows_n_half_plus_half(gl):
+def test_normals_view_shows_n_half_plus_half(backend):
     cam = sr.Camera(position=(0, 0, 4), target=(0, 0, 0), fov=40)
     scene = sr.Scene(sr.sphere(1.0), camera=cam, lights=[], shading=isolated(), ambient=0.0)
     w = h = 65
-    img = value(scene.render(w, h, view="normals"))
+    img = value(backend(scene, w, h, view="normals"))
     mask, hits, rd = sphere_hits(Pinhole(cam, w, h))
     inner = mask & (np.sum(hits * -rd, axis=-1) > 0.3)  # away from the silhouette
     expected = hits * 0.5 + 0.5
@@ -203,35 +170,35 @@ def lambert_scene(light, albedo=ALBEDO, **kw):
     ],
     ids=["point", "directional"],
 )
-def test_head_on_lambert_at_the_centre_is_albedo_times_intensity(gl, light):
-    img = value(lambert_scene(light).render(33, 33))
+def test_head_on_lambert_at_the_centre_is_albedo_times_intensity(backend, light):
+    img = value(backend(lambert_scene(light), 33, 33))
     np.testing.assert_allclose(img[16, 16], np.multiply(ALBEDO, 0.8), atol=0.6 * LSB)
 
 
-def test_head_on_lambert_with_shadows_and_specular_off_by_material(gl):
+def test_head_on_lambert_with_shadows_and_specular_off_by_material(backend):
     """Shadows on: nothing occludes, so the centre is unchanged; light colour multiplies."""
     light = sr.PointLight(position=(0, 0, 5), color=(1.0, 0.5, 1.0), intensity=1.0)
-    img = value(lambert_scene(light, shadows=True).render(33, 33))
+    img = value(backend(lambert_scene(light, shadows=True), 33, 33))
     np.testing.assert_allclose(img[16, 16], np.multiply(ALBEDO, (1.0, 0.5, 1.0)), atol=0.6 * LSB)
 
 
-def test_gamma_is_applied_last(gl):
+def test_gamma_is_applied_last(backend):
     """With gamma 2.2 the head-on centre is (albedo * intensity) ** (1 / 2.2)."""
     scene = lambert_scene(sr.PointLight(position=(0, 0, 5), intensity=0.8))
     scene.shading.gamma = 2.2
-    img = value(scene.render(33, 33))
+    img = value(backend(scene, 33, 33))
     np.testing.assert_allclose(img[16, 16], np.multiply(ALBEDO, 0.8) ** (1 / 2.2), atol=0.6 * LSB)
 
 
-def test_lambert_cosine_law(gl):
+def test_lambert_cosine_law(backend):
     """A light 60 degrees off the normal gives half the head-on brightness."""
     a = math.radians(60)
     light = sr.DirectionalLight(direction=(-math.sin(a), 0, -math.cos(a)), intensity=1.0)
-    img = value(lambert_scene(light, albedo=(0.8, 0.8, 0.8)).render(33, 33))
+    img = value(backend(lambert_scene(light, albedo=(0.8, 0.8, 0.8)), 33, 33))
     np.testing.assert_allclose(img[16, 16], (0.4, 0.4, 0.4), atol=0.6 * LSB)
 
 
-def test_diffuse_view_is_max_n_dot_l_over_the_sphere(gl):
+def test_diffuse_view_is_max_n_dot_l_over_the_sphere(backend):
     cam = sr.Camera(position=(0, 0, 5), target=(0, 0, 0), fov=30)
     light_pos = np.array([4.0, 2.0, 3.0])
     scene = sr.Scene(
@@ -242,7 +209,7 @@ def test_diffuse_view_is_max_n_dot_l_over_the_sphere(gl):
         ambient=0.0,
     )
     w = h = 65
-    img = value(scene.render(w, h, view="diffuse"))[..., 0]
+    img = value(backend(scene, w, h, view="diffuse"))[..., 0]
     mask, hits, rd = sphere_hits(Pinhole(cam, w, h))
     l = unit(light_pos - hits)
     expected = np.clip(np.sum(hits * l, axis=-1), 0, 1)
@@ -256,7 +223,7 @@ def test_diffuse_view_is_max_n_dot_l_over_the_sphere(gl):
 # --------------------------------------------------------------------------------------------
 
 
-def test_blinn_phong_peak_is_where_n_is_the_half_vector(gl):
+def test_blinn_phong_peak_is_where_n_is_the_half_vector(backend):
     C = np.array([0.0, 0.0, 5.0])
     L = np.array([4.0, 3.0, 5.0])
     cam = sr.Camera(position=tuple(C), target=(0, 0, 0), fov=30)
@@ -268,7 +235,7 @@ def test_blinn_phong_peak_is_where_n_is_the_half_vector(gl):
         ambient=0.0,
     )
     w = h = 129
-    img = scene.render(w, h, view="specular")[..., 0]
+    img = backend(scene, w, h, view="specular")[..., 0]
     # the point of the unit sphere where n = normalize(l + v) (a fixed point; it converges)
     n = unit(C)
     for _ in range(100):
@@ -285,7 +252,7 @@ def test_blinn_phong_peak_is_where_n_is_the_half_vector(gl):
 
 
 @pytest.mark.parametrize("shininess", [4.0, 32.0, 256.0])
-def test_specular_view_is_the_blinn_phong_formula(gl, shininess):
+def test_specular_view_is_the_blinn_phong_formula(backend, shininess):
     C, L = np.array([0.0, 1.0, 5.0]), np.array([-3.0, 4.0, 2.0])
     cam = sr.Camera(position=tuple(C), target=(0, 0, 0), fov=30)
     scene = sr.Scene(
@@ -296,7 +263,7 @@ def test_specular_view_is_the_blinn_phong_formula(gl, shininess):
         ambient=0.0,
     )
     w = h = 65
-    img = value(scene.render(w, h, view="specular"))[..., 0]
+    img = value(backend(scene, w, h, view="specular"))[..., 0]
     mask, hits, rd = sphere_hits(Pinhole(cam, w, h))
     half = unit(unit(L - hits) - rd)
     expected = 0.75 * np.maximum(np.sum(hits * half, axis=-1), 0.0) ** shininess
@@ -304,7 +271,7 @@ def test_specular_view_is_the_blinn_phong_formula(gl, shininess):
     assert np.abs(img[inner] - expected[inner]).max() <= 2.0 * LSB
 
 
-def test_higher_shininess_gives_a_tighter_highlight(gl):
+def test_higher_shininess_gives_a_tighter_highlight(backend):
     def lit_area(shininess):
         scene = sr.Scene(
             sr.sphere(1.0).material(shininess=shininess, specular=1.0),
@@ -313,7 +280,7 @@ def test_higher_shininess_gives_a_tighter_highlight(gl):
             shading=isolated(specular=True),
             ambient=0.0,
         )
-        return int((scene.render(65, 65, view="specular")[..., 0] > 128).sum())
+        return int((backend(scene, 65, 65, view="specular")[..., 0] > 128).sum())
 
     areas = [lit_area(s) for s in (8.0, 32.0, 128.0)]
     assert areas[0] > areas[1] > areas[2] > 0, areas
@@ -338,21 +305,21 @@ def shadow_scene(k=8.0, occluder=True, **toggles):
     )
 
 
-def test_a_point_under_an_occluder_is_in_shadow(gl):
+def test_a_point_under_an_occluder_is_in_shadow(backend):
     """The floor's origin lies right under the sphere (and is the centre pixel)."""
     c = 64
-    shadowed = shadow_scene().render(129, 129, view="shadow")
-    open_floor = shadow_scene(occluder=False).render(129, 129, view="shadow")
+    shadowed = backend(shadow_scene(), 129, 129, view="shadow")
+    open_floor = backend(shadow_scene(occluder=False), 129, 129, view="shadow")
     assert shadowed[c, c, 0] <= 3
     assert open_floor[c, c, 0] == 255
     assert shadowed[c, 120, 0] == 255  # far from the occluder: lit
-    lit = shadow_scene().render(129, 129)
-    lit_open = shadow_scene(occluder=False).render(129, 129)
+    lit = backend(shadow_scene(), 129, 129)
+    lit_open = backend(shadow_scene(occluder=False), 129, 129)
     assert lit[c, c, 0] <= 1 and lit_open[c, c, 0] > 100  # the beauty image agrees
 
 
-def test_hard_shadow_is_all_or_nothing(gl):
-    img = shadow_scene(hard_shadows=True).render(129, 129, view="shadow")
+def test_hard_shadow_is_all_or_nothing(backend):
+    img = backend(shadow_scene(hard_shadows=True), 129, 129, view="shadow")
     assert set(np.unique(img)) == {0, 255}
     assert img[64, 64, 0] == 0
 
@@ -363,16 +330,16 @@ def penumbra_width(img) -> int:
     return int(((row > 0.1) & (row < 0.9)).sum())
 
 
-def test_shadow_softens_as_k_falls(gl):
+def test_shadow_softens_as_k_falls(backend):
     widths = [
-        penumbra_width(shadow_scene(k).render(129, 129, view="shadow")) for k in (32.0, 8.0, 2.0)
+        penumbra_width(backend(shadow_scene(k), 129, 129, view="shadow")) for k in (32.0, 8.0, 2.0)
     ]
     assert widths[0] < widths[1] < widths[2], widths
     assert widths[2] > 4 * widths[1]
     # k is a per-light uniform: shading.shadow_k applies when the light has none
     scene = shadow_scene(None)
     scene.shading.shadow_k = 2.0
-    assert penumbra_width(scene.render(129, 129, view="shadow")) == widths[2]
+    assert penumbra_width(backend(scene, 129, 129, view="shadow")) == widths[2]
 
 
 # --------------------------------------------------------------------------------------------
@@ -386,20 +353,24 @@ def ao_of_gap(w):
     return np.clip(1.0 - 3.0 * occ, 0.0, 1.0)
 
 
-def test_ao_is_lower_in_a_concave_corner_than_on_an_open_plane(gl):
-    """Floor y = 0 meeting a wall x = -1: along the floor, AO follows the chapter's sum with
-    d = min(h, distance to the wall); far from the wall it is 1."""
-    cam = sr.Camera(position=(2, 2.5, 3), target=(-0.5, 0, 0), fov=50)
-    scene = sr.Scene(
+def corner_scene():
+    """Floor y = 0 meeting a wall x = -1, AO alone."""
+    return sr.Scene(
         sr.plane(y=0) | sr.plane(x=-1),
-        camera=cam,
+        camera=sr.Camera(position=(2, 2.5, 3), target=(-0.5, 0, 0), fov=50),
         lights=[],
         shading=isolated(ao=True),
         ambient=0.0,
     )
+
+
+def test_ao_is_lower_in_a_concave_corner_than_on_an_open_plane(backend):
+    """Along the floor, AO follows the chapter's sum with d = min(h, distance to the wall); far
+    from the wall it is 1."""
+    scene = corner_scene()
     w = h = 129
-    img = value(scene.render(w, h, view="ao"))[..., 0]
-    pin = Pinhole(cam, w, h)
+    img = value(backend(scene, w, h, view="ao"))[..., 0]
+    pin = Pinhole(scene.camera, w, h)
     rd = pin.rays()
     with np.errstate(divide="ignore", invalid="ignore"):
         t_floor = np.where(rd[..., 1] < 0, -pin.pos[1] / rd[..., 1], np.inf)
@@ -411,24 +382,17 @@ def test_ao_is_lower_in_a_concave_corner_than_on_an_open_plane(gl):
     expected = ao_of_gap(gap)
     assert np.abs(img[ok] - expected[ok]).max() <= 0.02
     # the claim itself, at two points of the floor: 0.3 from the wall and 1.5 from it
-    (cc, cr), (oc, orow) = pin.project((-0.7, 0.0, 0.0)), pin.project((0.5, 0.0, 0.5))
-    corner, open_ = img[round(cr), round(cc)], img[round(orow), round(oc)]
-    assert abs(gap[round(cr), round(cc)] - 0.3) < 0.05
+    (cc, cr), (oc, orow) = pin.pixel((-0.7, 0.0, 0.0)), pin.pixel((0.5, 0.0, 0.5))
+    corner, open_ = img[cr, cc], img[orow, oc]
+    assert abs(gap[cr, cc] - 0.3) < 0.05
     assert corner < 0.6 and open_ == 1.0
 
 
-def test_ao_strength_is_a_uniform(gl):
-    cam = sr.Camera(position=(2, 2.5, 3), target=(-0.5, 0, 0), fov=50)
-    base = sr.Scene(
-        sr.plane(y=0) | sr.plane(x=-1),
-        camera=cam,
-        lights=[],
-        shading=isolated(ao=True),
-        ambient=0.0,
-    )
-    strong = base.render(33, 33, view="ao").astype(int)
+def test_ao_strength_is_a_uniform(backend):
+    base = corner_scene()
+    strong = backend(base, 33, 33, view="ao").astype(int)
     base.shading.ao_strength = 1.0
-    weak = base.render(33, 33, view="ao").astype(int)
+    weak = backend(base, 33, 33, view="ao").astype(int)
     assert (weak >= strong).all() and (weak > strong).sum() > 20
 
 
@@ -438,7 +402,7 @@ def test_ao_strength_is_a_uniform(gl):
 
 
 @pytest.mark.parametrize(("density", "distance"), [(0.05, 4.0), (0.2, 3.0), (0.5, 7.5)])
-def test_fog_fraction_for_a_plane_at_known_distance(gl, density, distance):
+def test_fog_fraction_for_a_plane_at_known_distance(backend, density, distance):
     """A wall at z = -distance seen from the origin: fog = 1 - exp(-rho * t) per pixel, with
     t = distance / cos(angle to the axis); a black wall in linear output shows fogColor * fog."""
     cam = sr.Camera(position=(0, 0, 0), target=(0, 0, -1), fov=60)
@@ -455,22 +419,22 @@ def test_fog_fraction_for_a_plane_at_known_distance(gl, density, distance):
     w, h = 33, 21
     t = distance / (Pinhole(cam, w, h).rays() @ np.array([0.0, 0.0, -1.0]))
     expected = 1.0 - np.exp(-density * t)
-    fog_view = value(scene.render(w, h, view="fog"))
-    beauty = value(scene.render(w, h))
+    fog_view = value(backend(scene, w, h, view="fog"))
+    beauty = value(backend(scene, w, h))
     assert fog_view[10, 16, 0] == pytest.approx(1.0 - math.exp(-density * distance), abs=0.6 * LSB)
     assert np.abs(fog_view[..., 0] - expected).max() <= 0.6 * LSB
     assert np.abs(beauty - expected[..., None] * fog_color).max() <= 0.6 * LSB
     scene.shading.fog = False
-    assert scene.render(w, h).max() == 0  # fog off: the black wall alone
+    assert backend(scene, w, h).max() == 0  # fog off: the black wall alone
 
 
-def test_depth_view_for_a_plane_at_known_distance(gl):
+def test_depth_view_for_a_plane_at_known_distance(backend):
     cam = sr.Camera(position=(0, 0, 0), target=(0, 0, -1), fov=60)
     scene = sr.Scene(
         sr.plane(normal=(0, 0, 1), offset=-5.0), camera=cam, lights=[], shading=isolated()
     )
     scene.shading.depth_max = 10.0
-    assert value(scene.render(33, 21, view="depth"))[10, 16, 0] == pytest.approx(0.5, abs=LSB)
+    assert value(backend(scene, 33, 21, view="depth"))[10, 16, 0] == pytest.approx(0.5, abs=LSB)
 
 
 # --------------------------------------------------------------------------------------------
@@ -478,7 +442,7 @@ def test_depth_view_for_a_plane_at_known_distance(gl):
 # --------------------------------------------------------------------------------------------
 
 
-def test_camera_on_plus_z_sees_plus_x_right_and_plus_y_up(gl):
+def test_camera_on_plus_z_sees_plus_x_right_and_plus_y_up(backend):
     red = sr.sphere(0.4).translate(x=1.5).material(color=(1, 0, 0))
     green = sr.sphere(0.4).translate(y=1.0).material(color=(0, 1, 0))
     blue = sr.sphere(0.4).translate(z=1.5).material(color=(0, 0, 1))  # toward the camera
@@ -492,7 +456,7 @@ def test_camera_on_plus_z_sees_plus_x_right_and_plus_y_up(gl):
         background=(0, 0, 0),
     )
     w, h = 96, 64
-    img = scene.render(w, h)
+    img = backend(scene, w, h)
     assert img.shape == (h, w, 3) and img.dtype == np.uint8
 
     def centroid(channel):

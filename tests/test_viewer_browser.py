@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import FAILURES, psnr, save_failure
+from _util import FAILURES, Pinhole, psnr, save_failure
 
 from sdfray import codegen, viewfile
 from sdfray.cli import main
@@ -23,6 +23,8 @@ from sdfray.render.image import read_png
 from sdfray.scene.color import parse_color
 from sdfray.viewer import headless as chromium
 from sdfray.viewer.server import Viewer, start_in_thread
+
+pytestmark = pytest.mark.gl  # the pictures are compared with headless GL renders
 
 W, H = 320, 180
 MIN_PSNR = 40.0
@@ -183,19 +185,6 @@ def assert_matches(name, browser_img, reference, min_psnr=MIN_PSNR):
     assert value >= min_psnr, f"{name}: {value:.2f} dB < {min_psnr} dB"
 
 
-def project(camera, point, w=W, h=H):
-    """Pixel (column, row from the top) of a world point, as march.glsl's cameraRay."""
-    pos, target, up = (np.array(v, float) for v in (camera.position, camera.target, camera.up))
-    f = (target - pos) / np.linalg.norm(target - pos)
-    r = np.cross(f, up)
-    r /= np.linalg.norm(r)
-    u = np.cross(r, f)
-    d = np.asarray(point, float) - pos
-    focal = 1.0 / np.tan(np.radians(camera.fov) / 2)
-    x, y = focal * d @ r / (d @ f), focal * d @ u / (d @ f)
-    return (x * h + w) / 2, h - (y * h + h) / 2
-
-
 # ---- the picture -----------------------------------------------------------------------------
 
 
@@ -323,8 +312,8 @@ def test_material_slider_changes_only_that_material(page, scene_file):
     assert_matches("shininess", after, headless(scene_file, {path: 4.0}))
     ids = headless(scene_file, view="material")
     scene = load_scene(str(scene_file))
-    cx, cy = project(scene.camera, (0.0, 1.0, 0.0))
-    ball = (ids == ids[int(cy), int(cx)]).all(axis=2)
+    col, row = Pinhole(scene.camera, W, H).pixel((0.0, 1.0, 0.0))
+    ball = (ids == ids[row, col]).all(axis=2)
     changed = np.abs(after.astype(int) - before).max(axis=2) > 6
     assert changed.sum() > 100
     assert changed[~ball].sum() == 0, "pixels off the ball changed"
@@ -337,8 +326,8 @@ def test_param_slider_grows_the_shape(page, scene_file):
     big = page.capture()
     assert_matches("param_material", big, headless(scene_file, {"params.radius": 1.1}, "material"))
     scene = load_scene(str(scene_file))
-    cx, cy = project(scene.camera, (0.0, 1.0, 0.0))
-    colour = small[int(cy), int(cx)]
+    col, row = Pinhole(scene.camera, W, H).pixel((0.0, 1.0, 0.0))
+    colour = small[row, col]
     grown = (big == colour).all(axis=2).sum() / (small == colour).all(axis=2).sum()
     assert 1.5 < grown < 2.3, grown  # area ~ (1.1 / 0.8)^2 = 1.89
     page.page.select_option('[data-path="view"] select', "beauty")

@@ -11,7 +11,7 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import glslang_check
+from _util import glslang_check
 
 import sdfray as sr
 from sdfray import codegen, viewfile
@@ -155,6 +155,7 @@ def test_own_values_round_trip_exactly(param_scene_file):
     assert codegen.compile_sdf(other.sdf).glsl == codegen.compile_sdf(scene.sdf).glsl
 
 
+@pytest.mark.gl  # renders on GL
 def test_material_values_follow_compile_order(param_scene_file):
     scene = load(param_scene_file)
     viewfile.apply_values(
@@ -199,6 +200,7 @@ def _view_doc(scene, **changes):
     return viewfile.view_document(values, camera, "beauty", "balls.py")
 
 
+@pytest.mark.gl  # renders on GL
 def test_render_params_applies_the_saved_file(param_scene_file, tmp_path, capsys):
     scene = load(param_scene_file)
     doc = _view_doc(

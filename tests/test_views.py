@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from _util import Pinhole
 
 import sdfray as sr
 from sdfray.default_scene import default_scene
@@ -17,37 +18,6 @@ W, H = 96, 64
 
 def render(gl, scene, view="beauty", size=(W, H)):
     return np.array(gl.render(scene, size[0], size[1], view=view), dtype=np.int32)
-
-
-# ---- camera helpers: right = forward x up, up' = right x forward (as cameraRay), in NumPy ---
-
-
-def _basis(cam):
-    f = np.subtract(cam.target, cam.position)
-    f = f / np.linalg.norm(f)
-    r = np.cross(f, cam.up)
-    r = r / np.linalg.norm(r)
-    return f, r, np.cross(r, f)
-
-
-def ray(cam, col, row, w=W, h=H):
-    """The direction of the ray through pixel (col, row), row 0 at the top."""
-    f, r, u = _basis(cam)
-    frag = np.array([col + 0.5, h - row - 0.5])
-    uv = (2.0 * frag - np.array([w, h])) / h
-    focal = 1.0 / math.tan(math.radians(cam.fov) * 0.5)
-    d = uv[0] * r + uv[1] * u + focal * f
-    return d / np.linalg.norm(d)
-
-
-def project(cam, point, w=W, h=H):
-    """(col, row) of the pixel that sees `point`."""
-    f, r, u = _basis(cam)
-    d = np.subtract(point, cam.position)
-    focal = 1.0 / math.tan(math.radians(cam.fov) * 0.5)
-    uv = np.array([d @ r, d @ u]) * focal / (d @ f)
-    frag = (uv * h + np.array([w, h])) / 2.0
-    return int(round(frag[0] - 0.5)), int(round(h - frag[1] - 0.5))
 
 
 def lone_sphere(**shading):
@@ -105,7 +75,7 @@ def test_shadow_view_is_one_where_lit_and_lower_under_an_occluder(gl, hard):
     scene = occluder_scene(hard_shadows=hard)
     img = render(gl, scene, "shadow")
     assert np.all(img[:, :, 0] == img[:, :, 1]) and np.all(img[:, :, 1] == img[:, :, 2])
-    under = project(scene.camera, (0, 0, 0))
+    under = Pinhole(scene.camera, W, H).pixel((0, 0, 0))
     assert img[under[1], under[0], 0] < 40, img[under[1], under[0]]
     # the floor in the near corners is far from the ball's shadow: exactly 1
     for col in (0, W - 1):
@@ -143,7 +113,7 @@ def test_ao_view_is_one_on_an_open_plane_and_lower_in_a_corner(gl):
     assert np.all(img[:, :, 0] == img[:, :, 2])
     # the floor near the camera is farther than the AO reach (0.49) from the wall: exactly 1
     assert np.all(img[-3:, :, 0] == 255)
-    col, row = project(scene.camera, (0.0, 0.02, -0.98))
+    col, row = Pinhole(scene.camera, W, H).pixel((0.0, 0.02, -0.98))
     assert img[row, col, 0] < 100, img[row - 2 : row + 3, col, 0]
     off = render(gl, corner_scene(ao=False), "ao")
     assert np.all(off == 255)
@@ -167,7 +137,7 @@ def test_fog_view_matches_exponential_falloff(gl):
     scene = wall_scene(d, rho)
     img = render(gl, scene, "fog")
     for col, row in ((W // 2, H // 2), (0, 0), (W - 1, H // 3)):
-        rd = ray(scene.camera, col, row)
+        rd = Pinhole(scene.camera, W, H).rays()[row, col]
         t = d / -rd[2]  # distance along the ray to the wall
         expected = (1.0 - math.exp(-rho * t)) * 255.0
         assert abs(img[row, col, 0] - expected) <= 1.0, (col, row, img[row, col], expected)
@@ -229,10 +199,8 @@ def test_material_view_tells_materials_apart(gl):
     right = sr.sphere(0.8).translate(x=1.2).material(color="#0000ff")
     scene = sr.Scene(left | right, camera=sr.Camera(position=(0, 0, 5), target=(0, 0, 0)))
     img = render(gl, scene, "material")
-    (ca, ra), (cb, rb) = (
-        project(scene.camera, (-1.2, 0, 0.79)),
-        project(scene.camera, (1.2, 0, 0.79)),
-    )
+    pin = Pinhole(scene.camera, W, H)
+    (ca, ra), (cb, rb) = pin.pixel((-1.2, 0, 0.79)), pin.pixel((1.2, 0, 0.79))
     a, b = img[ra, ca], img[rb, cb]
     assert np.abs(a - b).max() > 40
     assert img[0, 0].tolist() == [0, 0, 0]

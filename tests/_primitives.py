@@ -1,0 +1,527 @@
+"""One record per primitive: everything the tests know about it, declared once.
+
+A record names the scene-API factory (sr.<name>, the key of sdfray.scene.sdf.OPS) and the GLSL
+function it calls (also the name of its NumPy twin in sdfray.library.primitives); it gives
+scene-API shapes for the trees of _trees.py, and for the twin: two valid argument sets, a
+hypothesis strategy of valid arguments, closed-form distances, and points on the surface.
+test_primitives_reference.py checks that every registered primitive has a record.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from _util import unit
+from hypothesis import strategies as st
+
+import sdfray as sr
+
+P = sr.Param
+S3 = math.sqrt(3.0)
+A = 0.6  # half opening angle of the capped torus cases
+SC = (math.sin(A), math.cos(A))
+N_SURF = 2000  # points per surface sample
+
+
+@dataclass(frozen=True)
+class Primitive:
+    name: str  # the factory sr.<name>, and its OPS key
+    glsl: str  # the GLSL function it calls, and the NumPy twin of the same name
+    shapes: tuple  # scene-API instances, Params included (the round-trip and codegen trees)
+    sample: tuple  # valid twin arguments after p
+    other: tuple  # a second valid set, unlike the first (surface and bound tests)
+    strategy: st.SearchStrategy  # valid twin arguments, for the Lipschitz test
+    glsl_args: str  # GLSL arguments after p (a vec3 in scope), to call it in a shader
+    values: tuple  # closed forms: (twin arguments, point, exact distance)
+    surface: Callable | None = None  # surface(rng, *args) -> points on the surface
+
+
+def at(args, *cases):
+    """Closed-form cases (point, distance) of one argument set, as records hold them."""
+    return tuple((args, point, d) for point, d in cases)
+
+
+# --------------------------------------------------------------------------------------------
+# Hypothesis strategies of valid parameters
+# --------------------------------------------------------------------------------------------
+
+
+def pos(lo, hi):
+    return st.floats(lo, hi, allow_nan=False, allow_infinity=False)
+
+
+vec3_pos = st.tuples(pos(0.1, 2.0), pos(0.1, 2.0), pos(0.1, 2.0))
+vec3_any = st.tuples(pos(-1.5, 1.5), pos(-1.5, 1.5), pos(-1.5, 1.5))
+unit3 = (
+    st.tuples(pos(-1.0, 1.0), pos(-1.0, 1.0), pos(-1.0, 1.0))
+    .filter(lambda v: math.hypot(*v) > 0.1)
+    .map(lambda v: tuple(unit(v)))
+)
+
+
+@st.composite
+def _box_and_fraction(draw, lo):
+    """A box and a length up to its smallest half size: rounded box radius, frame thickness."""
+    b = draw(vec3_pos)
+    return (b, draw(pos(lo, 1.0)) * min(b))
+
+
+@st.composite
+def _torus(draw):
+    major = draw(pos(0.2, 2.0))
+    return ((major, draw(pos(0.05, 1.0)) * major),)
+
+
+@st.composite
+def _link(draw):
+    r1 = draw(pos(0.1, 1.5))
+    return (draw(pos(0.0, 1.5)), r1, draw(pos(0.05, 1.0)) * r1)
+
+
+@st.composite
+def _capped_torus(draw):
+    a = draw(pos(0.05, math.pi))
+    ra = draw(pos(0.2, 2.0))
+    return ((math.sin(a), math.cos(a)), ra, draw(pos(0.05, 1.0)) * ra)
+
+
+# --------------------------------------------------------------------------------------------
+# Points on the surface, built analytically
+# --------------------------------------------------------------------------------------------
+
+
+def _rand_unit(rng, n):
+    return unit(rng.normal(size=(n, 3)))
+
+
+def _surface_convex_offset(rng, closest, r, n=N_SURF):
+    """Surface of {x : dist(x, K) <= r} for a convex K given by its closest-point map."""
+    y = rng.uniform(-4.0, 4.0, (n, 3))
+    c = closest(y)
+    keep = np.linalg.norm(y - c, axis=-1) > 1e-3  # y in K has no direction
+    return c[keep] + r * unit(y[keep] - c[keep])
+
+
+def _surface_polygon_prism(rng, verts2d, half_len, n=N_SURF):
+    """Surface of a prism along z over a convex polygon (vertices counter-clockwise)."""
+    verts2d = np.asarray(verts2d, dtype=np.float64)
+    m = len(verts2d)
+    k = rng.integers(0, m, n)
+    t = rng.uniform(0.0, 1.0, (n, 1))
+    side = verts2d[k] * (1.0 - t) + verts2d[(k + 1) % m] * t
+    # cap points: random convex combinations of the vertices
+    w = rng.dirichlet(np.ones(m), n)
+    cap = w @ verts2d
+    is_cap = rng.uniform(size=n) < 0.3
+    xy = np.where(is_cap[:, None], cap, side)
+    z = np.where(is_cap, rng.choice([-1.0, 1.0], n) * half_len, rng.uniform(-1, 1, n) * half_len)
+    return np.column_stack([xy, z])
+
+
+def _disk(rng, n, radius):
+    rho = radius * np.sqrt(rng.uniform(0.0, 1.0, n))
+    phi = rng.uniform(0.0, 2.0 * math.pi, n)
+    return rho * np.cos(phi), rho * np.sin(phi)
+
+
+def _surface_of_revolution(rng, h, r1, r2):
+    """Frustum surface about y (r1 at y = -h, r2 at y = +h); r1 == r2 is a cylinder."""
+    n = N_SURF
+    y = rng.uniform(-h, h, n)
+    rho = r1 + (r2 - r1) * (y + h) / (2.0 * h)
+    is_cap = rng.uniform(size=n) < 0.3
+    top = rng.uniform(size=n) < 0.5
+    cx, cz = _disk(rng, n, 1.0)
+    cap_r = np.where(top, r2, r1)
+    theta = rng.uniform(0.0, 2.0 * math.pi, n)
+    x = np.where(is_cap, cx * cap_r, rho * np.cos(theta))
+    z = np.where(is_cap, cz * cap_r, rho * np.sin(theta))
+    y = np.where(is_cap, np.where(top, h, -h), y)
+    return np.column_stack([x, y, z])
+
+
+def surf_sphere(rng, r):
+    return r * _rand_unit(rng, N_SURF)
+
+
+def surf_box(rng, b, n=N_SURF):
+    b = np.asarray(b, dtype=np.float64)
+    x = rng.uniform(-1.0, 1.0, (n, 3)) * b
+    axis = rng.integers(0, 3, n)
+    x[np.arange(n), axis] = rng.choice([-1.0, 1.0], n) * b[axis]
+    return x
+
+
+def surf_round_box(rng, b, r):
+    inner = np.asarray(b, dtype=np.float64) - r
+    return _surface_convex_offset(rng, lambda y: np.clip(y, -inner, inner), r)
+
+
+def surf_plane(rng, n, offset):
+    n = np.asarray(n, dtype=np.float64)
+    y = rng.uniform(-2.0, 2.0, (N_SURF, 3))
+    return y - (y @ n - offset)[:, None] * n
+
+
+def surf_torus(rng, t):
+    theta = rng.uniform(0.0, 2.0 * math.pi, N_SURF)
+    phi = rng.uniform(0.0, 2.0 * math.pi, N_SURF)
+    rho = t[0] + t[1] * np.cos(phi)
+    return np.column_stack([rho * np.cos(theta), t[1] * np.sin(phi), rho * np.sin(theta)])
+
+
+def surf_capsule(rng, a, b, r):
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64)
+    ba = b - a
+
+    def closest(y):
+        h = np.clip((y - a) @ ba / max(ba @ ba, 1e-12), 0.0, 1.0)
+        return a + h[:, None] * ba
+
+    return _surface_convex_offset(rng, closest, r)
+
+
+def surf_capped_cylinder(rng, h, r):
+    return _surface_of_revolution(rng, h, r, r)
+
+
+def surf_capped_cone(rng, h, r1, r2):
+    return _surface_of_revolution(rng, h, r1, r2)
+
+
+def surf_ellipsoid(rng, r):
+    return _rand_unit(rng, N_SURF) * np.asarray(r, dtype=np.float64)
+
+
+def surf_octahedron(rng, s):
+    w = rng.dirichlet(np.ones(3), N_SURF)
+    return w * s * rng.choice([-1.0, 1.0], (N_SURF, 3))
+
+
+def surf_hex_prism(rng, h):
+    # flat sides facing +-y at distance h.x: vertices at angles 0, 60, ... deg, radius 2 h.x/sqrt3
+    rv = 2.0 * h[0] / S3
+    ang = np.arange(6) * math.pi / 3.0
+    return _surface_polygon_prism(rng, np.column_stack([np.cos(ang), np.sin(ang)]) * rv, h[1])
+
+
+def surf_tri_prism(rng, h):
+    # inradius h.x/2, apex on +y at (0, h.x), base on y = -h.x/2
+    verts = [(-h[0] * S3 / 2.0, -h[0] / 2.0), (h[0] * S3 / 2.0, -h[0] / 2.0), (0.0, h[0])]
+    return _surface_polygon_prism(rng, verts, h[1])
+
+
+def surf_link(rng, le, r1, r2):
+    # centre line: x = +-r1 for |y| <= le, half circles of radius r1 about (0, +-le); in xy plane
+    n = N_SURF
+    straight = rng.uniform(size=n) < 0.5
+    sx = rng.choice([-1.0, 1.0], n)
+    sy = rng.choice([-1.0, 1.0], n)
+    psi = rng.uniform(0.0, math.pi, n)  # angle on the half circle, from +x through +-y
+    rad = np.where(
+        straight[:, None],
+        np.column_stack([sx, np.zeros(n)]),
+        np.column_stack([np.cos(psi), sy * np.sin(psi)]),
+    )
+    centre = np.where(
+        straight[:, None],
+        np.column_stack([sx * r1, rng.uniform(-le, le, n)]),
+        np.column_stack([r1 * np.cos(psi), sy * (le + r1 * np.sin(psi))]),
+    )
+    phi = rng.uniform(0.0, 2.0 * math.pi, n)
+    xy = centre + r2 * np.cos(phi)[:, None] * rad
+    return np.column_stack([xy, r2 * np.sin(phi)])
+
+
+def surf_capped_torus(rng, sc, ra, rb):
+    a = math.atan2(sc[0], sc[1])
+    n = N_SURF
+    psi = rng.uniform(-a, a, n)  # angle from +y
+    rad = np.column_stack([np.sin(psi), np.cos(psi), np.zeros(n)])
+    phi = rng.uniform(0.0, 2.0 * math.pi, n)
+    tube = ra * rad + rb * (np.cos(phi)[:, None] * rad + np.sin(phi)[:, None] * [0.0, 0.0, 1.0])
+    # end caps: half spheres about the arc's end points, facing away from the arc
+    end = rng.choice([-1.0, 1.0], n)
+    e_c = ra * np.column_stack([end * sc[0], np.full(n, sc[1]), np.zeros(n)])
+    tangent = np.column_stack([end * sc[1], -np.full(n, sc[0]), np.zeros(n)])  # away from arc
+    u = _rand_unit(rng, n)
+    u = np.where((np.sum(u * tangent, axis=-1) < 0.0)[:, None], -u, u)
+    cap = e_c + rb * u
+    return np.where((rng.uniform(size=n) < 0.3)[:, None], cap, tube)
+
+
+def surf_pyramid(rng, h):
+    n = N_SURF
+    # one side triangle (x-face), then rotated by multiples of 90 deg about y; plus the base
+    w = rng.dirichlet(np.ones(3), n)
+    tri = np.array([[0.5, 0.0, -0.5], [0.5, 0.0, 0.5], [0.0, h, 0.0]])
+    x = w @ tri
+    k = rng.integers(0, 4, n)
+    c = np.cos(k * math.pi / 2.0)
+    s = np.sin(k * math.pi / 2.0)
+    side = np.column_stack([c * x[:, 0] - s * x[:, 2], x[:, 1], s * x[:, 0] + c * x[:, 2]])
+    base = np.column_stack([rng.uniform(-0.5, 0.5, n), np.zeros(n), rng.uniform(-0.5, 0.5, n)])
+    return np.where((rng.uniform(size=n) < 0.3)[:, None], base, side)
+
+
+# --------------------------------------------------------------------------------------------
+# The records, in the order of primitives.glsl
+# --------------------------------------------------------------------------------------------
+
+RECORDS = (
+    Primitive(
+        "sphere",
+        "sdSphere",
+        shapes=(sr.sphere(P("radius", 0.5, 0.1, 1.0)),),
+        sample=(1.0,),
+        other=(0.3,),
+        strategy=st.tuples(pos(0.1, 2.0)),
+        glsl_args="1.0",
+        values=at((1.5,), ((0, 0, 0), -1.5), ((0, 3, 4), 3.5)),
+        surface=surf_sphere,
+    ),
+    Primitive(
+        "box",
+        "sdBox",
+        shapes=(sr.box((1, P("h", 2.0, 0.5, 3.0), 3)),),
+        sample=((1.0, 0.7, 0.4),),
+        other=((0.2, 1.5, 0.9),),
+        strategy=st.tuples(vec3_pos),
+        glsl_args="vec3(1.0, 0.5, 0.25)",
+        values=at(((1, 2, 3),), ((2.5, 0, 0), 1.5), ((0, 0, 0), -1.0), ((2, 3, 3), math.sqrt(2.0))),
+        surface=surf_box,
+    ),
+    Primitive(
+        "rounded_box",
+        "sdRoundBox",
+        shapes=(sr.rounded_box((1, 1, 2), 0.2),),
+        sample=((1.0, 0.7, 0.5), 0.3),
+        other=((0.4, 0.4, 1.2), 0.4),  # r = min(b): a capsule-like shape
+        strategy=_box_and_fraction(0.0),
+        glsl_args="vec3(1.0, 0.5, 0.25), 0.1",
+        values=at(
+            ((1, 1, 1), 0.25),
+            ((3, 0, 0), 2.0),
+            ((0, 0, 0), -1.0),
+            ((2, 2, 2), 1.25 * S3 - 0.25),
+        ),
+        surface=surf_round_box,
+    ),
+    Primitive(
+        "plane",
+        "sdPlane",
+        shapes=(sr.plane(normal=(1, 2, 2), offset=-0.5), sr.plane(y=-1)),
+        sample=(unit((1, 2, 2)), 0.5),
+        other=(unit((-1, 0.1, 0.3)), -0.3),
+        strategy=st.tuples(unit3, pos(-2.0, 2.0)),
+        glsl_args="vec3(0.0, 1.0, 0.0), 0.5",
+        values=at((unit((1, 2, 2)), 0.5), ((0, 0, 0), -0.5))
+        + at(((0, 1, 0), 0.5), ((7, 2.5, -3), 2.0)),
+        surface=surf_plane,
+    ),
+    Primitive(
+        "torus",
+        "sdTorus",
+        shapes=(sr.torus(1.0, 0.2),),
+        sample=((1.0, 0.3),),
+        other=((0.6, 0.5),),
+        strategy=_torus(),
+        glsl_args="vec2(1.0, 0.25)",
+        values=at(((2.0, 0.5),), ((2, 0, 0), -0.5), ((0, 0, 0), 1.5), ((0, 0, -2), -0.5)),
+        surface=surf_torus,
+    ),
+    Primitive(
+        "capsule",
+        "sdCapsule",
+        shapes=(sr.capsule((0, 0, 0), (1, 1, 0), 0.3),),
+        sample=((-0.5, 0.2, 0.1), (0.6, 0.9, -0.4), 0.4),
+        other=((0.3, 0.3, 0.3), (0.3, 0.3, 0.3), 0.6),
+        strategy=st.tuples(vec3_any, vec3_any, pos(0.05, 1.0)),
+        glsl_args="vec3(0.0, -1.0, 0.0), vec3(0.0, 1.0, 0.0), 0.5",
+        values=at(((0, -1, 0), (0, 1, 0), 0.5), ((0, 3, 0), 1.5), ((2, 0.3, 0), 1.5))
+        + at(((1, 1, 1), (1, 1, 1), 0.5), ((1, 1, 3), 1.5)),  # degenerate: a sphere
+        surface=surf_capsule,
+    ),
+    Primitive(
+        "cylinder",
+        "sdCappedCylinder",
+        shapes=(sr.cylinder(0.4, 1.5),),
+        sample=(0.8, 0.6),
+        other=(0.2, 1.4),
+        strategy=st.tuples(pos(0.1, 2.0), pos(0.1, 2.0)),
+        glsl_args="1.0, 0.5",
+        values=at(
+            (1.0, 0.5),
+            ((0, 0, 0), -0.5),
+            ((0, 3, 0), 2.0),
+            ((2.5, 0.2, 0), 2.0),
+            ((0, 4, 4.5), 5.0),  # off the rim: 3-4-5
+        ),
+        surface=surf_capped_cylinder,
+    ),
+    Primitive(
+        "cone",
+        "sdCappedCone",
+        shapes=(sr.cone(1.2, 0.5, 0.1),),
+        sample=(0.9, 0.8, 0.2),
+        other=(0.5, 0.0, 1.3),
+        strategy=st.tuples(pos(0.1, 2.0), pos(0.0, 2.0), pos(0.0, 2.0)),
+        glsl_args="1.0, 0.5, 0.25",
+        values=at(
+            (1.0, 1.0, 0.5),
+            ((0, 3, 0), 2.0),  # above the top cap
+            ((0, -2, 0), 1.0),  # below the bottom cap
+            ((4.5, 4, 0), 5.0),  # off the top rim: 3-4-5
+        )
+        + at((1.0, 0.5, 0.5), ((2, 0, 0), 1.5))  # r1 == r2: a cylinder
+        # r1 = 1 at y = -1, r2 = 0 at y = +1: the side line 2x + y = 1 in the (radius, y) plane
+        + at(
+            (1.0, 1.0, 0.0),
+            ((0, 0, 0), -1.0 / math.sqrt(5.0)),
+            ((1, 1, 0), 2.0 / math.sqrt(5.0)),  # projects inside the side segment
+        ),
+        surface=surf_capped_cone,
+    ),
+    Primitive(
+        "ellipsoid",
+        "sdEllipsoid",
+        shapes=(sr.ellipsoid((1, 0.5, 0.25)),),
+        sample=((1.4, 0.6, 0.9),),
+        other=((0.2, 1.5, 0.5),),
+        strategy=st.tuples(vec3_pos),
+        glsl_args="vec3(1.0, 0.5, 0.25)",
+        values=at(((1, 2, 3),), ((0, 0, 0), -1.0), ((2, 0, 0), 1.0))
+        + at(((2, 2, 2),), ((0, 0, 5), 3.0)),  # a sphere: exact
+        surface=surf_ellipsoid,
+    ),
+    Primitive(
+        "octahedron",
+        "sdOctahedron",
+        shapes=(sr.octahedron(0.8),),
+        sample=(1.2,),
+        other=(0.4,),
+        strategy=st.tuples(pos(0.1, 2.0)),
+        glsl_args="1.0",
+        values=at(
+            (1.0,),
+            ((2, 0, 0), 1.0),  # vertex direction
+            ((0, -3, 0), 2.0),
+            ((1, 1, 1), 2.0 / S3),  # face direction
+            ((0, 0, 0), -1.0 / S3),
+            ((1, 1, 0), math.sqrt(0.5)),  # edge direction
+        ),
+        surface=surf_octahedron,
+    ),
+    Primitive(
+        "hex_prism",
+        "sdHexPrism",
+        shapes=(sr.hex_prism(0.4, 1.0),),
+        sample=((0.8, 0.6),),
+        other=((1.3, 0.2),),
+        strategy=st.tuples(st.tuples(pos(0.1, 2.0), pos(0.1, 2.0))),
+        glsl_args="vec2(1.0, 0.5)",
+        values=at(
+            ((1.0, 2.0),),
+            ((0, 3, 0), 2.0),  # flat side faces +y
+            ((0, 0, 5), 3.0),
+            ((0, 0, 0), -1.0),
+            ((3.0 * math.cos(math.pi / 6), 1.5, 0), 2.0),  # 30 deg face
+            ((4.0 / S3, 0, 0), 2.0 / S3),  # vertex direction
+        ),
+        surface=surf_hex_prism,
+    ),
+    Primitive(
+        "tri_prism",
+        "sdTriPrism",
+        shapes=(sr.tri_prism(0.5, 0.8),),
+        sample=((1.2, 0.5),),
+        other=((0.5, 1.4),),
+        strategy=st.tuples(st.tuples(pos(0.1, 2.0), pos(0.1, 2.0))),
+        glsl_args="vec2(1.0, 0.5)",
+        values=at(
+            ((1.0, 2.0),),
+            ((0, -1.5, 0), 1.0),  # below the base
+            ((0, 0, 4), 2.0),
+            ((0, 0, 0), -0.5),
+        ),
+        surface=surf_tri_prism,
+    ),
+    Primitive(
+        "link",
+        "sdLink",
+        shapes=(sr.link(0.6, 0.4, 0.1),),
+        sample=(0.5, 0.6, 0.2),
+        other=(0.0, 0.8, 0.3),
+        strategy=_link(),
+        glsl_args="0.5, 0.5, 0.2",
+        values=at(
+            (1.0, 1.0, 0.25),
+            ((1, 0, 0), -0.25),
+            ((0, 2, 0), -0.25),
+            ((0, 0, 0), 0.75),
+            ((0, 4, 0), 1.75),
+        ),
+        surface=surf_link,
+    ),
+    Primitive(
+        "capped_torus",
+        "sdCappedTorus",
+        shapes=(sr.capped_torus(200, 1.0, 0.15),),
+        sample=((math.sin(2.0), math.cos(2.0)), 1.0, 0.25),
+        other=((math.sin(0.3), math.cos(0.3)), 1.2, 0.4),
+        strategy=_capped_torus(),
+        glsl_args="vec2(0.5, 0.8660254), 1.0, 0.25",
+        values=at(
+            (SC, 1.0, 0.25),
+            ((0, 1, 0), -0.25),  # on the arc's centre line
+            ((0, -1, 0), 2.0 * math.cos(A / 2.0) - 0.25),
+            ((0, 0, 0), 0.75),
+        ),
+        surface=surf_capped_torus,
+    ),
+    Primitive(
+        "box_frame",
+        "sdBoxFrame",
+        shapes=(sr.box_frame((1, 1.5, 1), 0.08),),
+        sample=((1.0, 0.8, 0.6), 0.12),
+        other=((0.5, 1.2, 0.9), 0.3),
+        strategy=_box_and_fraction(0.05),
+        glsl_args="vec3(1.0, 0.5, 0.25), 0.05",
+        values=at(
+            ((1, 1, 1), 0.1),
+            ((0, 0, 0), 0.8 * math.sqrt(2.0)),  # bars 2e wide
+            ((1, 1, 0), 0.0),
+            ((3, 1, 0), 2.0),
+            ((0.95, 0.95, 0.5), -0.05),
+        ),
+    ),
+    Primitive(
+        "pyramid",
+        "sdPyramid",
+        shapes=(sr.pyramid(1.3),),
+        sample=(1.3,),
+        other=(0.3,),
+        strategy=st.tuples(pos(0.1, 3.0)),
+        glsl_args="1.0",
+        values=at(
+            (1.0,),
+            ((0, 1, 0), 0.0),  # apex
+            ((0, 3, 0), 2.0),
+            ((0, -0.5, 0), 0.5),  # below the base
+            ((0.2, -0.3, 0.1), 0.3),
+            ((1.5, -1.0, 0), math.sqrt(2.0)),  # off a base edge
+            ((0, 0.1, 0), -0.1),  # inside, nearest to the base
+            ((0.5, 0, 0.5), 0.0),  # base corner
+        ),
+        surface=surf_pyramid,
+    ),
+)
+
+
+def every_shape() -> list[sr.SDF]:
+    """The scene-API shapes of every record, in order."""
+    return [shape for prim in RECORDS for shape in prim.shapes]

@@ -1,9 +1,9 @@
 """Codegen: the scene tree -> GLSL `sceneSDF` and `sceneMaterial`, the material table, and the
 uniform values. Pure strings and numbers: tested without GL.
 
-The tree is walked once per "algebra": sceneSDF carries vec2(distance, material id) through
-opUnion & co (cheap: it runs in every march step), sceneMaterial carries a Surface through
-surfUnion & co (blended materials; it runs once per pixel). Same tree, same order, two types.
+The tree is lowered once into a Program (sdfray.program) and printed here, one statement per
+step: sceneSDF in the vec2(distance, material id) algebra, sceneMaterial in the Surface one.
+The NumPy backend runs the same Program, so the two cannot drift apart.
 """
 
 from __future__ import annotations
@@ -12,15 +12,16 @@ import functools
 import hashlib
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import resources
 
 import jinja2
 
-from .scene.material import DEFAULT_MATERIAL, Material
+from .program import Algebra, Function, Program, Slot, Step, lower
+from .scene.material import Material
 from .scene.params import Param
 from .scene.scene import VIEWS, Scene
-from .scene.sdf import SDF, Scaled, deep_recursion
+from .scene.sdf import SDF, Scaled
 
 MAX_LIGHTS = 4
 # Scenes with fewer primitives than this get getNormal's six sceneSDF calls inlined (fastest);
@@ -55,90 +56,27 @@ def glsl_value(v) -> str:
     return glsl_float(v)
 
 
-@dataclass(frozen=True)
-class Algebra:
-    """What one generated function carries through the tree."""
-
-    type: str          # "vec2" or "Surface"
-    prefix: str        # "op" or "surf": combination function prefix
-    dist: str          # the distance field of a value: "x" or "d"
-
-    def leaf(self, dist_expr: str, mat_id: int) -> str:
-        if self.type == "vec2":
-            return f"vec2({dist_expr}, {glsl_float(mat_id)})"
-        return f"surfaceOf({dist_expr}, {mat_id})"
-
-    def combine_fn(self, glsl: str) -> str:
-        return self.prefix + glsl[2:] if self.prefix != "op" else glsl
-
-
-SDF_ALGEBRA = Algebra("vec2", "op", "x")
-SURFACE_ALGEBRA = Algebra("Surface", "surf", "d")
+def _statements(step: Step, algebra: Algebra) -> list[str]:
+    """The GLSL statement(s) of one step of a Program."""
+    T, out = algebra.type, step.out
+    args = [a.name if isinstance(a, Slot) else glsl_value(a) for a in step.args]
+    call = f"{step.fn}({', '.join(args)})"
+    if step.kind == "leaf":
+        if T == "vec2":
+            return [f"vec2 {out} = vec2({call}, {glsl_float(step.material)});"]
+        return [f"{T} {out} = surfaceOf({call}, {step.material});"]
+    if step.kind == "point":
+        return [f"vec3 {out} = {call};"]
+    if step.kind == "bound":  # structs and vectors are values: copy, then replace the distance
+        child, dist = args[0], algebra.dist
+        bound = f"{step.fn}({', '.join([f'{child}.{dist}', *args[1:]])})"
+        return [f"{T} {out} = {child};", f"{out}.{dist} = {bound};"]
+    return [f"{T} {out} = {call};"]
 
 
-class _Emitter:
-    def __init__(self, algebra: Algebra, materials: list[Material]):
-        self.algebra = algebra
-        self.materials = materials
-        self.lines: list[str] = []
-        self.count = 0
-
-    def var(self, prefix: str) -> str:
-        self.count += 1
-        return f"{prefix}{self.count}"
-
-    def material_id(self, m: Material) -> int:
-        if m not in self.materials:
-            self.materials.append(m)
-        return self.materials.index(m)
-
-    def emit(self, node: SDF, p: str, mat_id: int) -> str:
-        spec = node.spec
-        A = self.algebra
-        if spec.kind == "primitive":
-            args = ", ".join([p] + [glsl_value(v) for v in spec.pack(node.args)])
-            out = self.var("d")
-            self.lines.append(f"{A.type} {out} = {A.leaf(f'{spec.glsl}({args})', mat_id)};")
-            return out
-        if spec.kind == "material":
-            return self.emit(node.children[0], p, self.material_id(node.args["material"]))
-        if spec.kind == "combine":
-            a = self.emit(node.children[0], p, mat_id)
-            b = self.emit(node.children[1], p, mat_id)
-            k = node.args["k"]
-            out = self.var("d")
-            if isinstance(k, Param) or k > 0.0:
-                fn = A.combine_fn(spec.extra["smooth"])
-                self.lines.append(f"{A.type} {out} = {fn}({a}, {b}, {glsl_value(k)});")
-            else:
-                self.lines.append(f"{A.type} {out} = {A.combine_fn(spec.glsl)}({a}, {b});")
-            return out
-        # domain operator: map the point, evaluate the child, correct the distance
-        q = p
-        if spec.point:
-            point_fn = spec.point
-            packed = spec.pack(node.args)
-            if spec.extra.get("limited") and len(packed) > 1:
-                point_fn = spec.extra["limited"]
-            q = self.var("p")
-            args = ", ".join([p] + [glsl_value(v) for v in packed])
-            self.lines.append(f"vec3 {q} = {point_fn}({args});")
-        child = self.emit(node.children[0], q, mat_id)
-        if not spec.bound:
-            return child
-        out = self.var("d")
-        bargs = [f"{child}.{A.dist}"] + ([p] if spec.bound_uses_p else [])
-        bargs += [glsl_value(v) for v in spec.bound_pack(node.args)]
-        self.lines.append(f"{A.type} {out} = {child};")
-        self.lines.append(f"{out}.{A.dist} = {spec.bound}({', '.join(bargs)});")
-        return out
-
-
-def blends_materials(sdf: SDF) -> bool:
-    """True when a smooth boolean mixes materials, so sceneMaterial must walk the tree."""
-    return any(node.spec.kind == "combine" and (isinstance(node.args["k"], Param)
-                                                or node.args["k"] > 0.0)
-               for node in sdf.walk())
+def _body(function: Function) -> str:
+    lines = [line for step in function.steps for line in _statements(step, function.algebra)]
+    return "".join(f"    {line}\n" for line in lines) + f"    return {function.result};\n"
 
 
 @dataclass(frozen=True)
@@ -148,39 +86,33 @@ class CompiledScene:
     glsl: str
     materials: tuple[Material, ...]
     params: tuple[Param, ...]
+    program: Program = field(compare=False, repr=False)   # what the GLSL was printed from
 
 
 def compile_sdf(sdf: SDF) -> CompiledScene:
-    """Generate `sceneSDF(p)` -> vec2(distance, material id) and `sceneMaterial(p)` -> Surface."""
-    materials = [DEFAULT_MATERIAL]
-    sdf_em = _Emitter(SDF_ALGEBRA, materials)
-    surf_em = _Emitter(SURFACE_ALGEBRA, materials)
-    with deep_recursion():
-        sdf_out = sdf_em.emit(sdf, "p", 0)
-        if blends_materials(sdf):
-            surf_out = surf_em.emit(sdf, "p", 0)
-        else:   # hard booleans only: the material is the nearest side's, which sceneSDF knows
-            surf_em.lines = ["vec2 d = sceneSDF(p);"]
-            surf_out = "surfaceOf(d.x, int(d.y))"
-    params = sdf.params()
-    n = len(materials)
-    primitives = sum(1 for node in sdf.walk() if node.spec.kind == "primitive")
-    body = lambda lines: "".join(f"    {line}\n" for line in lines)  # noqa: E731
+    """Generate `sceneSDF(p)` -> vec2(distance, material id) and `sceneMaterial(p)` -> Surface:
+    the scene tree's Program, printed."""
+    program = lower(sdf)
+    n = len(program.materials)
+    if program.material is not None:
+        material_body = _body(program.material)
+    else:   # hard booleans only: the material is the nearest side's, which sceneSDF knows
+        material_body = "    vec2 d = sceneSDF(p);\n    return surfaceOf(d.x, int(d.y));\n"
     glsl = (
         "// ---- generated by sdfray.codegen from the scene tree ----\n"
-        f"#define MATERIAL_COUNT {n}\n"
-        f"#define UNROLL_NORMALS {int(primitives < UNROLL_NORMALS_BELOW)}\n"
+        f"#define UNROLL_NORMALS {int(program.primitives < UNROLL_NORMALS_BELOW)}\n"
         f"uniform vec3 u_matColor[{n}];\n"
         f"uniform float u_matShininess[{n}];\n"
         f"uniform float u_matSpecular[{n}];\n"
-        + "".join(f"uniform float {prm.uniform};  // Param {prm.name!r}\n" for prm in params)
+        + "".join(f"uniform float {prm.uniform};  // Param {prm.name!r}\n"
+                  for prm in program.params)
         + "\nSurface surfaceOf(float d, int id) {\n"
         "    return Surface(d, u_matColor[id], u_matShininess[id], u_matSpecular[id], float(id));\n"
         "}\n\n"
-        "vec2 sceneSDF(vec3 p) {\n" + body(sdf_em.lines) + f"    return {sdf_out};\n}}\n\n"
-        "Surface sceneMaterial(vec3 p) {\n" + body(surf_em.lines) + f"    return {surf_out};\n}}\n"
+        "vec2 sceneSDF(vec3 p) {\n" + _body(program.sdf) + "}\n\n"
+        "Surface sceneMaterial(vec3 p) {\n" + material_body + "}\n"
     )
-    return CompiledScene(glsl, tuple(materials), tuple(params))
+    return CompiledScene(glsl, program.materials, program.params, program)
 
 
 # ---- composing whole shaders from the library files --------------------------------------

@@ -55,6 +55,7 @@ def pos(lo, hi):
 
 vec3_pos = st.tuples(pos(0.1, 2.0), pos(0.1, 2.0), pos(0.1, 2.0))
 vec3_any = st.tuples(pos(-1.5, 1.5), pos(-1.5, 1.5), pos(-1.5, 1.5))
+prism_size = st.tuples(st.tuples(pos(0.1, 2.0), pos(0.1, 2.0)))  # ((radius, half length),)
 unit3 = (
     st.tuples(pos(-1.0, 1.0), pos(-1.0, 1.0), pos(-1.0, 1.0))
     .filter(lambda v: math.hypot(*v) > 0.1)
@@ -422,7 +423,7 @@ RECORDS = (
         shapes=(sr.hex_prism(0.4, 1.0),),
         sample=((0.8, 0.6),),
         other=((1.3, 0.2),),
-        strategy=st.tuples(st.tuples(pos(0.1, 2.0), pos(0.1, 2.0))),
+        strategy=prism_size,
         glsl_args="vec2(1.0, 0.5)",
         values=at(
             ((1.0, 2.0),),
@@ -440,7 +441,7 @@ RECORDS = (
         shapes=(sr.tri_prism(0.5, 0.8),),
         sample=((1.2, 0.5),),
         other=((0.5, 1.4),),
-        strategy=st.tuples(st.tuples(pos(0.1, 2.0), pos(0.1, 2.0))),
+        strategy=prism_size,
         glsl_args="vec2(1.0, 0.5)",
         values=at(
             ((1.0, 2.0),),

@@ -282,7 +282,6 @@ NOT_BOUNDS = {
 }
 
 SCENE_STUB = """
-#define MATERIAL_COUNT 1
 uniform vec3 u_matColor[1];
 uniform float u_matShininess[1];
 uniform float u_matSpecular[1];

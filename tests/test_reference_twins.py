@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import sdfray as sr
-from sdfray import codegen
+from sdfray import codegen, program
 from sdfray.library import TWINS, evaluate, quantize, render_reference, uniforms, views
 from sdfray.library import march as M
 from sdfray.library import shading as S
@@ -70,8 +70,8 @@ def test_every_registered_operation_has_its_twins():
     for name, spec in OPS.items():
         names = [spec.glsl, spec.point, spec.bound, spec.extra.get("limited")]
         if spec.kind == "combine":
-            names += [spec.extra["smooth"], codegen.SURFACE_ALGEBRA.combine_fn(spec.glsl),
-                      codegen.SURFACE_ALGEBRA.combine_fn(spec.extra["smooth"])]  # fmt: skip
+            names += [spec.extra["smooth"], program.SURFACE_ALGEBRA.combine_fn(spec.glsl),
+                      program.SURFACE_ALGEBRA.combine_fn(spec.extra["smooth"])]  # fmt: skip
         for fn in filter(None, names):
             assert fn in evaluate.SCENE_TWINS, f"{name}: no twin {fn}"
 
@@ -279,18 +279,6 @@ def test_numpy_backend_through_scene_render():
     img = SCENE.render(32, 18, backend="numpy")
     assert img.shape == (18, 32, 3) and img.dtype == np.uint8
     assert img.std() > 5  # a picture, not a flat colour
-
-
-def test_opRotate_is_opRotateAxis_as_a_matrix():
-    from sdfray.library import operators as O
-
-    axis, angle = np.array([1.0, 2.0, 2.0]) / 3.0, 0.7
-    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    rot = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)  # Rodrigues
-    inverse = rot.T
-    m = inverse.T  # GLSL stores a mat3 column-major: m[col][row] = inverse[row][col]
-    p = np.random.default_rng(2).normal(size=(50, 3)).astype(F32)
-    np.testing.assert_allclose(O.opRotate(p, m), O.opRotateAxis(p, axis, angle), atol=1e-6)
 
 
 def test_a_long_union_chain_evaluates():

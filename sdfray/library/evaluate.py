@@ -1,16 +1,14 @@
 """The scene tree evaluated in NumPy: the twin of the ``sceneSDF`` / ``sceneMaterial`` (and
 ``surfaceOf``) that sdfray.codegen generates.
 
-It walks the tree with the SAME OpSpec data codegen uses (``spec.glsl``, ``spec.pack``,
-``spec.point``, ``spec.bound``, ``spec.bound_pack``, ``spec.bound_uses_p``,
-``extra["smooth"]``, ``extra["limited"]``) and calls the twins by their GLSL names through
-:data:`SCENE_TWINS`, so there is no second per-operation table to keep in step: a new operation
-registered with a GLSL name works here as soon as its twin exists. As codegen does, the tree is
-walked once per algebra: ``vec2`` (distance, material id) through ``opUnion`` & co, and
-:class:`Surface` through ``surfUnion`` & co. Params and the material table are read from the
-frame's uniforms (``g.prm_xxx``, ``g.u_matColor``): one dict feeds both backends.
+It runs the very Program codegen prints (sdfray.program.lower): each step calls the twin of
+the GLSL function the step names, through :data:`SCENE_TWINS`, so there is no second walk of
+the tree to keep in step with codegen: a new operation registered with a GLSL name works here
+as soon as its twin exists. Params and the material table are read from the frame's uniforms
+(``g.prm_xxx``, ``g.u_matColor``): one dict feeds both backends.
 
-A walk builds a tree of closures once; calling it on (N, 3) points runs only NumPy.
+The steps become closures once per frame's Globals; calling sceneSDF on (N, 3) points then
+runs only a loop over them and NumPy.
 """
 
 from __future__ import annotations
@@ -21,8 +19,9 @@ from collections.abc import Callable
 import numpy as np
 
 from .. import codegen
+from ..program import Algebra, Function, Slot, Step
 from ..scene.params import Param
-from ..scene.sdf import SDF, Scaled, deep_recursion
+from ..scene.sdf import Scaled
 from .operators import OPERATORS, Surface
 from .primitives import PRIMITIVES, _f, _vec
 from .uniforms import Globals
@@ -61,99 +60,71 @@ def _literal(x) -> np.float32:
     return F32(float(codegen.glsl_float(x)))
 
 
-class _Algebra:
-    """The NumPy side of a codegen.Algebra: how a leaf is made and how its distance is read and
-    replaced."""
+def _value(v, g: Globals):
+    """An argument as the GPU sees it: Params from the uniforms, literals as float32."""
+    if isinstance(v, Param):
+        return F32(getattr(g, v.uniform))
+    if isinstance(v, Scaled):  # codegen writes `(factor * prm_name)`
+        return _literal(v.factor) * F32(getattr(g, v.param.uniform))
+    if isinstance(v, (tuple, list)):
+        return np.array([_value(c, g) for c in v], dtype=F32)
+    return _literal(v)
 
-    def __init__(self, glsl: codegen.Algebra, g: Globals):
-        self.glsl = glsl
-        self.g = g
 
-    def leaf(self, d, mat_id: int):
-        if self.glsl.type == "vec2":
-            return _vec(d, F32(mat_id))
-        return surfaceOf(self.g, d, mat_id)
-
-    def dist(self, v):
-        return v[..., 0] if self.glsl.type == "vec2" else v.d
-
-    def with_dist(self, v, d):
-        # GLSL: `T out = child; out.x = bound(...);` (structs and vectors are values)
-        if self.glsl.type == "vec2":
-            out = v.copy(order="K")
-            out[..., 0] = d
+def _kernel(step: Step, algebra: Algebra, g: Globals) -> Callable:
+    """The NumPy function of one step, called as fn(*its slots' values, *its values)."""
+    fn = SCENE_TWINS[step.fn]
+    vec2 = algebra.type == "vec2"
+    if step.kind == "leaf":
+        if vec2:  # vec2(sdXxx(...), id)
+            mat = F32(step.material)
+            return lambda *a: _vec(fn(*a), mat)
+        mat_id = step.material  # surfaceOf(sdXxx(...), id)
+        return lambda *a: surfaceOf(g, fn(*a), mat_id)
+    if step.kind != "bound":  # point, combine, smooth: the twin itself
+        return fn
+    if vec2:  # `vec2 out = child; out.x = bound(child.x, ...);`
+        def bound_vec2(child, *a):
+            out = child.copy(order="K")
+            out[..., 0] = fn(child[..., 0], *a)
             return out
-        return Surface(d, v.color, v.shininess, v.specular, v.id)
 
-    def combine_fn(self, name: str) -> Callable:
-        return SCENE_TWINS[self.glsl.combine_fn(name)]
+        return bound_vec2
+    return lambda c, *a: Surface(fn(c.d, *a), c.color, c.shininess, c.specular, c.id)
 
 
-class _Walker:
-    """codegen._Emitter's twin: the same decisions, producing closures instead of GLSL lines."""
+def _executable(function: Function, g: Globals) -> Callable:
+    """The Function as one callable of points. Values live in numbered registers; each one is
+    dropped after its last use, so a long program holds a few arrays at a time, not all."""
+    register = {"p": 0}
+    for step in function.steps:
+        register[step.out] = len(register)
+    last_use: dict[str, int] = {}
+    for i, step in enumerate(function.steps):
+        for a in step.args:
+            if isinstance(a, Slot):
+                last_use[a.name] = i
+    dropped: list[list[int]] = [[] for _ in function.steps]
+    for name, i in last_use.items():
+        dropped[i].append(register[name])
+    calls = []
+    for step, drop in zip(function.steps, dropped):
+        ins = tuple(register[a.name] for a in step.args if isinstance(a, Slot))
+        values = tuple(_value(a, g) for a in step.args if not isinstance(a, Slot))
+        calls.append((register[step.out], _kernel(step, function.algebra, g), ins, values,
+                      tuple(drop)))  # fmt: skip
+    size, result = len(register), register[function.result]
 
-    def __init__(self, algebra: _Algebra, materials: tuple):
-        self.A = algebra
-        self.materials = materials
+    def run(p):
+        r = [None] * size
+        r[0] = p
+        for out, kernel, ins, values, drop in calls:
+            r[out] = kernel(*[r[i] for i in ins], *values)
+            for i in drop:
+                r[i] = None
+        return r[result]
 
-    def value(self, v):
-        """An argument as the GPU sees it: Params from the uniforms, literals as float32."""
-        g = self.A.g
-        if isinstance(v, Param):
-            return F32(getattr(g, v.uniform))
-        if isinstance(v, Scaled):
-            # codegen writes `(factor * prm_name)`
-            return _literal(v.factor) * F32(getattr(g, v.param.uniform))
-        if isinstance(v, (tuple, list)):
-            return np.array([self.value(c) for c in v], dtype=F32)
-        return _literal(v)
-
-    def emit(self, node: SDF, mat_id: int) -> Callable:
-        spec = node.spec
-        A = self.A
-        if spec.kind == "primitive":
-            fn = SCENE_TWINS[spec.glsl]
-            args = [self.value(v) for v in spec.pack(node.args)]
-            return lambda p: A.leaf(fn(p, *args), mat_id)
-        if spec.kind == "material":
-            return self.emit(node.children[0], self.materials.index(node.args["material"]))
-        if spec.kind == "combine":
-            a = self.emit(node.children[0], mat_id)
-            b = self.emit(node.children[1], mat_id)
-            k = node.args["k"]
-            if isinstance(k, Param) or k > 0.0:
-                smooth = A.combine_fn(spec.extra["smooth"])
-                kv = self.value(k)
-                return lambda p: smooth(a(p), b(p), kv)
-            hard = A.combine_fn(spec.glsl)
-            return lambda p: hard(a(p), b(p))
-        if spec.kind != "domain":
-            raise TypeError(f"cannot evaluate a {spec.kind!r} node ({node.op})")
-        # domain operator: map the point, evaluate the child, correct the distance
-        point_fn, point_args = None, []
-        if spec.point:
-            name = spec.point
-            packed = spec.pack(node.args)
-            if spec.extra.get("limited") and len(packed) > 1:
-                name = spec.extra["limited"]
-            point_fn = SCENE_TWINS[name]
-            point_args = [self.value(v) for v in packed]
-        child = self.emit(node.children[0], mat_id)
-        if not spec.bound:
-            if point_fn is None:
-                return child
-            return lambda p: child(point_fn(p, *point_args))
-        bound = SCENE_TWINS[spec.bound]
-        bound_args = [self.value(v) for v in spec.bound_pack(node.args)]
-        uses_p = spec.bound_uses_p
-
-        def evaluate(p):
-            q = p if point_fn is None else point_fn(p, *point_args)
-            c = child(q)
-            extra = (p,) if uses_p else ()
-            return A.with_dist(c, bound(A.dist(c), *extra, *bound_args))
-
-        return evaluate
+    return run
 
 
 def scene_globals(
@@ -171,30 +142,20 @@ def scene_globals(
     g = Globals(uniforms)
     for name, value in re.findall(r"^#define (\w+) (-?\d+)$", compiled.glsl, re.MULTILINE):
         setattr(g, name, int(value))
-    with deep_recursion():  # `a | b | c | ...` trees are as deep as they are long
-        sdf = _Walker(_Algebra(codegen.SDF_ALGEBRA, g), compiled.materials).emit(scene.sdf, 0)
-        if codegen.blends_materials(scene.sdf):
-            material = _Walker(_Algebra(codegen.SURFACE_ALGEBRA, g), compiled.materials).emit(
-                scene.sdf, 0
-            )
-        else:
+    program = compiled.program
+    sdf = _executable(program.sdf, g)
+    if program.material is not None:
+        material = _executable(program.material, g)
+    else:
 
-            def material(p):
-                # hard booleans only: the material is the nearest side's, which sceneSDF knows
-                d = sdf(p)  # vec2 d = sceneSDF(p);
-                return surfaceOf(g, d[..., 0], d[..., 1].astype(np.int32))  # int(d.y)
+        def material(p):
+            # hard booleans only: the material is the nearest side's, which sceneSDF knows
+            d = sdf(p)  # vec2 d = sceneSDF(p);
+            return surfaceOf(g, d[..., 0], d[..., 1].astype(np.int32))  # int(d.y)
 
     # points component-major (see primitives._vec): the same values, a faster memory layout
-    def scene_sdf(p):
-        with deep_recursion():
-            return sdf(_soa(p))
-
-    def scene_material(p):
-        with deep_recursion():
-            return material(_soa(p))
-
-    g.sceneSDF = scene_sdf
-    g.sceneMaterial = scene_material
+    g.sceneSDF = lambda p: sdf(_soa(p))
+    g.sceneMaterial = lambda p: material(_soa(p))
     return g
 
 

@@ -62,8 +62,6 @@ Surface surfSmoothDifference(Surface a, Surface b, float k) {
 
 // ---- transforms (the point moves by the inverse transform) ---------------------------
 vec3 opTranslate(vec3 p, vec3 t) { return p - t; }
-// m is the inverse (= transpose) of the object's rotation
-vec3 opRotate(vec3 p, mat3 m) { return m * p; }
 // rotation of the object by angle (radians) about a unit axis (Rodrigues), applied inversely
 vec3 opRotateAxis(vec3 p, vec3 axis, float angle) {
     float c = cos(angle);

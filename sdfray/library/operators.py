@@ -35,7 +35,6 @@ __all__ = [
     "opMirror",
     "opRepeat",
     "opRepeatLimited",
-    "opRotate",
     "opRotateAxis",
     "opRound",
     "opScale",
@@ -235,12 +234,6 @@ def opTranslate(p, t):
     return _f(p) - _f(t)
 
 
-def opRotate(p, m):
-    """m is the inverse (= transpose) of the object's rotation, indexed as GLSL: m[column][row].
-    GLSL ``m * p`` = sum over columns c of m[c] * p[c] = ``p @ m``."""
-    return _f(p) @ _f(m)
-
-
 def opRotateAxis(p, axis, angle):
     """Rotation of the object by angle (radians) about a unit axis (Rodrigues), applied
     inversely."""
@@ -334,7 +327,7 @@ OPERATORS = {
         "opUnion opIntersection opDifference smoothUnionWeight smoothIntersectionWeight "
         "smoothDifferenceWeight opSmoothUnion opSmoothIntersection opSmoothDifference "
         "mixSurface surfUnion surfIntersection surfDifference surfSmoothUnion "
-        "surfSmoothIntersection surfSmoothDifference opTranslate opRotate opRotateAxis opScale "
+        "surfSmoothIntersection surfSmoothDifference opTranslate opRotateAxis opScale "
         "opScaleBound opRepeat opRepeatLimited opMirror opTwist opTwistBound opBend opBendBound "
         "opElongate opRound opShell"
     ).split()

@@ -42,7 +42,7 @@ INT_UNIFORMS = _glsl_int_uniforms()
 class Globals:
     """The uniforms of one frame as attributes, plus what codegen generates: the scene
     functions (``sceneSDF``, ``sceneMaterial``) and the ``#define``s of the scene code
-    (``MATERIAL_COUNT``, ``UNROLL_NORMALS``), set by
+    (``UNROLL_NORMALS``), set by
     :func:`sdfray.library.evaluate.scene_globals`."""
 
     UNROLL_NORMALS = 1

@@ -74,8 +74,3 @@ def gl_scene_sdf(
             src.release()
             dst.release()
     return out.reshape(p.shape[:-1] + (2,))
-
-
-def gl_scene_distance(scene, points, **kw) -> np.ndarray:
-    """Signed distances computed by the GPU (the generated GLSL): float32, shape (...)."""
-    return gl_scene_sdf(scene, points, **kw)[..., 0]

@@ -167,12 +167,9 @@ class Scene:
     def materials(self) -> list[Material]:
         """The material table: id 0 is the default material, then each material of the tree
         in the order codegen numbers them (first use, depth first)."""
-        tree = []   # as codegen numbers them: a tree material equal to the default is id 0
-        for node in self.sdf.walk():
-            m = node.args["material"] if node.op == "material" else None
-            if m is not None and m != DEFAULT_MATERIAL and m not in tree:
-                tree.append(m)
-        return [self.default_material, *tree]
+        from ..program import lower  # the one numbering, shared with codegen
+
+        return [self.default_material, *lower(self.sdf).materials[1:]]
 
     # ---- rendering (delegated to the runtimes) --------------------------------------------
     def render(self, width: int = 640, height: int = 360, *, view: str = "beauty",

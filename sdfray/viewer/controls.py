@@ -154,21 +154,10 @@ def _set(u, i=None):
     return {"op": "set", "u": u, "i": i}
 
 
-def used_materials(sdf: SDF, compiled: CompiledScene) -> list[int]:
-    """Material ids that some surface of the tree actually uses (0 = the default material)."""
-    used: set[int] = set()
-
-    def visit(node, mat_id):
-        if node.spec.kind == "primitive":
-            used.add(mat_id)
-        elif node.spec.kind == "material":
-            visit(node.children[0], compiled.materials.index(node.args["material"]))
-        else:
-            for c in node.children:
-                visit(c, mat_id)
-
-    visit(sdf, 0)
-    return sorted(used)
+def used_materials(sdf: SDF, compiled: CompiledScene | None = None) -> list[int]:
+    """Material ids that some surface of the tree actually uses (0 = the default material):
+    as the tree's Program numbers them (`compiled` is that tree's compilation, if at hand)."""
+    return sorted((compiled or compile_sdf(sdf)).program.used_materials)
 
 
 def build_controls(scene: Scene, compiled: CompiledScene | None = None) -> dict:

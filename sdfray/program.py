@@ -1,0 +1,173 @@
+"""The scene tree lowered once into a Program: flat lists of steps, one per generated function.
+
+Every decision about the tree is taken here and nowhere else: which GLSL function implements a
+node (the OpSpec registry says), hard or smooth boolean, the limited variant of a domain
+operator, which point a distance bound reads, and the material numbering. sdfray.codegen
+prints a Program as GLSL; sdfray.library.evaluate runs the same steps through the NumPy twins
+found by the GLSL names the steps carry, so the oracle runs the generated program itself.
+
+There are two "algebras", the types a generated function carries through the tree:
+``sceneSDF`` carries vec2(distance, material id) through opUnion & co (cheap: it runs in every
+march step), ``sceneMaterial`` carries a Surface through surfUnion & co (blended materials; it
+runs once per pixel). Both are the same steps; only the combinations' names differ.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from .scene.material import DEFAULT_MATERIAL, Material
+from .scene.params import Param
+from .scene.sdf import SDF, deep_recursion
+
+
+@dataclass(frozen=True)
+class Slot:
+    """A value computed by an earlier step, or the input point ``p``, by its GLSL name."""
+
+    name: str
+
+
+P = Slot("p")
+
+
+@dataclass(frozen=True)
+class Algebra:
+    """What one generated function carries through the tree."""
+
+    type: str       # the GLSL type of a value: "vec2" or "Surface"
+    dist: str       # the field holding its distance: "x" or "d"
+    prefix: str     # how its combinations are named: "op" (opUnion) or "surf" (surfUnion)
+
+    def combine_fn(self, glsl: str) -> str:
+        """The algebra's variant of a combination named in the registry as opXxx."""
+        return glsl if self.prefix == "op" else self.prefix + glsl[2:]
+
+
+SDF_ALGEBRA = Algebra("vec2", "x", "op")
+SURFACE_ALGEBRA = Algebra("Surface", "d", "surf")
+
+
+@dataclass(frozen=True)
+class Step:
+    """``out = fn(*args)``: one statement of a generated function.
+
+    kind: "leaf"     a primitive's distance, tagged with `material` as a value of the algebra
+          "point"    the mapped point (vec3) a domain operator's child is evaluated at
+          "combine"  a hard boolean of two values
+          "smooth"   a smooth boolean of two values; its last argument is k
+          "bound"    a copy of the value args[0] whose distance is replaced by
+                     fn(distance of args[0], *args[1:])
+    args: the Slots first, then the values (numbers, Params, Scaled or tuples of them).
+    """
+
+    kind: str
+    fn: str
+    args: tuple
+    out: str
+    material: int = 0
+
+
+@dataclass(frozen=True)
+class Function:
+    """One generated function: its algebra, its steps in order, the slot it returns."""
+
+    algebra: Algebra
+    steps: tuple[Step, ...]
+    result: str
+
+
+@dataclass(frozen=True)
+class Program:
+    """A scene tree, lowered: what codegen prints and the NumPy backend runs."""
+
+    sdf: Function                   # sceneSDF(p) -> vec2(distance, material id)
+    material: Function | None       # sceneMaterial(p) -> Surface; None when only hard
+    #                                 booleans are used: the nearest side's id from sceneSDF
+    materials: tuple[Material, ...]  # the material table: id -> Material, 0 the default
+    used_materials: frozenset[int]  # the ids some primitive is drawn with
+    params: tuple[Param, ...]       # the tree's Params, first use first
+    primitives: int                 # how many leaves: getNormal unrolls small scenes
+
+
+def lower(sdf: SDF) -> Program:
+    """The Program of a scene tree (walked once, depth first, children in order)."""
+    lowering = _Lowering()
+    with deep_recursion():  # `a | b | c | ...` trees are as deep as they are long
+        result = lowering.node(sdf, P, 0)
+    steps = tuple(lowering.steps)
+    scene_sdf = Function(SDF_ALGEBRA, steps, result.name)
+    blends = any(step.kind == "smooth" for step in steps)  # a smooth boolean mixes materials
+    return Program(
+        sdf=scene_sdf,
+        material=in_algebra(scene_sdf, SURFACE_ALGEBRA) if blends else None,
+        materials=tuple(lowering.materials),
+        used_materials=frozenset(s.material for s in steps if s.kind == "leaf"),
+        params=tuple(sdf.params()),
+        primitives=sum(1 for s in steps if s.kind == "leaf"),
+    )
+
+
+def in_algebra(function: Function, algebra: Algebra) -> Function:
+    """The same steps carrying another type: only the combinations change name."""
+    steps = tuple(replace(s, fn=algebra.combine_fn(s.fn)) if s.kind in ("combine", "smooth")
+                  else s for s in function.steps)  # fmt: skip
+    return Function(algebra, steps, function.result)
+
+
+def is_smooth(k) -> bool:
+    """A boolean with this k is smooth: k > 0, or a Param (its value may become > 0 live)."""
+    return isinstance(k, Param) or k > 0.0
+
+
+class _Lowering:
+    """One walk of the tree, appending steps in the order the GLSL statements run."""
+
+    def __init__(self):
+        self.steps: list[Step] = []
+        self.materials: list[Material] = [DEFAULT_MATERIAL]
+
+    def step(self, kind: str, fn: str, args: list, prefix: str, material: int = 0) -> Slot:
+        # slots are numbered in one sequence, points ("p") and values ("d") alike
+        out = f"{prefix}{len(self.steps) + 1}"
+        self.steps.append(Step(kind, fn, tuple(args), out, material))
+        return Slot(out)
+
+    def material_id(self, m: Material) -> int:
+        # first use numbers a material; one equal to the default material is id 0
+        if m not in self.materials:
+            self.materials.append(m)
+        return self.materials.index(m)
+
+    def node(self, node: SDF, p: Slot, mat_id: int) -> Slot:
+        spec = node.spec
+        if spec.kind == "primitive":
+            return self.step("leaf", spec.glsl, [p, *spec.pack(node.args)], "d", mat_id)
+        if spec.kind == "material":
+            return self.node(node.children[0], p, self.material_id(node.args["material"]))
+        if spec.kind == "combine":
+            a = self.node(node.children[0], p, mat_id)
+            b = self.node(node.children[1], p, mat_id)
+            k = node.args["k"]
+            if is_smooth(k):
+                return self.step("smooth", spec.extra["smooth"], [a, b, k], "d")
+            return self.step("combine", spec.glsl, [a, b], "d")
+        if spec.kind == "domain":
+            return self.domain(node, p, mat_id)
+        raise TypeError(f"cannot lower a {spec.kind!r} node ({node.op})")
+
+    def domain(self, node: SDF, p: Slot, mat_id: int) -> Slot:
+        """Map the point, evaluate the child there, correct the child's distance."""
+        spec = node.spec
+        q = p
+        if spec.point:
+            packed = spec.pack(node.args)
+            fn = spec.point
+            if spec.extra.get("limited") and len(packed) > 1:
+                fn = spec.extra["limited"]
+            q = self.step("point", fn, [p, *packed], "p")
+        child = self.node(node.children[0], q, mat_id)
+        if not spec.bound:
+            return child
+        uses_p = [p] if spec.bound_uses_p else []
+        return self.step("bound", spec.bound, [child, *uses_p, *spec.bound_pack(node.args)], "d")

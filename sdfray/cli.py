@@ -9,7 +9,8 @@ import time
 from pathlib import Path
 
 from .scene.errors import SceneError
-from .scene.scene import VIEWS
+from .scene.scene import Shading
+from .scene.settings import VIEWS, toggles_of
 
 EXIT_USAGE = 2
 
@@ -30,14 +31,14 @@ def parse_size(text: str) -> tuple[int, int]:
     return w, h
 
 
-TOGGLE_FLAGS = {  # flag -> (shading field, value)
-    "--no-diffuse": ("diffuse", False),
-    "--no-specular": ("specular", False),
-    "--no-shadows": ("shadows", False),
-    "--hard-shadows": ("hard_shadows", True),
-    "--no-ao": ("ao", False),
-    "--no-fog": ("fog", False),
-}
+def _toggle_flags() -> dict:
+    """flag -> (shading field, value), from the declared toggles: --no-NAME turns off a feature
+    that is on by default, --NAME turns on one that is off by default."""
+    return {f"--{'no-' if f.default else ''}{f.name.replace('_', '-')}": (f.name, not f.default)
+            for f, _ in toggles_of(Shading)}
+
+
+TOGGLE_FLAGS = _toggle_flags()
 
 
 def add_scene_arguments(p: argparse.ArgumentParser) -> None:
@@ -51,8 +52,9 @@ def add_scene_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--set", action="append", default=[], metavar="PATH=VALUE",
                    help="override a value, e.g. lights[0].position=3,5,-2 or shading.shadow_k=16 "
                         "or params.radius=0.5 (repeatable)")
+    labels = {f.name: t.label for f, t in toggles_of(Shading)}
     for flag, (name, value) in TOGGLE_FLAGS.items():
-        what = "use hard shadows" if value else f"turn {name.replace('_', ' ')} off"
+        what = f"use {labels[name]}" if value else f"turn {labels[name]} off"
         p.add_argument(flag, dest=f"toggle_{name}", action="store_const", const=value,
                        default=None, help=what)
     p.add_argument("--backend", default="gl",

@@ -21,7 +21,8 @@ from . import codegen
 from .codegen import CompiledScene, compile_sdf, glsl_float, scene_uniforms
 from .render.image import atomic_write_bytes
 from .scene.errors import SceneError
-from .scene.scene import VIEWS, Scene
+from .scene.scene import Scene
+from .scene.settings import VIEWS
 
 _UNIFORM = re.compile(r"^uniform\s+(\w+)\s+(\w+)\s*(\[\s*\w+\s*\])?\s*;(.*)$", re.M)
 SHADERTOY_RUNTIME = ("u_resolution", "u_camPos", "u_camTarget")  # set in mainImage

@@ -21,7 +21,8 @@ from PIL import Image, ImageDraw, ImageFont
 
 from .scene.errors import SceneError
 from .scene.paths import get_path
-from .scene.scene import VIEWS, Scene
+from .scene.scene import Scene, Shading
+from .scene.settings import VIEWS, toggles_of
 
 FONT_DIR = Path("/usr/share/fonts/truetype/dejavu")
 FONT_REGULAR = FONT_DIR / "DejaVuSans.ttf"
@@ -31,16 +32,6 @@ BACKGROUND = (30, 31, 34)  # sheet background: reads on light and dark pages
 TEXT = (236, 236, 236)
 DIM_TEXT = (170, 172, 178)
 PAD = 6  # pixels between tiles and around the sheet
-
-# toggles shown in a contact sheet: shading field, label when flipped from on, from off
-TOGGLE_TILES = (
-    ("diffuse", "no diffuse", "with diffuse"),
-    ("specular", "no specular", "with specular"),
-    ("shadows", "no shadows", "with shadows"),
-    ("hard_shadows", "soft shadows", "hard shadows"),
-    ("ao", "no AO", "with AO"),
-    ("fog", "no fog", "with fog"),
-)
 
 
 # ---- fonts -------------------------------------------------------------------------------
@@ -335,11 +326,12 @@ def contact_sheet(
         )
         for v in VIEWS
     ]
-    for name, off_label, on_label in TOGGLE_TILES:
+    for f, t in toggles_of(Shading):  # each declared toggle, flipped
+        name = f.name
         was = getattr(scene.shading, name)
         s = _variant(scene)
         setattr(s.shading, name, not was)
-        label = "beauty: " + (off_label if was else on_label)
+        label = "beauty: " + (t.off_label if was else t.on_label)
         detail = f"shading.{name} = {str(not was).lower()}"
         tiles.append(_Tile(label, detail, "beauty", s))
     return _compose(tiles, tile, columns, title or "", backend, scene)

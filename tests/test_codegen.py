@@ -373,6 +373,7 @@ def test_compose_orders_the_library_and_sets_the_version():
     names = [line[8:-5] for line in compute.splitlines() if line.startswith("// ==== ")]
     assert names == [
         "conventions",
+        "settings",
         "uniforms",
         "primitives",
         "operators",
@@ -470,7 +471,7 @@ def test_every_uniform_the_library_declares_gets_a_value():
     compiled = compile_sdf(scene.sdf)
     u = codegen.scene_uniforms(scene, compiled, 4, 4)
     declared = set()
-    for name in ("uniforms", "main_compute", "main_fragment"):
+    for name in ("settings", "uniforms", "main_compute", "main_fragment"):
         for line in codegen.library_source(name).splitlines():
             if line.startswith("uniform "):
                 declared.add(line.split()[2].split("[")[0].rstrip(";"))

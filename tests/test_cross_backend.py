@@ -15,8 +15,9 @@ from pathlib import Path
 import pytest
 from _oracle import compare_distances, compare_images
 
-from sdfray.scene.scene import VIEWS, Shading
+from sdfray.scene.scene import Shading
 from sdfray.scene.sdf import OPS
+from sdfray.scene.settings import VIEWS
 
 CORPUS_DIR = Path(__file__).parent / "corpus"
 CORPUS = sorted(CORPUS_DIR.glob("*.py"))

@@ -49,7 +49,7 @@ _PROGRAMS: dict[str, object] = {}
 
 
 def points_source(scene_glsl: str) -> str:
-    parts = ["conventions", "uniforms", "primitives", "operators", None]
+    parts = ["conventions", "settings", "uniforms", "primitives", "operators", None]
     text = "#version 430\n"
     for name in parts:
         text += scene_glsl if name is None else codegen.library_source(name)

@@ -16,8 +16,9 @@ from sdfray import codegen, program
 from sdfray.library import TWINS, evaluate, quantize, render_reference, uniforms, views
 from sdfray.library import march as M
 from sdfray.library import shading as S
-from sdfray.scene.scene import VIEWS, Shading
+from sdfray.scene.scene import Shading
 from sdfray.scene.sdf import OPS
+from sdfray.scene.settings import VIEWS
 
 F32 = np.float32
 
@@ -77,7 +78,7 @@ def test_every_registered_operation_has_its_twins():
 
 
 def _defines(prefix: str) -> dict[str, int]:
-    text = "\n".join(_glsl_files().values())
+    text = "\n".join([*_glsl_files().values(), codegen.library_source("settings")])
     return {m: int(v) for m, v in re.findall(rf"#define ({prefix}\w*) (\d+)", text)}
 
 

@@ -63,7 +63,8 @@ void main() {
 def gl_normals(ctx, tree: sr.SDF, points, eps=0.001) -> np.ndarray:
     """The library's getNormal(p) (central differences, six taps) at each point."""
     text = "#version 430\n"
-    for name in ("conventions", "uniforms", "primitives", "operators", None, "march", "shading"):
+    for name in ("conventions", "settings", "uniforms", "primitives", "operators", None, "march",
+                 "shading"):
         text += (
             codegen.compile_sdf(tree).glsl if name is None else codegen.library_source(name)
         ) + "\n"

@@ -16,7 +16,7 @@ from sdfray.cli import build_parser, main
 from sdfray.default_scene import default_scene
 from sdfray.render.image import read_png
 from sdfray.scene.errors import SceneError
-from sdfray.scene.scene import VIEWS
+from sdfray.scene.settings import VIEWS
 from sdfray.sheet import (
     BACKGROUND,
     PAD,

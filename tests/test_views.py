@@ -11,7 +11,7 @@ from _util import Pinhole
 
 import sdfray as sr
 from sdfray.default_scene import default_scene
-from sdfray.scene.scene import VIEWS
+from sdfray.scene.settings import VIEWS
 
 W, H = 96, 64
 

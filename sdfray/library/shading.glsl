@@ -102,7 +102,7 @@ vec4 lightDirection(int i, vec3 p) {
 float shadowFactor(int i, vec3 p, vec3 n, vec4 light) {
     if (!featureOn(FEATURE_SHADOWS)) return 1.0;
     // start just off the surface: the hit point may lie up to u_hitEps inside it
-    vec3 ro = p + n * (2.0 * u_hitEps);
+    vec3 ro = p + n * (u_shadowOffset * u_hitEps);
     if (featureOn(FEATURE_HARD_SHADOWS)) return hardShadow(ro, light.xyz, u_shadowMint, light.w);
     return softShadow(ro, light.xyz, u_shadowMint, light.w, u_lightK[i]);
 }

@@ -170,7 +170,7 @@ def shadowFactor(g: Globals, i: int, p, n, light) -> np.ndarray:
     if not featureOn(g, FEATURE_SHADOWS):
         return np.ones(p.shape[:-1], F32)
     # start just off the surface: the hit point may lie up to u_hitEps inside it
-    ro = p + n * (2.0 * g.u_hitEps)
+    ro = p + n * (g.u_shadowOffset * g.u_hitEps)
     if featureOn(g, FEATURE_HARD_SHADOWS):
         return hardShadow(g, ro, light[..., :3], g.u_shadowMint, light[..., 3])
     return softShadow(g, ro, light[..., :3], g.u_shadowMint, light[..., 3], g.u_lightK[i])

@@ -1,4 +1,5 @@
-"""NumPy twin of sdfray/library/uniforms.glsl: the GLSL globals every twin reads.
+"""NumPy twin of uniforms.glsl and of the generated settings part: the GLSL globals every twin
+reads.
 
 GLSL functions read uniforms (``u_maxSteps``) and call the generated ``sceneSDF`` as globals.
 Their twins take one explicit first argument ``g`` instead, a :class:`Globals` holding the same
@@ -11,31 +12,30 @@ everything else as float32 scalars or arrays).
 from __future__ import annotations
 
 import re
-from importlib import resources
 
 import numpy as np
 
+from .. import codegen
+
 F32 = np.float32
 
-MAX_LIGHTS = 4
-
-FEATURE_DIFFUSE = 1
-FEATURE_SPECULAR = 2
-FEATURE_SHADOWS = 4
-FEATURE_HARD_SHADOWS = 8
-FEATURE_AO = 16
-FEATURE_FOG = 32
+#: the #defines of the generated "settings" part (MAX_LIGHTS, FEATURE_<NAME>, VIEW_<NAME>), read
+#: from the same text the GLSL gets, so both sides see one declaration
+DEFINES = {name: int(v) for name, v in
+           re.findall(r"^#define (\w+) (\d+)$", codegen.library_source("settings"), re.M)}
+globals().update(DEFINES)
 
 # A zero the compiler cannot see through (GLSL: min(u_maxSteps, 0)); here simply 0.
 ZERO = 0
 
 
 def _glsl_int_uniforms() -> frozenset[str]:
-    text = resources.files("sdfray.library").joinpath("uniforms.glsl").read_text()
+    text = codegen.library_source("settings") + codegen.library_source("uniforms")
     return frozenset(re.findall(r"^\s*uniform\s+int\s+(\w+)", text, re.MULTILINE))
 
 
-#: uniforms declared ``int`` in uniforms.glsl (all others are float, vecN or arrays of them)
+#: uniforms declared ``int`` in the settings and uniforms parts (all others are float, vecN or
+#: arrays of them)
 INT_UNIFORMS = _glsl_int_uniforms()
 
 

@@ -7,16 +7,7 @@
 //   depth     t / u_depthMax (misses: 1)            steps     march iterations, log scale, heat ramp
 //   material  a distinct colour per material id (misses: black)
 // A view of a feature that is toggled off shows that feature's neutral value (0 or 1).
-#define VIEW_BEAUTY 0
-#define VIEW_NORMALS 1
-#define VIEW_DIFFUSE 2
-#define VIEW_SPECULAR 3
-#define VIEW_SHADOW 4
-#define VIEW_AO 5
-#define VIEW_FOG 6
-#define VIEW_DEPTH 7
-#define VIEW_STEPS 8
-#define VIEW_MATERIAL 9
+// (VIEW_BEAUTY, VIEW_NORMALS, ...: generated from the view modes declared in Python)
 
 // a cold-to-hot ramp for the steps view: black, blue, magenta, orange, yellow
 vec3 heatRamp(float x) {

@@ -1,4 +1,4 @@
-"""NumPy twins of sdfray/library/views.glsl: the view modes and ``renderPixel``.
+"""NumPy twins of views.glsl: the view modes and ``renderPixel``.
 
 ``renderPixel`` is vectorized over pixels. Its branches on the view mode and the toggles are
 uniform, so they are Python ``if``s; its branch on the march result (``t < 0.0``: the ray missed)
@@ -10,33 +10,33 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..scene.settings import VIEWS
 from .march import cameraRay, march
 from .operators import fract
 from .primitives import _f, _vec, clamp, mix
 from .shading import applyFog, fogAmount, gammaCorrect, getNormal, shadeSurface
-from .uniforms import FEATURE_FOG, Globals, featureOn
+from .uniforms import (
+    FEATURE_FOG,
+    VIEW_AO,
+    VIEW_BEAUTY,
+    VIEW_DEPTH,
+    VIEW_DIFFUSE,
+    VIEW_FOG,
+    VIEW_MATERIAL,
+    VIEW_NORMALS,
+    VIEW_SHADOW,
+    VIEW_SPECULAR,
+    VIEW_STEPS,
+    Globals,
+    featureOn,
+)
 
 F32 = np.float32
 
 __all__ = ["VIEW_NAMES", "heatRamp", "materialColor", "renderPixel", "stepsScale"]
 
-VIEW_BEAUTY = 0
-VIEW_NORMALS = 1
-VIEW_DIFFUSE = 2
-VIEW_SPECULAR = 3
-VIEW_SHADOW = 4
-VIEW_AO = 5
-VIEW_FOG = 6
-VIEW_DEPTH = 7
-VIEW_STEPS = 8
-VIEW_MATERIAL = 9
-
-#: view name (sdfray.scene.scene.VIEWS) -> VIEW_* value, as views.glsl numbers them
-VIEW_NAMES = {
-    "beauty": VIEW_BEAUTY, "normals": VIEW_NORMALS, "diffuse": VIEW_DIFFUSE,
-    "specular": VIEW_SPECULAR, "shadow": VIEW_SHADOW, "ao": VIEW_AO, "fog": VIEW_FOG,
-    "depth": VIEW_DEPTH, "steps": VIEW_STEPS, "material": VIEW_MATERIAL,
-}  # fmt: skip
+#: view name -> its u_view value (VIEW_<NAME> in the generated settings part)
+VIEW_NAMES = {name: i for i, name in enumerate(VIEWS)}
 
 
 def heatRamp(x) -> np.ndarray:

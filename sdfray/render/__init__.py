@@ -10,7 +10,7 @@ def render_scene(scene, width: int, height: int, *, view: str = "beauty", backen
     """The picture as uint8 (height, width, 3). progress(fraction), if given, is called as
     tiles (GL) or row batches (NumPy) finish."""
     from ..scene.errors import SceneError
-    from ..scene.scene import VIEWS
+    from ..scene.settings import VIEWS
 
     if view not in VIEWS:
         raise SceneError(f"unknown view {view!r} (choose from {', '.join(VIEWS)})", "view")

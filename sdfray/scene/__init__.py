@@ -2,7 +2,7 @@
 
 from .camera import Camera
 from .errors import SceneError
-from .light import MAX_LIGHTS, DirectionalLight, PointLight
+from .light import DirectionalLight, PointLight
 from .material import DEFAULT_MATERIAL, Material, material
 from .operators import difference, intersection, union
 from .params import Param
@@ -24,8 +24,9 @@ from .primitives import (
     torus,
     tri_prism,
 )
-from .scene import VIEWS, Fog, Scene, Shading
+from .scene import Fog, Scene, Shading
 from .sdf import OPS, SDF
+from .settings import MAX_LIGHTS, VIEWS
 from .transforms import (
     bend,
     elongate,

@@ -8,8 +8,6 @@ from .color import parse_color
 from .errors import SceneError
 from .params import check_number, check_vector, value_of
 
-MAX_LIGHTS = 4
-
 
 def _vec(v, where):
     return tuple(float(x) for x in value_of(check_vector(v, 3, where)))

@@ -9,19 +9,23 @@ from dataclasses import dataclass, field
 from .camera import Camera
 from .color import parse_color
 from .errors import SceneError
-from .light import MAX_LIGHTS, DirectionalLight, PointLight
+from .light import DirectionalLight, PointLight
 from .material import DEFAULT_MATERIAL, Material
 from .params import Param, check_number, value_of
 from .paths import set_path
 from .sdf import SDF, require_sdf
+from .settings import MAX_LIGHTS, feature_bits, setting, settings_of, toggle, toggles_of
 
 
 @dataclass
 class Fog:
     """Exponential fog: fogAmount = 1 - exp(-density * distance)."""
 
-    density: float = 0.0
-    color: tuple = (0.6, 0.7, 0.8)
+    density: float = setting(0.0, "u_fogDensity", "density", section="fog", hi=0.3,
+                             nice_max=True, step=0.001,
+                             help="fogAmount = 1 - exp(-density * distance)")
+    color: tuple = setting((0.6, 0.7, 0.8), "u_fogColor", "colour", section="fog", color=True,
+                           help="the fog's colour")
 
     def validate(self, where="fog"):
         self.density = float(value_of(check_number(self.density, f"{where}.density",
@@ -29,55 +33,95 @@ class Fog:
         self.color = parse_color(value_of(self.color), f"{where}.color")
 
 
+_MARCH = dict(group="Sphere tracing", positive=True)
+_SHADOW = dict(group="Shadow march", positive=True)
+_AO = dict(group="Ambient occlusion")
+_OUTPUT = dict(group="Output", positive=True)
+
+
 @dataclass
 class Shading:
-    """Every constant of the chapter (defaults = the chapter's code) and a toggle per feature."""
+    """Every constant of the chapter (defaults = the chapter's code) and a toggle per feature.
+    Each field declares its uniform, label, help and slider range once (see settings.py)."""
 
-    # feature toggles
-    diffuse: bool = True
-    specular: bool = True
-    shadows: bool = True
-    hard_shadows: bool = False
-    ao: bool = True
-    fog: bool = True
-    # normals: central differences
-    normal_eps: float = 0.001
-    # soft shadows: res = min(res, k*h/t); t += clamp(h, min_step, max_step)
-    shadow_k: float = 8.0
-    shadow_steps: int = 64
-    shadow_mint: float = 0.02
-    shadow_maxt: float = 20.0        # for directional lights; point lights use their distance
-    shadow_min_step: float = 0.02
-    shadow_max_step: float = 0.1
-    shadow_hit_eps: float = 0.001
-    # ambient occlusion: h = start + step*i, weight *= decay, 1 - strength*occ
-    ao_samples: int = 5
-    ao_start: float = 0.01
-    ao_step: float = 0.12
-    ao_decay: float = 0.95
-    ao_strength: float = 3.0
+    # feature toggles: one bit of u_features each, in this order
+    diffuse: bool = toggle(True, "diffuse", "Lambert: max(dot(n, l), 0)",
+                           on="with diffuse", off="no diffuse")
+    specular: bool = toggle(True, "specular", "Blinn-Phong: pow(max(dot(n, h), 0), shininess)",
+                            on="with specular", off="no specular")
+    shadows: bool = toggle(True, "shadows",
+                           "march toward each light; soft unless 'hard shadows' is on",
+                           on="with shadows", off="no shadows")
+    hard_shadows: bool = toggle(False, "hard shadows",
+                                "any hit on the way to the light is full shadow",
+                                on="hard shadows", off="soft shadows")
+    ao: bool = toggle(True, "ambient occlusion", "5 samples along the normal, 1 - strength * occ",
+                      on="with AO", off="no AO")
+    fog: bool = toggle(True, "fog", "mix toward the fog colour by 1 - exp(-density * distance)",
+                       on="with fog", off="no fog")
     # sphere tracing
-    max_steps: int = 256
-    max_dist: float = 100.0
-    hit_eps: float = 0.001
+    max_steps: int = setting(256, "u_maxSteps", "steps", lo=8, hi=1024,
+                             help="sphere-tracing iteration cap", **_MARCH)
+    max_dist: float = setting(100.0, "u_maxDist", "max distance", lo=1.0, hi=500.0, log=True,
+                              help="rays stop (miss) beyond this distance", **_MARCH)
+    hit_eps: float = setting(0.001, "u_hitEps", "hit epsilon", lo=1e-5, hi=0.05, log=True,
+                             help="|d| below this is a hit", **_MARCH)
+    # normals: central differences
+    normal_eps: float = setting(0.001, "u_normalEps", "epsilon", lo=1e-5, hi=0.05, log=True,
+                                group="Normals", positive=True,
+                                help="central differences, six taps (chapter: 0.001)")
+    # soft shadows: res = min(res, k*h/t); t += clamp(h, min_step, max_step)
+    shadow_k: float = setting(8.0, None, "default k", section="shadows", lo=1.0, hi=64.0,
+                              positive=True,
+                              help="soft shadow k of the lights set to 'auto' (no k of their "
+                                   "own): res = min(res, k*h/t)")
+    shadow_steps: int = setting(64, "u_shadowSteps", "steps", lo=1, hi=256,
+                                help="chapter: 64", **_SHADOW)
+    shadow_offset: float = setting(2.0, "u_shadowOffset", "offset", lo=0.0, hi=10.0,
+                                   group="Shadow march",
+                                   help="the shadow ray starts this many hit epsilons off the "
+                                        "surface, along the normal (0: the chapter's ro = p, "
+                                        "which speckles where the hit lies inside the surface)")
+    shadow_mint: float = setting(0.02, "u_shadowMint", "start (mint)", lo=0.001, hi=0.5,
+                                 log=True, help="where the shadow ray starts", **_SHADOW)
+    shadow_maxt: float = setting(20.0, "u_shadowMaxDist", "max t (sun)", lo=1.0, hi=200.0,
+                                 log=True, help="how far a directional light's shadow ray goes "
+                                                "(point lights: their distance)", **_SHADOW)
+    shadow_min_step: float = setting(0.02, "u_shadowMinStep", "min step", lo=0.001, hi=0.5,
+                                     log=True, help="t += clamp(h, min step, max step)",
+                                     **_SHADOW)
+    shadow_max_step: float = setting(0.1, "u_shadowMaxStep", "max step", lo=0.01, hi=2.0,
+                                     log=True, help="t += clamp(h, min step, max step)",
+                                     **_SHADOW)
+    shadow_hit_eps: float = setting(0.001, "u_shadowHitEps", "hit epsilon", lo=1e-5, hi=0.05,
+                                    log=True, help="h below this stops the shadow ray",
+                                    **_SHADOW)
+    # ambient occlusion: h = start + step*i, weight *= decay, 1 - strength*occ
+    ao_samples: int = setting(5, "u_aoSamples", "samples", lo=1, hi=16, help="chapter: 5", **_AO)
+    ao_start: float = setting(0.01, "u_aoStart", "start", lo=0.0, hi=0.2,
+                              help="h = start + step * i", **_AO)
+    ao_step: float = setting(0.12, "u_aoStep", "step", lo=0.005, hi=0.5,
+                             help="h = start + step * i", **_AO)
+    ao_decay: float = setting(0.95, "u_aoDecay", "decay", lo=0.5, hi=1.0,
+                              help="weight *= decay (chapter: 0.95)", **_AO)
+    ao_strength: float = setting(3.0, "u_aoStrength", "strength", section="ao", hi=10.0,
+                                 nice_max=True, help="ao = 1 - strength * occ")
     # output
-    gamma: float = 2.2
-    depth_max: float = 20.0          # distance drawn white in the depth view
-
-    TOGGLES = ("diffuse", "specular", "shadows", "hard_shadows", "ao", "fog")
-    POSITIVE = ("normal_eps", "shadow_k", "shadow_steps", "shadow_min_step", "shadow_max_step",
-                "shadow_hit_eps", "shadow_mint", "max_steps", "max_dist", "hit_eps", "gamma",
-                "depth_max")
+    gamma: float = setting(2.2, "u_gamma", "gamma", lo=1.0, hi=3.0,
+                           help="2.2; 1.0 = linear output", **_OUTPUT)
+    depth_max: float = setting(20.0, "u_depthMax", "depth white at", lo=1.0, hi=200.0, log=True,
+                               help="the distance the depth view shows as white", **_OUTPUT)
 
     def validate(self, where="shading"):
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
             w = f"{where}.{f.name}"
-            if f.name in self.TOGGLES:
+            if "toggle" in f.metadata:
                 if not isinstance(v, bool):
                     raise SceneError(f"must be true or false, got {v!r}", w)
                 continue
-            v = value_of(check_number(v, w, positive=f.name in self.POSITIVE, nonnegative=True))
+            positive = f.metadata["setting"].positive
+            v = value_of(check_number(v, w, positive=positive, nonnegative=True))
             if isinstance(f.default, int):
                 if v != int(v):
                     raise SceneError(f"must be a whole number, got {v}", w)
@@ -88,12 +132,11 @@ class Shading:
 
     @property
     def features(self) -> int:
-        """The u_features bitmask (FEATURE_* in uniforms.glsl)."""
-        return sum(1 << i for i, name in enumerate(self.TOGGLES) if getattr(self, name))
+        """The u_features bitmask (a FEATURE_<NAME> bit per toggle)."""
+        return sum(bit for name, bit in feature_bits(self).items() if getattr(self, name))
 
 
-VIEWS = ("beauty", "normals", "diffuse", "specular", "shadow", "ao", "fog", "depth", "steps",
-         "material")
+Shading.TOGGLES = tuple(f.name for f, _ in toggles_of(Shading))
 
 
 @dataclass
@@ -105,8 +148,11 @@ class Scene:
     lights: list = field(default_factory=lambda: [PointLight()])
     fog: Fog = field(default_factory=Fog)
     shading: Shading = field(default_factory=Shading)
-    ambient: tuple | float = 0.15
-    background: tuple | None = None      # None: the fog colour
+    ambient: tuple | float = setting(0.15, "u_ambient", "ambient colour", section="ao", color=True,
+                                     help="ambient light (scaled by AO)")
+    background: tuple | None = setting(None, "u_background", "background", section="fog",
+                                       color=True, help="what a ray that hits nothing sees "
+                                                        "(None: the fog colour)")
     param_values: dict = field(default_factory=dict)   # overrides of Param values by name
     default_material: Material = DEFAULT_MATERIAL   # material 0: shapes that have none
 
@@ -221,3 +267,12 @@ class Scene:
 
         return scene_from_json(text)
 
+
+def declared_settings(scene: Scene | None = None):
+    """Every declared knob as (setting path, field, Setting, value), in panel order: shading,
+    fog, then the scene's own (ambient, background); value is None without a scene."""
+    for attr, cls in (("shading", Shading), ("fog", Fog), (None, Scene)):
+        owner = None if scene is None else (scene if attr is None else getattr(scene, attr))
+        for f, s in settings_of(cls):
+            path = f.name if attr is None else f"{attr}.{f.name}"
+            yield path, f, s, (None if owner is None else getattr(owner, f.name))

@@ -7,7 +7,8 @@ from __future__ import annotations
 from importlib import resources
 
 from .. import codegen
-from ..scene.scene import VIEWS, Scene
+from ..scene.scene import Scene
+from ..scene.settings import VIEWS
 from ..viewfile import camera_dict
 from .controls import build_controls
 

@@ -40,7 +40,8 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 from .. import codegen, viewfile
 from ..render.image import atomic_write_bytes
 from ..scene.errors import SceneError
-from ..scene.scene import VIEWS, Scene
+from ..scene.scene import Scene
+from ..scene.settings import VIEWS
 from .payload import scene_payload, static_text
 
 log = logging.getLogger("sdfray.viewer")

@@ -346,7 +346,7 @@ function buildControl(c) {
   }
   if (c.kind === 'select') {
     const sel = el('select', { 'aria-label': c.label });
-    c.options.forEach((o, i) => sel.append(el('option', { value: o, text: `${(i + 1) % 10}  ${c.labels ? c.labels[i] : o}` })));
+    c.options.forEach((o, i) => sel.append(el('option', { value: o, text: `${c.keys && c.keys[i] ? c.keys[i] + '  ' : ''}${c.labels ? c.labels[i] : o}` })));
     sel.addEventListener('change', () => setValue(path, sel.value, 'input'));
     const row = el('div', { class: 'row select', 'data-path': path, title }, el('label', { text: c.label }), sel);
     rows.set(path, { sync: () => { sel.value = S.values[path]; } });
@@ -517,11 +517,9 @@ document.addEventListener('keydown', (e) => {
     || (t.tagName === 'INPUT' && !['range', 'checkbox', 'color', 'button'].includes(t.type)));
   if (typing) return;
   if (e.ctrlKey || e.metaKey || e.altKey || !S.payload) return;
-  if (/^[0-9]$/.test(e.key)) {
-    const views = S.payload.views;
-    const i = e.key === '0' ? 9 : +e.key - 1;
-    if (i < views.length) setValue('view', views[i], 'key');
-  }
+  const view = S.controls.get('view');   // its keys come with the panel: one per view mode
+  const i = view && view.keys ? view.keys.indexOf(e.key.toLowerCase()) : -1;
+  if (e.key.length === 1 && i >= 0) setValue('view', view.options[i], 'key');
 });
 
 // ---- the URL hash: a shareable link to this state ----------------------------------------

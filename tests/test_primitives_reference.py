@@ -24,10 +24,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from sdfray.library import primitives as prim
-from sdfray.library.primitives import PRIMITIVES
+from sdfray.library.twins import twins_of
 from sdfray.scene.sdf import OPS
 
 GLSL_DIR = Path(prim.__file__).resolve().parent
+#: the sdXxx twins, as discovered in library/primitives.py, in definition order
+PRIMITIVES = {name: fn for name, fn in twins_of(prim).items() if name.startswith("sd")}
 F32 = np.float32
 each_primitive = pytest.mark.parametrize("rec", RECORDS, ids=lambda rec: rec.glsl)
 each_args = pytest.mark.parametrize("which", ["sample", "other"])
@@ -212,7 +214,7 @@ def _glsl(name):
 def test_every_glsl_primitive_has_a_twin():
     names = re.findall(r"^\s*float\s+(sd\w+)\s*\(", _glsl("primitives.glsl"), re.MULTILINE)
     assert len(names) == len(set(names)), "a primitive is defined twice"
-    assert list(names) == list(PRIMITIVES), "PRIMITIVES must list the GLSL functions in order"
+    assert list(names) == list(PRIMITIVES), "the twins must follow the GLSL functions' order"
     assert {rec.glsl for rec in RECORDS} == set(names)
     assert "#version" not in _glsl("primitives.glsl")
 

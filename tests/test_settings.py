@@ -10,17 +10,9 @@ import re
 import sdfray as sr
 from sdfray import cli, codegen
 from sdfray.library import uniforms as twin_uniforms
+from sdfray.scene import settings
 from sdfray.scene.scene import Fog, Scene, Shading, declared_settings
-from sdfray.scene.settings import (
-    MAX_LIGHTS,
-    VIEW_KEYS,
-    VIEW_MODES,
-    VIEWS,
-    feature_bits,
-    glsl_type,
-    toggles_of,
-    view_key,
-)
+from sdfray.scene.settings import VIEW_MODES, VIEWS, feature_bits, toggles_of
 from sdfray.viewer import controls as ctl
 
 
@@ -42,7 +34,7 @@ def test_the_generated_glsl_declares_every_knob_with_its_type():
     knobs = [(path, f, s) for path, f, s, _ in declared_settings() if s.uniform]
     assert len(knobs) >= 20
     for path, f, s in knobs:
-        assert declared[s.uniform] == glsl_type(f, s), path
+        assert declared[s.uniform] == settings.glsl_type(f, s), path
         assert f"{s.uniform};  // {path}:" in glsl
     assert len(declared) == len(knobs)  # nothing declared that is not a knob
     # the hand-written part never declares a knob a second time
@@ -52,7 +44,7 @@ def test_the_generated_glsl_declares_every_knob_with_its_type():
 def test_defines_follow_the_declarations_on_both_sides():
     glsl = codegen.library_source("settings")
     defines = {k: int(v) for k, v in re.findall(r"^#define (\w+) (\d+)$", glsl, re.M)}
-    assert defines["MAX_LIGHTS"] == MAX_LIGHTS == sr.MAX_LIGHTS
+    assert defines["MAX_LIGHTS"] == settings.MAX_LIGHTS == sr.MAX_LIGHTS
     for name, bit in feature_bits(Shading).items():
         assert defines[f"FEATURE_{name.upper()}"] == bit
         assert getattr(twin_uniforms, f"FEATURE_{name.upper()}") == bit
@@ -97,10 +89,10 @@ def test_a_value_outside_the_declared_range_widens_its_slider():
 
 
 def test_view_keys_cover_every_view_and_never_repeat():
-    keys = [view_key(i) for i in range(len(VIEWS))]
+    keys = [settings.view_key(i) for i in range(len(VIEWS))]
     assert all(keys) and len(set(keys)) == len(keys)
     assert keys[:10] == list("1234567890")
-    assert view_key(len(VIEW_KEYS)) == ""  # past the last key: no shortcut, still in the list
+    assert settings.view_key(len(settings.VIEW_KEYS)) == ""  # past the last key: no shortcut
     view = next(c for c in ctl.iter_controls(ctl.build_controls(sr.Scene(sr.sphere(1))))
                 if c["path"] == "view")
     assert view["options"] == list(VIEWS) and view["keys"] == keys

@@ -29,6 +29,7 @@ from collections.abc import Callable
 import numpy as np
 
 from . import evaluate, march, operators, primitives, shading, uniforms, views
+from .twins import twins_of
 
 F32 = np.float32
 
@@ -36,18 +37,9 @@ F32 = np.float32
 TILE_RAYS = 65536
 
 
-def _twins() -> dict[str, Callable]:
-    out: dict[str, Callable] = {}
-    for module in (uniforms, primitives, operators, evaluate, march, shading, views):
-        for name, obj in vars(module).items():
-            if callable(obj) and getattr(obj, "__module__", None) == module.__name__ \
-                    and not name.startswith("_") and name[0].islower():  # fmt: skip
-                out.setdefault(name, obj)
-    return out
-
-
 #: every twin by its GLSL name (functions defined in the twin modules)
-TWINS: dict[str, Callable] = _twins()
+TWINS: dict[str, Callable] = twins_of(uniforms, primitives, operators, evaluate, march, shading,
+                                      views)
 
 
 def quantize(color) -> np.ndarray:

@@ -22,14 +22,16 @@ from .. import codegen
 from ..program import Algebra, Function, Slot, Step
 from ..scene.params import Param
 from ..scene.sdf import Scaled
-from .operators import OPERATORS, Surface
-from .primitives import PRIMITIVES, _f, _vec
+from . import operators, primitives
+from .operators import Surface
+from .primitives import _f, _vec
+from .twins import twins_of
 from .uniforms import Globals
 
 F32 = np.float32
 
 #: GLSL name -> twin, for every function the generated scene code can call
-SCENE_TWINS: dict[str, Callable] = {**PRIMITIVES, **OPERATORS}
+SCENE_TWINS: dict[str, Callable] = twins_of(primitives, operators)
 
 
 def surfaceOf(g: Globals, d, id) -> Surface:

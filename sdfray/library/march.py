@@ -16,7 +16,6 @@ from .uniforms import Globals
 
 F32 = np.float32
 
-__all__ = ["cameraRay", "march"]
 
 
 def cameraRay(g: Globals, fragCoord) -> np.ndarray:

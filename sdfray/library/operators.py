@@ -20,45 +20,6 @@ from .primitives import _f, _vec, clamp, dot, length, mix
 
 F32 = np.float32
 
-__all__ = [
-    "OPERATORS",
-    "Surface",
-    "cross",
-    "fract",
-    "mixSurface",
-    "normalize",
-    "opBend",
-    "opBendBound",
-    "opDifference",
-    "opElongate",
-    "opIntersection",
-    "opMirror",
-    "opRepeat",
-    "opRepeatLimited",
-    "opRotateAxis",
-    "opRound",
-    "opScale",
-    "opScaleBound",
-    "opShell",
-    "opSmoothDifference",
-    "opSmoothIntersection",
-    "opSmoothUnion",
-    "opTranslate",
-    "opTwist",
-    "opTwistBound",
-    "opUnion",
-    "radians",
-    "smoothDifferenceWeight",
-    "smoothIntersectionWeight",
-    "smoothUnionWeight",
-    "step",
-    "surfDifference",
-    "surfIntersection",
-    "surfSmoothDifference",
-    "surfSmoothIntersection",
-    "surfSmoothUnion",
-    "surfUnion",
-]
 
 
 # --- more GLSL built-ins (vectorized along axis -1) ------------------------------------------
@@ -318,17 +279,3 @@ def opRound(d, r):
 
 def opShell(d, thickness):
     return np.abs(d) - F32(0.5) * F32(thickness)
-
-
-#: GLSL function name -> NumPy twin, in operators.glsl order.
-OPERATORS = {
-    name: globals()[name]
-    for name in (
-        "opUnion opIntersection opDifference smoothUnionWeight smoothIntersectionWeight "
-        "smoothDifferenceWeight opSmoothUnion opSmoothIntersection opSmoothDifference "
-        "mixSurface surfUnion surfIntersection surfDifference surfSmoothUnion "
-        "surfSmoothIntersection surfSmoothDifference opTranslate opRotateAxis opScale "
-        "opScaleBound opRepeat opRepeatLimited opMirror opTwist opTwistBound opBend opBendBound "
-        "opElongate opRound opShell"
-    ).split()
-}

@@ -15,29 +15,6 @@ import numpy as np
 
 F32 = np.float32
 
-__all__ = [
-    "PRIMITIVES",
-    "clamp",
-    "dot",
-    "length",
-    "mix",
-    "sdBox",
-    "sdBoxFrame",
-    "sdCappedCone",
-    "sdCappedCylinder",
-    "sdCappedTorus",
-    "sdCapsule",
-    "sdEllipsoid",
-    "sdHexPrism",
-    "sdLink",
-    "sdOctahedron",
-    "sdPlane",
-    "sdPyramid",
-    "sdRoundBox",
-    "sdSphere",
-    "sdTorus",
-    "sdTriPrism",
-]
 
 
 # --- GLSL helpers (vectorized along axis -1) -------------------------------------------------
@@ -272,24 +249,3 @@ def sdPyramid(p, h):
     )
     d = np.sqrt((d2 + q[..., 2] * q[..., 2]) / m2) * np.sign(np.maximum(q[..., 2], -p[..., 1]))
     return np.where(below, base, np.maximum(d, -p[..., 1]))
-
-
-#: GLSL function name -> NumPy twin, in primitives.glsl order.
-PRIMITIVES = {
-    "sdSphere": sdSphere,
-    "sdBox": sdBox,
-    "sdRoundBox": sdRoundBox,
-    "sdPlane": sdPlane,
-    "sdTorus": sdTorus,
-    "sdCapsule": sdCapsule,
-    "sdCappedCylinder": sdCappedCylinder,
-    "sdCappedCone": sdCappedCone,
-    "sdEllipsoid": sdEllipsoid,
-    "sdOctahedron": sdOctahedron,
-    "sdHexPrism": sdHexPrism,
-    "sdTriPrism": sdTriPrism,
-    "sdLink": sdLink,
-    "sdCappedTorus": sdCappedTorus,
-    "sdBoxFrame": sdBoxFrame,
-    "sdPyramid": sdPyramid,
-}

@@ -29,22 +29,6 @@ from .uniforms import (
 
 F32 = np.float32
 
-__all__ = [
-    "Lighting",
-    "ambientOcclusion",
-    "applyFog",
-    "diffuseLambert",
-    "fogAmount",
-    "gammaCorrect",
-    "getNormal",
-    "hardShadow",
-    "lightDirection",
-    "luminance",
-    "shadeSurface",
-    "shadowFactor",
-    "softShadow",
-    "specularBlinnPhong",
-]
 
 
 def getNormal(g: Globals, p) -> np.ndarray:

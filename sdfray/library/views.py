@@ -33,7 +33,6 @@ from .uniforms import (
 
 F32 = np.float32
 
-__all__ = ["VIEW_NAMES", "heatRamp", "materialColor", "renderPixel", "stepsScale"]
 
 #: view name -> its u_view value (VIEW_<NAME> in the generated settings part)
 VIEW_NAMES = {name: i for i, name in enumerate(VIEWS)}

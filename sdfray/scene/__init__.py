@@ -1,45 +1,21 @@
-"""The scene layer: pure Python objects, no GL."""
+"""The scene layer: pure Python objects, no GL.
 
+Every operation registered in OPS (each primitive, boolean and transform, by the decorator of its
+factory) is exported here under its own name, so a new primitive needs no line in this file."""
+
+from . import operators, primitives, transforms  # noqa: F401 - importing registers their ops
 from .camera import Camera
 from .errors import SceneError
 from .light import DirectionalLight, PointLight
 from .material import DEFAULT_MATERIAL, Material, material
-from .operators import difference, intersection, union
 from .params import Param
-from .primitives import (
-    box,
-    box_frame,
-    capped_torus,
-    capsule,
-    cone,
-    cylinder,
-    ellipsoid,
-    hex_prism,
-    link,
-    octahedron,
-    plane,
-    pyramid,
-    rounded_box,
-    sphere,
-    torus,
-    tri_prism,
-)
 from .scene import Fog, Scene, Shading
 from .sdf import OPS, SDF
 from .settings import MAX_LIGHTS, VIEWS
-from .transforms import (
-    bend,
-    elongate,
-    mirror,
-    orient,
-    repeat,
-    rotate,
-    round,
-    scale,
-    shell,
-    translate,
-    twist,
-)
+
+#: the factories of the registered operations, by name: sphere, union, translate, orient, ...
+OPERATIONS = {name: spec.factory for name, spec in OPS.items() if spec.kind != "material"}
+globals().update(OPERATIONS)
 
 __all__ = [
     "Camera",
@@ -50,41 +26,12 @@ __all__ = [
     "DEFAULT_MATERIAL",
     "Material",
     "material",
-    "difference",
-    "intersection",
-    "union",
     "Param",
-    "box",
-    "box_frame",
-    "capped_torus",
-    "capsule",
-    "cone",
-    "cylinder",
-    "ellipsoid",
-    "hex_prism",
-    "link",
-    "octahedron",
-    "plane",
-    "pyramid",
-    "rounded_box",
-    "sphere",
-    "torus",
-    "tri_prism",
     "VIEWS",
     "Fog",
     "Scene",
     "Shading",
     "OPS",
     "SDF",
-    "bend",
-    "elongate",
-    "mirror",
-    "orient",
-    "repeat",
-    "rotate",
-    "round",
-    "scale",
-    "shell",
-    "translate",
-    "twist",
+    *OPERATIONS,
 ]

@@ -36,6 +36,7 @@ def test_corpus_is_large_enough_and_covers_everything():
     assert len(CORPUS) >= 24
     used, smooth, light_counts, kinds, off = set(), set(), set(), set(), set()
     limited, params = False, 0
+    defaults = {t: getattr(Shading(), t) for t in Shading.TOGGLES}  # flipped = not the default
     for name in NAMES:
         scene, _ = load(name)
         for node in scene.sdf.walk():
@@ -46,7 +47,7 @@ def test_corpus_is_large_enough_and_covers_everything():
             limited |= node.op == "repeat" and node.args["count"] is not None
         light_counts.add(len(scene.lights))
         kinds |= {light.kind for light in scene.lights}
-        off |= {t for t in Shading.TOGGLES if getattr(scene.shading, t) != (t != "hard_shadows")}
+        off |= {t for t in Shading.TOGGLES if getattr(scene.shading, t) != defaults[t]}
         params += bool(scene.params())
     ops = {n for n, s in OPS.items() if s.kind in ("primitive", "combine", "domain")}
     assert ops - used == set(), f"no corpus scene uses {sorted(ops - used)}"

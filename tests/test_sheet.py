@@ -67,7 +67,8 @@ def test_contact_sheet_has_every_view_then_every_toggle(still_life_sheet):
         "beauty: no AO",
         "beauty: no fog",
     ]
-    assert [c.view for c in still_life_sheet.cells] == list(VIEWS) + ["beauty"] * 6
+    toggled = ["beauty"] * len(sr.Shading.TOGGLES)
+    assert [c.view for c in still_life_sheet.cells] == list(VIEWS) + toggled
     assert {c.legend for c in still_life_sheet.cells} == {None, "steps", "depth"}
 
 
@@ -75,10 +76,12 @@ def test_contact_sheet_grid_geometry(still_life_sheet):
     s = still_life_sheet
     tw, th = TILE
     cells = s.cells
-    assert len(cells) == 16 and s.columns == 4
+    n = len(VIEWS) + len(sr.Shading.TOGGLES)  # every view, then every toggle flipped
+    rows = -(-n // 4)
+    assert len(cells) == n and s.columns == 4
     xs = sorted({c.box[0] for c in cells})
     ys = sorted({c.box[1] for c in cells})
-    assert len(xs) == 4 and len(ys) == 4
+    assert len(xs) == 4 and len(ys) == rows
     assert all(b - a == tw + PAD for a, b in zip(xs, xs[1:]))
     assert len({b - a for a, b in zip(ys, ys[1:])}) == 1
     assert xs[0] == PAD and ys[0] > PAD  # room for the title
@@ -98,12 +101,12 @@ def test_contact_sheet_grid_geometry(still_life_sheet):
 def test_contact_sheet_tiles_are_the_renders_and_labels_are_drawn(gl, still_life_sheet):
     s = still_life_sheet
     scene = default_scene()
-    for i in (1, 7):  # normals, depth
+    for i in (VIEWS.index("normals"), VIEWS.index("depth")):
         expected = gl.render(scene, *TILE, view=s.cells[i].view)
         assert np.array_equal(s.tile_image(i), expected)
     no_fog = default_scene()
     no_fog.shading.fog = False
-    assert np.array_equal(s.tile_image(15), gl.render(no_fog, *TILE))
+    assert np.array_equal(s.tile_image(len(s.cells) - 1), gl.render(no_fog, *TILE))
     for c in s.cells:
         assert caption_ink(s, c) > 40, c.label
     # the steps legend carries the heat ramp: saturated colour in its caption

@@ -139,7 +139,7 @@ def library_source(name: str) -> str:
     if name == "settings":
         return settings_glsl()
     try:
-        return resources.files("sdfray.library").joinpath(f"{name}.glsl").read_text()
+        return resources.files("sdfray").joinpath("library", f"{name}.glsl").read_text()
     except FileNotFoundError:
         raise ShaderComposeError(f"Cannot compose shader: no GLSL file {name}.glsl") from None
 

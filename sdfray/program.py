@@ -90,8 +90,24 @@ class Program:
     primitives: int                 # how many leaves: getNormal unrolls small scenes
 
 
+#: the last few trees lowered, by identity: a frame asks for the same tree's Program several
+#: times (codegen, the material table, the panel) and trees are never changed in place
+_RECENT: list[tuple[SDF, Program]] = []
+_RECENT_SIZE = 8
+
+
 def lower(sdf: SDF) -> Program:
     """The Program of a scene tree (walked once, depth first, children in order)."""
+    for tree, program in _RECENT:
+        if tree is sdf:
+            return program
+    program = _lower(sdf)
+    _RECENT.insert(0, (sdf, program))
+    del _RECENT[_RECENT_SIZE:]
+    return program
+
+
+def _lower(sdf: SDF) -> Program:
     lowering = _Lowering()
     with deep_recursion():  # `a | b | c | ...` trees are as deep as they are long
         result = lowering.node(sdf, P, 0)

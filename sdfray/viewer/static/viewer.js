@@ -251,6 +251,8 @@ function loadScene(payload) {
   $('#scene-name').textContent = payload.name;
   if (!embedded) setStatus(payload.watching ? 'live · reloads when the file is saved' : 'live · built-in scene', 'live');
   document.title = `${payload.name} · sdfray view`;
+  const keys = (controls.get('view')?.keys || []).filter(Boolean);
+  if (keys.length) $('#hint-views').textContent = `${keys[0]}–${keys[keys.length - 1]} view modes`;
   buildPanel(payload.controls);
   if (!S.hashApplied) { applyHash(); S.hashApplied = true; }
   hideOverlay();

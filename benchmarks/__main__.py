@@ -24,6 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
+from sdfray.progress import progress_bar
+
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "benchmarks" / "results"
 IMAGES = ROOT / "docs" / "images"
@@ -92,19 +94,54 @@ def fmt_ms(x):
 def quick(args):
     print("sdfray bench: default scene, median of GPU/render time (ms)")
     print(f"{'size':>10} {'compute':>10} {'fragment':>10} {'to host':>9}")
-    for size in ("640x360", "1280x720", "1920x1080"):
-        row = [
-            run_peer(p, size, "default", args.repeats)
-            for p in ("sdfray-compute", "sdfray-fragment")
+    sizes, peers = ("640x360", "1280x720", "1920x1080"), ("sdfray-compute", "sdfray-fragment")
+    renderer = "? (every run failed)"
+    with progress_bar("benchmarks", len(sizes) * len(peers), unit="run") as bar:
+        for size in sizes:
+            row = []
+            for p in peers:
+                row.append(run_peer(p, size, "default", args.repeats))
+                bar.update()
+            if None in row:
+                continue
+            renderer = row[0]["renderer"]
+            bar.write(  # above the bar, on stdout
+                f"{size:>10} {fmt_ms(row[0]['render_ms']['median']):>10} "
+                f"{fmt_ms(row[1]['render_ms']['median']):>10} "
+                f"{fmt_ms(row[0]['to_host_ms']['median']):>9}"
+            )
+    print(f"renderer: {renderer}")
+
+
+def run_peers(args, sizes, peers, tmp: Path) -> list:
+    """Every peer on the chapter scene and sdfray on the default scene, at every size; the
+    chapter pictures are saved under tmp for the comparison with the hand-written shader."""
+    default_peers = [
+        p for p in ("sdfray-compute", "sdfray-fragment") if not args.peers or p in args.peers
+    ]
+    jobs = []
+    for size in sizes:
+        pixels = np.prod([int(v) for v in size.split("x")])
+        jobs += [
+            (size, p, "chapter")
+            for p in peers
+            if p not in CPU_PEERS or pixels <= args.cpu_max_pixels
         ]
-        if None in row:
-            continue
-        print(
-            f"{size:>10} {fmt_ms(row[0]['render_ms']['median']):>10} "
-            f"{fmt_ms(row[1]['render_ms']['median']):>10} "
-            f"{fmt_ms(row[0]['to_host_ms']['median']):>9}"
-        )
-    print(f"renderer: {row[0]['renderer']}")
+        jobs += [(size, p, "default") for p in default_peers]
+    runs = []
+    with progress_bar("benchmarks", len(jobs), unit="run") as bar:
+        for size, peer, scene in jobs:
+            reps = max(1, args.repeats // 5) if peer in CPU_PEERS else args.repeats
+            img = tmp / f"{peer}-{size}.npy" if scene == "chapter" else None
+            r = run_peer(peer, size, scene, reps, image=img)
+            bar.update()
+            if r:
+                if img:
+                    r["image"] = str(img)
+                runs.append(r)
+                ms = fmt_ms(r["render_ms"]["median"])
+                bar.write(f"  {scene} {size:>10} {peer:>16}: {ms} ms")  # above the bar
+    return runs
 
 
 def full(args):
@@ -118,32 +155,7 @@ def full(args):
     tmp = Path(tempfile.mkdtemp(prefix="sdfray-bench-"))
     sizes = args.sizes or SIZES
     peers = [p for p in GL_PEERS + CPU_PEERS if not args.peers or p in args.peers]
-    for size in sizes:
-        pixels = np.prod([int(v) for v in size.split("x")])
-        for peer in peers:
-            cpu = peer in CPU_PEERS
-            if cpu and pixels > args.cpu_max_pixels:
-                continue
-            reps = max(1, args.repeats // 5) if cpu else args.repeats
-            img = tmp / f"{peer}-{size}.npy"
-            r = run_peer(peer, size, "chapter", reps, image=img)
-            if r:
-                r["image"] = str(img)
-                results["runs"].append(r)
-                print(
-                    f"  chapter {size:>10} {peer:>16}: {fmt_ms(r['render_ms']['median'])} ms",
-                    flush=True,
-                )
-        for peer in ("sdfray-compute", "sdfray-fragment"):
-            if args.peers and peer not in args.peers:
-                continue
-            r = run_peer(peer, size, "default", args.repeats)
-            if r:
-                results["runs"].append(r)
-                print(
-                    f"  default {size:>10} {peer:>16}: {fmt_ms(r['render_ms']['median'])} ms",
-                    flush=True,
-                )
+    results["runs"] += run_peers(args, sizes, peers, tmp)
     # every peer's picture against the hand-written compute shader's
     for r in results["runs"]:
         ref = tmp / f"hand-compute-{r['size']}.npy"

@@ -84,20 +84,11 @@ def scene_from_args(args):
     return scene
 
 
-def terminal_progress(label: str):
-    """A progress callback that redraws one line on a terminal's stderr (None elsewhere, so
-    logs and pipes stay clean)."""
-    if not sys.stderr.isatty():
-        return None
+def check_output(path: str, *, aovs=(), floats: bool = True) -> Path:
+    """The output path, checked before any rendering: its folder exists and sdfray writes
+    its format (floats=False: 8-bit pictures only) with the layers asked for."""
+    from .render.image import check_format
 
-    def show(fraction: float) -> None:
-        end = "\n" if fraction >= 1.0 else ""
-        print(f"\rrendering {label}: {fraction:4.0%}", end=end, file=sys.stderr, flush=True)
-
-    return show
-
-
-def check_output(path: str) -> Path:
     out = Path(path)
     if out.is_dir():
         raise SceneError("is a folder; give a file name like out.png", str(out))
@@ -105,18 +96,35 @@ def check_output(path: str) -> Path:
         raise SceneError(f"folder {str(out.parent)!r} does not exist", str(out))
     if not out.parent.is_dir():
         raise SceneError(f"{str(out.parent)!r} is not a folder", str(out))
+    check_format(out, aovs=aovs, floats=floats)
     return out
+
+
+def parse_aovs(text: str) -> tuple[str, ...]:
+    from .render.image import AOVS
+
+    names = tuple(dict.fromkeys(a.strip() for a in text.split(",") if a.strip()))
+    for a in names:
+        if a not in AOVS:
+            raise argparse.ArgumentTypeError(f"unknown layer {a!r} (choose from "
+                                             f"{', '.join(AOVS)})")
+    return names
 
 
 # ---- render ------------------------------------------------------------------------------
 
 def configure_render(p):
     add_scene_arguments(p)
-    p.add_argument("-o", "--output", default="out.png", help="PNG to write (default: out.png)")
+    p.add_argument("-o", "--output", default="out.png",
+                   help="image to write, in the format of its extension (.png .jpg .webp .tif "
+                        ".bmp; linear float .exr .npy .npz; default: out.png)")
     p.add_argument("--size", type=parse_size, default=(1280, 720), metavar="WxH",
                    help="image size in pixels (default: 1280x720)")
     p.add_argument("--view", default="beauty", choices=VIEWS,
                    help="what to show: the lit picture or one technique alone")
+    p.add_argument("--aovs", type=parse_aovs, default=(), metavar="depth,normals",
+                   help="extra layers in an .exr (channels Z, N.X, N.Y, N.Z) or .npz (arrays "
+                        "depth, normals): distance from the camera, world-space normal")
     p.add_argument("--specialize", action=argparse.BooleanOptionalAction, default=True,
                    help="bake the scene's scalar settings into the GL shader as constants "
                         "(default: on; one frame per run has no program to reuse, and the "
@@ -124,17 +132,20 @@ def configure_render(p):
 
 
 def run_render(args):
-    from .render import render_scene
-    from .render.image import write_png
+    from .progress import fraction_callback, progress_bar
+    from .render.image import write_image
+    from .render.output import render_for_file
 
     scene = scene_from_args(args)
-    out = check_output(args.output)
+    out = check_output(args.output, aovs=args.aovs)
     w, h = args.size
     t0 = time.perf_counter()
-    image = render_scene(scene, w, h, view=args.view, backend=args.backend,
-                         specialize=args.specialize, progress=terminal_progress(f"{w}x{h}"))
+    with progress_bar(f"rendering {w}x{h}", w * h, unit="px") as bar:
+        image = render_for_file(out, scene, w, h, view=args.view, aovs=args.aovs,
+                                backend=args.backend, specialize=args.specialize,
+                                progress=fraction_callback(bar))
     try:
-        write_png(out, image)
+        write_image(out, image)
     except OSError as e:   # permissions, a full disk: the old file is kept (atomic write)
         raise SceneError(f"cannot write: {e.strerror or e}", str(out)) from None
     print(f"wrote {out} ({w}x{h}, {args.view}, {time.perf_counter() - t0:.2f} s)")
@@ -189,7 +200,9 @@ def parse_views(text: str) -> list[str]:
 
 
 def _add_sheet_output(p, default: str, tile: str):
-    p.add_argument("-o", "--output", default=default, help=f"PNG to write (default: {default})")
+    p.add_argument("-o", "--output", default=default,
+                   help=f"picture to write, in the format of its extension (.png .jpg .webp "
+                        f".tif .bmp; default: {default})")
     p.add_argument("--tile", type=parse_tile, default=parse_size(tile), metavar="WxH",
                    help=f"size of each tile in pixels (default: {tile})")
     p.add_argument("--title", default=None, help="text drawn above the tiles")
@@ -205,10 +218,11 @@ def configure_sheet(p):
 
 
 def run_sheet(args):
+    from .progress import fraction_callback, progress_bar
     from .sheet import contact_sheet
 
     scene = scene_from_args(args)
-    out = check_output(args.output)
+    out = check_output(args.output, floats=False)
     if not 1 <= args.columns <= 64:
         raise SceneError(f"must be 1..64, got {args.columns}", "--columns")
     t0 = time.perf_counter()
@@ -216,8 +230,10 @@ def run_sheet(args):
     if title is None:
         name = Path(args.scene).name if args.scene else "still life"
         title = f"{name}: every view, each feature toggled"
-    sheet = contact_sheet(scene, args.tile, columns=args.columns, title=title,
-                          backend=args.backend)
+    tiles = len(VIEWS) + len(TOGGLE_FLAGS)   # every view, then each toggle flipped
+    with progress_bar("contact sheet", tiles, unit="tile") as bar:
+        sheet = contact_sheet(scene, args.tile, columns=args.columns, title=title,
+                              backend=args.backend, progress=fraction_callback(bar))
     sheet.save(out)
     h, w = sheet.image.shape[:2]
     print(f"wrote {out} ({len(sheet.cells)} tiles, {w}x{h}, {time.perf_counter() - t0:.2f} s)")
@@ -235,17 +251,20 @@ def configure_sweep(p):
 
 
 def run_sweep(args):
+    from .progress import fraction_callback, progress_bar
     from .sheet import parse_sweep, sweep
 
     scene = scene_from_args(args)
-    out = check_output(args.output)
+    out = check_output(args.output, floats=False)
     path, values = parse_sweep(args.param, scene)
     t0 = time.perf_counter()
     title = args.title
     if title is None:
         title = f"{Path(args.scene).name if args.scene else 'still life'}: sweep of {path}"
-    sheet = sweep(scene, path, values, args.tile, views=args.view, title=title,
-                  backend=args.backend)
+    tiles = len(values) * len(args.view)
+    with progress_bar(f"sweep of {path}", tiles, unit="tile") as bar:
+        sheet = sweep(scene, path, values, args.tile, views=args.view, title=title,
+                      backend=args.backend, progress=fraction_callback(bar))
     sheet.save(out)
     for note in sheet.notes:
         print(f"sdfray: note: {note}", file=sys.stderr)
@@ -318,7 +337,8 @@ def run_bench(args):
 
 
 COMMANDS = {
-    "render": (configure_render, run_render, "render a scene to a PNG"),
+    "render": (configure_render, run_render,
+               "render a scene to an image file (.png, .jpg, .exr, ...)"),
     "view": (configure_view, run_view, "live viewer in the browser, with a slider for every knob"),
     "export": (configure_export, run_export, "write an HTML viewer, Shadertoy or GLSL shader"),
     "info": (configure_info, run_info, "GL renderer and version, compute support, packages"),

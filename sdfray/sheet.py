@@ -113,10 +113,12 @@ class Sheet:
         return self.image[y : y + h, x : x + w]
 
     def save(self, path) -> None:
-        """Write the PNG atomically."""
-        from .render.image import write_png
+        """Write the picture atomically, in the 8-bit format of path's extension (.png, .jpg,
+        .webp, .tif, .bmp)."""
+        from .render.image import check_format, write_image
 
-        write_png(path, self.image)
+        check_format(path, floats=False)
+        write_image(path, self.image)
 
 
 @dataclass
@@ -187,7 +189,7 @@ def _check_tile(tile) -> tuple[int, int]:
 
 
 def _compose(
-    tiles: list[_Tile], tile, columns: int, title: str, backend: str, base: Scene
+    tiles: list[_Tile], tile, columns: int, title: str, backend: str, base: Scene, progress=None
 ) -> Sheet:
     tw, th = _check_tile(tile)
     columns = max(1, min(columns, len(tiles)))
@@ -213,6 +215,8 @@ def _compose(
         label_box = (x, y + th, tw, cap)
         _draw_caption(canvas, draw, t, label_box, label_size, detail_size)
         cells.append(Cell(t.label, t.detail, t.view, (x, y, tw, th), label_box, t.legend))
+        if progress is not None:
+            progress((i + 1) / len(tiles))
     return Sheet(np.asarray(canvas), cells, title, columns, (tw, th))
 
 
@@ -315,8 +319,10 @@ def contact_sheet(
     columns: int = 4,
     title: str | None = None,
     backend: str = "gl",
+    progress=None,
 ) -> Sheet:
-    """Every view mode, then the beauty image with each feature toggled, in a labelled grid."""
+    """Every view mode, then the beauty image with each feature toggled, in a labelled grid.
+    progress(fraction), if given, is called as each tile is drawn."""
     from . import codegen
 
     n_materials = len(codegen.compile_sdf(scene.sdf).materials)
@@ -334,7 +340,7 @@ def contact_sheet(
         label = "beauty: " + (t.off_label if was else t.on_label)
         detail = f"shading.{name} = {str(not was).lower()}"
         tiles.append(_Tile(label, detail, "beauty", s))
-    return _compose(tiles, tile, columns, title or "", backend, scene)
+    return _compose(tiles, tile, columns, title or "", backend, scene, progress)
 
 
 # ---- sweeps ------------------------------------------------------------------------------
@@ -416,8 +422,10 @@ def sweep(
     views=("beauty",),
     title: str | None = None,
     backend: str = "gl",
+    progress=None,
 ) -> Sheet:
-    """A labelled strip: one column per value of the setting `path`, one row per view."""
+    """A labelled strip: one column per value of the setting `path`, one row per view.
+    progress(fraction), if given, is called as each tile is drawn."""
     views = list(views)
     for v in views:
         if v not in VIEWS:
@@ -431,7 +439,7 @@ def sweep(
             tiles.append(_Tile(label, view, view, s, view if view in ("steps", "depth") else None))
     if title is None:
         title = f"sweep of {path}" + (f" ({', '.join(views)})" if views != ["beauty"] else "")
-    sheet = _compose(tiles, tile, len(values), title, backend, scene)
+    sheet = _compose(tiles, tile, len(values), title, backend, scene, progress)
     n = len(values)
     if n > 1 and all(
         np.array_equal(sheet.tile_image(r * n), sheet.tile_image(r * n + i))

@@ -329,10 +329,10 @@ def test_a_failed_write_keeps_the_old_file(folder, capsys, gl, monkeypatch):
 
     (folder / "out.png").write_bytes(b"the old picture")
 
-    def broken(_image):
+    def broken(*_args):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(image, "png_bytes", broken)
+    monkeypatch.setattr(image, "image_bytes", broken)
     code, _, err = run(["render", "scene.py", *SMALL], capsys)
     assert code == 2
     assert one_line_error(err) == "sdfray: out.png: cannot write: No space left on device"

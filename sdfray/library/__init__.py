@@ -50,16 +50,19 @@ def quantize(color) -> np.ndarray:
 
 
 def render_reference(scene, width: int, height: int, view: str = "beauty",
-                     progress: Callable[[float], None] | None = None) -> np.ndarray:
+                     progress: Callable[[float], None] | None = None,
+                     dtype=np.uint8) -> np.ndarray:
     """The picture as uint8 (height, width, 3), row 0 = top: main_compute.glsl's twin.
     Every knob is read from codegen.scene_uniforms, the dict the GL backend consumes.
-    progress(fraction) is called after each batch of rows."""
+    progress(fraction) is called after each batch of rows. dtype=np.float32: the colours
+    before the 8-bit store (as GL's render_float)."""
     from .. import codegen
 
     compiled = codegen.compile_sdf(scene.sdf)
     u = codegen.scene_uniforms(scene, compiled, width, height, view)
     g = evaluate.scene_globals(scene, compiled, u)
-    out = np.empty((height, width, 3), np.uint8)
+    floats = np.dtype(dtype) == np.float32
+    out = np.empty((height, width, 3), F32 if floats else np.uint8)
     xs = np.arange(width, dtype=F32)
     rows = max(1, TILE_RAYS // width)
     for y0 in range(0, height, rows):
@@ -68,7 +71,8 @@ def render_reference(scene, width: int, height: int, view: str = "beauty",
         # row 0 of the image is the top row; fragCoord counts from the bottom as gl_FragCoord
         fragCoord = np.stack([px + 0.5, g.u_resolution[1] - py - 0.5], axis=-1).reshape(-1, 2)
         color = views.renderPixel(g, fragCoord)
-        out[y0 : y0 + len(ys)] = quantize(color).reshape(len(ys), width, 3)
+        stored = color if floats else quantize(color)
+        out[y0 : y0 + len(ys)] = stored.reshape(len(ys), width, 3)
         if progress is not None:
             progress((y0 + len(ys)) / height)
     return out

@@ -144,24 +144,43 @@ class GLRenderer:
                  for y0 in range(0, height, TILE) for x0 in range(0, width, TILE)]
         return Frame(self, prog, mode, tiles)
 
-    def _texture(self, w, h):
-        tex = self._textures.get((w, h))
+    def _texture(self, w, h, dtype="f1"):
+        tex = self._textures.get((w, h, dtype))
         if tex is None:
-            tex = self.ctx.texture((w, h), 4, dtype="f1")
-            self._textures[(w, h)] = tex
+            tex = self.ctx.texture((w, h), 4, dtype=dtype)
+            self._textures[(w, h, dtype)] = tex
         return tex
 
-    def _framebuffer(self, w, h):
-        fbo = self._framebuffers.get((w, h))
+    def _framebuffer(self, w, h, dtype="f1"):
+        fbo = self._framebuffers.get((w, h, dtype))
         if fbo is None:
-            fbo = self.ctx.framebuffer(color_attachments=[self._texture(w, h)])
-            self._framebuffers[(w, h)] = fbo
+            fbo = self.ctx.framebuffer(color_attachments=[self._texture(w, h, dtype)])
+            self._framebuffers[(w, h, dtype)] = fbo
         return fbo
+
+    # ---- float output (.exr, .npy): the values before the 8-bit store ---------------------
+    def render_float(self, scene, width: int, height: int, *, view: str = "beauty",
+                     specialize: bool = False, progress=None) -> np.ndarray:
+        """float32 (height, width, 3), row 0 = top: what render() would store as RGBA8,
+        unquantized. Drawn by the fragment path into an RGBA32F framebuffer (same GLSL), since
+        the compute entry point's image format is fixed at rgba8."""
+        frame = self.prepare(scene, width, height, view=view, mode="fragment",
+                             specialize=specialize)
+        frame.dtype = "f4"
+        out = np.empty((height, width, 3), np.float32)
+        for i, (x0, y0, tw, th) in enumerate(frame.tiles):
+            frame.draw(i)
+            out[y0 : y0 + th, x0 : x0 + tw] = frame.read(i)[:, :, :3]
+            if progress is not None:
+                progress((i + 1) / len(frame.tiles))
+        return out
 
 
 class Frame:
     """One prepared image: draw(i) runs tile i on the GPU, read(i) brings it to the host as
     RGBA8 (height, width, 4), row 0 = top."""
+
+    dtype = "f1"   # the target's texel type; "f4" (RGBA32F, fragment path only): render_float
 
     def __init__(self, renderer: GLRenderer, prog, mode: str, tiles: list):
         self.renderer, self.prog, self.mode, self.tiles = renderer, prog, mode, tiles
@@ -177,7 +196,7 @@ class Frame:
             return
         if "u_tileSize" in prog:
             prog["u_tileSize"].value = (w, h)
-        fbo = r._framebuffer(w, h)
+        fbo = r._framebuffer(w, h, self.dtype)
         fbo.use()
         r.ctx.viewport = (0, 0, w, h)
         vao = r._vaos.get(id(prog))
@@ -188,11 +207,11 @@ class Frame:
     def read(self, i: int = 0) -> np.ndarray:
         r = self.renderer
         _, _, w, h = self.tiles[i]
-        rgba = np.empty((h, w, 4), np.uint8)
+        rgba = np.empty((h, w, 4), np.float32 if self.dtype == "f4" else np.uint8)
         # glReadPixels through a framebuffer, for both paths: on an H100 it took 0.87 ms at
         # 1080p where glGetTexImage (texture.read) took 3.1 ms
         if self.mode == "compute":
             r.ctx.memory_barrier()
-        r._framebuffer(w, h).read_into(rgba, components=4)
+        r._framebuffer(w, h, self.dtype).read_into(rgba, components=4, dtype=self.dtype)
         # compute writes image row 0 = top; a fragment pass stores the bottom row first
         return rgba if self.mode == "compute" else rgba[::-1]

@@ -231,12 +231,15 @@ class Scene:
                             specialize=specialize)
 
     def save(self, path, width: int = 1280, height: int = 720, *, view: str = "beauty",
-             backend: str = "gl", specialize: bool = False):
-        """Render and write a PNG atomically (a temporary file, then rename)."""
-        from ..render.image import write_png
+             backend: str = "gl", specialize: bool = False, aovs=()):
+        """Render and write atomically (a temporary file, then rename), in the format of the
+        extension: .png, .jpg, .webp, .tif, .bmp (8-bit), or linear float32 .exr, .npy, .npz;
+        aovs=("depth", "normals") adds those layers to an .exr or .npz (README "Command
+        line" says what each holds)."""
+        from ..render.output import save_render
 
-        write_png(path, self.render(width, height, view=view, backend=backend,
-                                    specialize=specialize))
+        save_render(path, self, width, height, view=view, backend=backend,
+                    specialize=specialize, aovs=tuple(aovs))
 
     # ---- queries (NumPy, no GL) --------------------------------------------------------------
     def distance(self, points):

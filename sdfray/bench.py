@@ -1,6 +1,7 @@
-"""`sdfray bench`: a quick table of render times on this machine (the default scene, three
-sizes, GL compute and fragment, plain and specialised). The full comparison against the
-hand-written shader and the Python peers is `python -m benchmarks --full` in the repository."""
+"""`sdfray bench`: a quick table of render times on this machine (the default scene, GL compute
+and fragment, plain and specialised; two small sizes, or three up to 1080p with --full). The
+full comparison against the hand-written shader and the Python peers is
+`python -m benchmarks --full` in the repository."""
 
 from __future__ import annotations
 
@@ -10,7 +11,9 @@ import time
 from .default_scene import default_scene
 from .render.gl import GLRenderer
 
-SIZES = ((640, 360), (1280, 720), (1920, 1080))
+# (sizes, frames timed per cell): the quick form stays within seconds on a 2-core llvmpipe
+QUICK = (((320, 180), (640, 360)), 3)
+FULL = (((640, 360), (1280, 720), (1920, 1080)), 5)
 
 
 def uses_timer_queries(ctx) -> bool:
@@ -43,7 +46,7 @@ def _median_ms(renderer: GLRenderer, frame, repeats: int) -> tuple[float, float]
     return statistics.median(draws), statistics.median(reads)
 
 
-def run_bench(repeats: int = 5, out=print) -> list[dict]:
+def run_bench(repeats: int = QUICK[1], sizes=QUICK[0], out=print) -> list[dict]:
     renderer = GLRenderer.shared()
     scene = default_scene()
     modes = (("compute", False), ("compute", True), ("fragment", False))
@@ -56,7 +59,7 @@ def run_bench(repeats: int = 5, out=print) -> list[dict]:
     names = [f"{m}{' baked' if s else ''}" for m, s in modes]
     out(f"{'size':>10} " + " ".join(f"{n:>15}" for n in names) + f" {'read':>7}")
     rows = []
-    for w, h in SIZES:
+    for w, h in sizes:
         row = {"size": f"{w}x{h}"}
         read = 0.0
         for (mode, specialize), name in zip(modes, names):

@@ -6,13 +6,35 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+import traceback
+from importlib.util import find_spec
 from pathlib import Path
 
+from . import __version__
 from .scene.errors import SceneError
 from .scene.scene import Shading
 from .scene.settings import VIEWS, toggles_of
 
 EXIT_USAGE = 2
+VIEWER_MODULES = ("starlette", "uvicorn", "websockets", "watchfiles")
+
+_verbosity = 0   # -1 with -q, 1 with -v; main sets it for the one command it runs
+
+
+def quiet() -> bool:
+    return _verbosity < 0
+
+
+def info(message: str) -> None:
+    """A result line on stdout, like `wrote out.png (...)`; -q silences it."""
+    if _verbosity >= 0:
+        print(message)
+
+
+def detail(message: str) -> None:
+    """A diagnostic line on stderr, only with -v."""
+    if _verbosity > 0:
+        print(f"sdfray: {message}", file=sys.stderr)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -115,9 +137,11 @@ def parse_aovs(text: str) -> tuple[str, ...]:
 
 def configure_render(p):
     add_scene_arguments(p)
-    p.add_argument("-o", "--output", default="out.png",
+    p.add_argument("-o", "--output", default=None,
                    help="image to write, in the format of its extension (.png .jpg .webp .tif "
-                        ".bmp; linear float .exr .npy .npz; default: out.png)")
+                        ".bmp; linear float .exr .npy .npz), replaced if it exists "
+                        "(default: out.png, or the next "
+                        "free out-1.png, out-2.png, ... when out.png exists)")
     p.add_argument("--size", type=parse_size, default=(1280, 720), metavar="WxH",
                    help="image size in pixels (default: 1280x720)")
     p.add_argument("--view", default="beauty", choices=VIEWS,
@@ -136,19 +160,60 @@ def run_render(args):
     from .render.image import write_image
     from .render.output import render_for_file
 
+    t_load = time.perf_counter()
     scene = scene_from_args(args)
+    detail(f"scene loaded in {time.perf_counter() - t_load:.2f} s")
+    args.output = default_output(args.output)
     out = check_output(args.output, aovs=args.aovs)
     w, h = args.size
+    describe_backend(args.backend)
     t0 = time.perf_counter()
-    with progress_bar(f"rendering {w}x{h}", w * h, unit="px") as bar:
+    with progress_bar(f"rendering {w}x{h}", w * h, unit="px", enabled=not quiet()) as bar:
         image = render_for_file(out, scene, w, h, view=args.view, aovs=args.aovs,
                                 backend=args.backend, specialize=args.specialize,
                                 progress=fraction_callback(bar))
+    detail(f"rendered in {time.perf_counter() - t0:.2f} s (compile included)")
     try:
         write_image(out, image)
     except OSError as e:   # permissions, a full disk: the old file is kept (atomic write)
         raise SceneError(f"cannot write: {e.strerror or e}", str(out)) from None
-    print(f"wrote {out} ({w}x{h}, {args.view}, {time.perf_counter() - t0:.2f} s)")
+    info(f"wrote {out} ({w}x{h}, {args.view}, {time.perf_counter() - t0:.2f} s)")
+
+
+def default_output(requested: str | None, default: str = "out.png") -> str:
+    """-o as given (the user asked for that name, so it is replaced); without -o, out.png or,
+    when that exists, the next free out-1.png, out-2.png, ...: a bare `sdfray render` never
+    replaces an earlier picture."""
+    if requested is not None:
+        return requested
+    first = path = Path(default)
+    n = 0
+    while path.exists():
+        n += 1
+        path = first.with_name(f"{first.stem}-{n}{first.suffix}")
+    if n and not quiet():
+        print(f"sdfray: {first} exists, writing {path} (-o {first} replaces it)",
+              file=sys.stderr)
+    return str(path)
+
+
+def describe_backend(backend: str) -> None:
+    """With -v: which renderer draws (the GL context is made here rather than in the render:
+    it is shared, so this costs nothing extra)."""
+    if _verbosity <= 0:
+        return
+    if backend == "numpy":
+        detail("backend: NumPy (no GL)")
+        return
+    from .render.gl import GLRenderer, GLUnavailable
+
+    try:
+        gl = GLRenderer.shared().info
+    except GLUnavailable as e:   # the render says what to do about it
+        detail(f"GL unavailable: {e}")
+        return
+    compute = "compute shader" if gl["compute"] else "fragment shader (GL < 4.3)"
+    detail(f"GL renderer: {gl['renderer']}, {gl['version']}; {compute}")
 
 
 # ---- info --------------------------------------------------------------------------------
@@ -223,6 +288,7 @@ def run_sheet(args):
 
     scene = scene_from_args(args)
     out = check_output(args.output, floats=False)
+    describe_backend(args.backend)
     if not 1 <= args.columns <= 64:
         raise SceneError(f"must be 1..64, got {args.columns}", "--columns")
     t0 = time.perf_counter()
@@ -231,12 +297,12 @@ def run_sheet(args):
         name = Path(args.scene).name if args.scene else "still life"
         title = f"{name}: every view, each feature toggled"
     tiles = len(VIEWS) + len(TOGGLE_FLAGS)   # every view, then each toggle flipped
-    with progress_bar("contact sheet", tiles, unit="tile") as bar:
+    with progress_bar("contact sheet", tiles, unit="tile", enabled=not quiet()) as bar:
         sheet = contact_sheet(scene, args.tile, columns=args.columns, title=title,
                               backend=args.backend, progress=fraction_callback(bar))
     sheet.save(out)
     h, w = sheet.image.shape[:2]
-    print(f"wrote {out} ({len(sheet.cells)} tiles, {w}x{h}, {time.perf_counter() - t0:.2f} s)")
+    info(f"wrote {out} ({len(sheet.cells)} tiles, {w}x{h}, {time.perf_counter() - t0:.2f} s)")
 
 
 def configure_sweep(p):
@@ -256,20 +322,21 @@ def run_sweep(args):
 
     scene = scene_from_args(args)
     out = check_output(args.output, floats=False)
+    describe_backend(args.backend)
     path, values = parse_sweep(args.param, scene)
     t0 = time.perf_counter()
     title = args.title
     if title is None:
         title = f"{Path(args.scene).name if args.scene else 'still life'}: sweep of {path}"
     tiles = len(values) * len(args.view)
-    with progress_bar(f"sweep of {path}", tiles, unit="tile") as bar:
+    with progress_bar(f"sweep of {path}", tiles, unit="tile", enabled=not quiet()) as bar:
         sheet = sweep(scene, path, values, args.tile, views=args.view, title=title,
                       backend=args.backend, progress=fraction_callback(bar))
     sheet.save(out)
     for note in sheet.notes:
         print(f"sdfray: note: {note}", file=sys.stderr)
     h, w = sheet.image.shape[:2]
-    print(f"wrote {out} ({len(sheet.cells)} tiles, {w}x{h}, {time.perf_counter() - t0:.2f} s)")
+    info(f"wrote {out} ({len(sheet.cells)} tiles, {w}x{h}, {time.perf_counter() - t0:.2f} s)")
 
 
 # ---- view / export ----------------------------------------------------------------------
@@ -293,11 +360,13 @@ def configure_view(p):
 def run_view(args):
     if not 0 <= args.port <= 65535:
         raise SceneError(f"must be 0..65535, got {args.port}", "--port")
-    try:
-        from .viewer.server import serve
-    except ImportError as e:
-        raise SceneError(f"the viewer needs its extras ({e.name} is missing): "
-                         "pip install 'sdfray[viewer]'") from None
+    # base dependencies, but a hand-made environment may still lack one: say which
+    missing = [name for name in VIEWER_MODULES if find_spec(name) is None]
+    if missing:
+        raise SceneError(f"the viewer needs {', '.join(missing)}, not installed here: "
+                         f"pip install {' '.join(missing)}")
+    from .viewer.server import serve
+
     serve(args.scene, lambda: scene_from_args(args), host=args.host, port=args.port,
           open_browser=not args.no_browser)
 
@@ -321,19 +390,49 @@ def run_export(args):
     name = Path(args.scene).name if args.scene else "default scene"
     for out in export_files(scene, name, html=args.html, shadertoy=args.shadertoy,
                             glsl=args.glsl, view=args.view, size=args.size):
-        print(f"wrote {out}")
+        info(f"wrote {out}")
 
 
 def configure_bench(p):
-    p.add_argument("--repeats", type=int, default=5, help="frames timed per cell (default: 5)")
+    p.add_argument("--full", action="store_true",
+                   help="the long form: 640x360, 1280x720 and 1920x1080, 5 frames per cell "
+                        "(default: a quick table at 320x180 and 640x360, 3 frames per cell)")
+    p.add_argument("--repeats", type=int, default=None,
+                   help="frames timed per cell (default: 3, or 5 with --full)")
 
 
 def run_bench(args):
+    from .bench import FULL, QUICK
     from .bench import run_bench as bench
 
-    if not 1 <= args.repeats <= 1000:
-        raise SceneError(f"must be 1..1000, got {args.repeats}", "--repeats")
-    bench(args.repeats)
+    sizes, repeats = FULL if args.full else QUICK
+    if args.repeats is not None:
+        if not 1 <= args.repeats <= 1000:
+            raise SceneError(f"must be 1..1000, got {args.repeats}", "--repeats")
+        repeats = args.repeats
+    bench(repeats, sizes)
+
+
+def configure_completion(p):
+    p.add_argument("shell", choices=("bash", "zsh"))
+    p.epilog = ('bash: eval "$(sdfray completion bash)" in ~/.bashrc; zsh: sdfray completion '
+                "zsh > a folder on $fpath, as _sdfray")
+
+
+# arguments that name files: the shell completes them with file names
+_FILE_ARGUMENTS = ("scene", "output", "params", "html", "shadertoy", "glsl")
+
+
+def run_completion(args):
+    import shtab
+
+    parser = build_parser()
+    commands = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    for p in [parser, *commands[0].choices.values()]:
+        for action in p._actions:
+            if action.dest in _FILE_ARGUMENTS:
+                action.complete = shtab.FILE
+    print(shtab.complete(parser, shell=args.shell))
 
 
 COMMANDS = {
@@ -347,30 +446,58 @@ COMMANDS = {
               "contact sheet: every view and each feature toggled, labelled, in one PNG"),
     "sweep": (configure_sweep, run_sweep,
               "a labelled strip of renders over the values of one setting"),
+    "completion": (configure_completion, run_completion,
+                   "print a shell completion script (bash or zsh)"),
 }
+
+
+def add_global_flags(p: argparse.ArgumentParser, *, in_command: bool) -> None:
+    """--traceback, -q and -v, taken before the command and after it (`sdfray -q render` and
+    `sdfray render -q`). A command's copy has no default, so it never hides the other."""
+    unset = {"default": argparse.SUPPRESS} if in_command else {}
+    p.add_argument("--traceback", action="store_true", **unset,
+                   help="on an error, print the full traceback instead of one line")
+    loud = p.add_mutually_exclusive_group()
+    loud.add_argument("-q", "--quiet", action="store_true", **unset,
+                      help="no progress or info lines (errors still print)")
+    loud.add_argument("-v", "--verbose", action="store_true", **unset,
+                      help="also print the GL renderer and timings on stderr")
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="sdfray", description="Shade raymarched signed-distance-field scenes.")
+    parser.add_argument("--version", action="version", version=f"sdfray {__version__}")
+    add_global_flags(parser, in_command=False)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name, (configure, _run, help_text) in COMMANDS.items():
-        configure(sub.add_parser(name, help=help_text, description=help_text))
+        command = sub.add_parser(name, help=help_text, description=help_text)
+        configure(command)
+        add_global_flags(command, in_command=True)
     return parser
 
 
 def main(argv=None) -> int:
+    global _verbosity
+    argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser()
     args = parser.parse_args(argv)
-    if args.command is None:
-        args = parser.parse_args(["render", *(argv or [])]) if argv else parser.parse_args(
-            ["render"])
+    if args.command is None:   # a bare `sdfray [flags]` renders
+        args = parser.parse_args(["render", *argv])
+    if args.quiet and args.verbose:
+        parser.error("-q and -v contradict each other; give one")
+    _verbosity = -1 if args.quiet else 1 if args.verbose else 0
     _configure, run, _help = COMMANDS[args.command]
+    t0 = time.perf_counter()
     try:
         run(args)
-    except SceneError as e:
-        print(f"sdfray: {e}", file=sys.stderr)
-        return EXIT_USAGE
-    except KeyboardInterrupt:
-        print("sdfray: interrupted", file=sys.stderr)
-        return 130
+    except (SceneError, KeyboardInterrupt) as e:
+        if args.traceback:   # the cause too: the loader's one-line error hides its context
+            e.__suppress_context__ = False
+            traceback.print_exception(e)
+        elif isinstance(e, SceneError):
+            print(f"sdfray: {e}", file=sys.stderr)
+        else:
+            print("sdfray: interrupted", file=sys.stderr)
+        return EXIT_USAGE if isinstance(e, SceneError) else 130
+    detail(f"{args.command} took {time.perf_counter() - t0:.2f} s")
     return 0

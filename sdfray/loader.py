@@ -4,12 +4,15 @@ where: ``scene.py:12: NameError: name 'sphre' is not defined``."""
 from __future__ import annotations
 
 import runpy
+import site
 import sys
+import sysconfig
 import traceback
 from pathlib import Path
 
 from .scene.errors import SceneError
-from .scene.scene import Scene
+from .scene.scene import Scene, as_scene
+from .scene.sdf import SDF
 
 
 def load_scene(path: str | None) -> Scene:
@@ -45,8 +48,7 @@ def _load_python(p: Path) -> Scene:
     except SceneError as e:
         raise SceneError(str(e), _user_frame(e, p)) from None
     except SyntaxError as e:   # in the scene file, or in a module it imports
-        same = e.filename is None or Path(e.filename).resolve() == p.resolve()
-        where = f"{p if same else e.filename}:{e.lineno}"
+        where = f"{p if e.filename is None else _shown(e.filename, p)}:{e.lineno}"
         raise SceneError(f"{type(e).__name__}: {e.msg}", where) from None
     except SystemExit:
         raise SceneError("the scene file called exit()", str(p)) from None
@@ -58,20 +60,42 @@ def _load_python(p: Path) -> Scene:
     scene = namespace.get("scene")
     if scene is None:
         raise SceneError("defines no module-level `scene` (scene = sdfray.Scene(...))", str(p))
-    if not isinstance(scene, Scene):
-        from .scene.sdf import SDF
-
-        if isinstance(scene, SDF):  # a bare shape gets the default camera and light
-            return Scene(scene)
+    if not isinstance(scene, (Scene, SDF)):
         raise SceneError(f"`scene` is a {type(scene).__name__}, expected sdfray.Scene", str(p))
-    return scene
+    return as_scene(scene)   # a bare shape gets the default camera and light
 
 
 def _user_frame(exc: BaseException, p: Path) -> str:
-    """file:line of the deepest frame in the user's scene file."""
+    """file:line of the innermost frame in the user's code: the scene file or a module of
+    theirs that it imports (not sdfray, the standard library or an installed package)."""
     where = str(p)
-    target = str(p.resolve())
     for frame in traceback.extract_tb(exc.__traceback__):
-        if str(Path(frame.filename).resolve()) == target:
-            where = f"{p}:{frame.lineno}"
+        if _is_user_file(frame.filename):
+            where = f"{_shown(frame.filename, p)}:{frame.lineno}"
     return where
+
+
+def _not_user_folders() -> list[Path]:
+    paths = sysconfig.get_paths()
+    folders = [paths[k] for k in ("stdlib", "platstdlib", "purelib", "platlib") if k in paths]
+    folders += site.getsitepackages() + [site.getusersitepackages()]
+    return [Path(__file__).resolve().parent] + [Path(f).resolve() for f in folders]
+
+
+def _is_user_file(filename: str) -> bool:
+    if filename.startswith("<"):   # <frozen importlib._bootstrap>, <string>
+        return False
+    path = Path(filename).resolve()
+    return not any(path.is_relative_to(folder) for folder in _not_user_folders())
+
+
+def _shown(filename: str, p: Path) -> str:
+    """A file as the message names it: the scene file as given, another file relative to the
+    working folder when it is inside it."""
+    path = Path(filename).resolve()
+    if path == p.resolve():
+        return str(p)
+    try:
+        return str(path.relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)

@@ -312,13 +312,15 @@ def test_bad_input_exits_2_with_one_line(folder, capsys, argv, message):
     assert (folder / "out.png").read_bytes() == b"the old picture"
 
 
-def test_the_file_position_is_the_deepest_frame_in_the_scene_file(folder, capsys):
+def test_the_file_position_is_the_innermost_frame_in_user_code(folder, capsys):
+    """The helper module the scene imports, not the scene file's call of it."""
     (folder / "helper.py").write_text("def broken():\n    return undefined_name\n")
     (folder / "deep.py").write_text("import helper\n\nscene = helper.broken()\n")
     code, _, err = run(["render", "deep.py"], capsys)
     assert code == 2
     assert (
-        one_line_error(err) == "sdfray: deep.py:3: NameError: name 'undefined_name' is not defined"
+        one_line_error(err)
+        == "sdfray: helper.py:2: NameError: name 'undefined_name' is not defined"
     )
 
 
@@ -333,7 +335,7 @@ def test_a_failed_write_keeps_the_old_file(folder, capsys, gl, monkeypatch):
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(image, "image_bytes", broken)
-    code, _, err = run(["render", "scene.py", *SMALL], capsys)
+    code, _, err = run(["render", "scene.py", "-o", "out.png", *SMALL], capsys)
     assert code == 2
     assert one_line_error(err) == "sdfray: out.png: cannot write: No space left on device"
     assert (folder / "out.png").read_bytes() == b"the old picture"
@@ -350,15 +352,16 @@ def test_an_interrupted_write_removes_its_temporary_file(folder, capsys, gl, mon
         raise KeyboardInterrupt
 
     monkeypatch.setattr(image.os, "replace", interrupted)
-    code, _, err = run(["render", "scene.py", *SMALL], capsys)
+    code, _, err = run(["render", "scene.py", "-o", "out.png", *SMALL], capsys)
     assert code == 130 and one_line_error(err) == "sdfray: interrupted"
     assert (folder / "out.png").read_bytes() == b"the old picture"
     assert sorted(os.listdir(folder)) == ["out.png", "scene.py"]
 
 
 def test_a_successful_render_replaces_the_old_file(folder, capsys, gl):
+    """-o names the file: the user asked for it to be replaced."""
     (folder / "out.png").write_bytes(b"the old picture")
-    assert run(["render", "scene.py", *SMALL], capsys)[0] == 0
+    assert run(["render", "scene.py", "-o", "out.png", *SMALL], capsys)[0] == 0
     assert read_png(folder / "out.png").shape == (27, 48, 3)
     assert sorted(os.listdir(folder)) == ["out.png", "scene.py"]
 
@@ -428,7 +431,7 @@ def test_a_syntax_error_in_an_imported_module_names_that_module(folder, capsys):
     code, _, err = run(["render", "uses.py"], capsys)
     line = one_line_error(err)
     assert code == 2
-    assert line.startswith(f"sdfray: {folder / 'helper2.py'}:1: SyntaxError: "), line
+    assert line.startswith("sdfray: helper2.py:1: SyntaxError: "), line
 
 
 @pytest.mark.gl  # renders on GL
@@ -445,3 +448,173 @@ def test_render_specializes_by_default_and_can_keep_uniforms(folder):
     scene = default_scene()
     assert np.array_equal(read_png(folder / "baked.png"), scene.render(64, 36, specialize=True))
     assert np.array_equal(read_png(folder / "live.png"), scene.render(64, 36))
+
+
+# ---- everyday use: errors in helper modules, --traceback, --version, completion, -q/-v -------
+
+HELPERS_PY = "def radius():\n    one = 1\n    return one / 0\n"
+USES_HELPERS_PY = ("import sdfray as sr\nimport everyday_helpers\n\n"
+                   "scene = sr.sphere(everyday_helpers.radius())\n")
+
+
+@pytest.fixture
+def helper_modules():
+    """The scene files here import modules of their own, which stay in sys.modules: drop
+    them afterwards, so the next test imports its own file of that name."""
+    yield
+    for name in ("everyday_helpers", "everyday_parts"):
+        sys.modules.pop(name, None)
+
+
+def test_an_error_in_a_helper_module_names_the_helpers_line(folder, capsys, helper_modules):
+    (folder / "everyday_helpers.py").write_text(HELPERS_PY)
+    (folder / "uses.py").write_text(USES_HELPERS_PY)
+    code, out, err = run(["render", "uses.py"], capsys)
+    assert code == 2 and out == ""
+    assert (
+        one_line_error(err) == "sdfray: everyday_helpers.py:3: ZeroDivisionError: division by zero"
+    )
+
+
+def test_a_scene_error_raised_by_sdfray_in_a_helper_names_the_helpers_call(
+    folder, capsys, helper_modules
+):
+    """sdfray's own frames are skipped: the line is the helper's call of sr.sphere."""
+    (folder / "lib").mkdir()
+    (folder / "lib" / "everyday_parts.py").write_text(
+        "import sdfray as sr\n\n\ndef ball():\n    return sr.sphere(-1)\n"
+    )
+    (folder / "lib" / "scene.py").write_text(
+        "import everyday_parts\n\nscene = everyday_parts.ball()\n"
+    )
+    code, _, err = run(["render", "lib/scene.py"], capsys)
+    assert code == 2
+    assert one_line_error(err).startswith(
+        "sdfray: lib/everyday_parts.py:5: sphere.radius: must be positive"
+    )
+
+
+@pytest.mark.parametrize("where", ["before", "after"])
+def test_traceback_flag_shows_the_full_traceback(folder, capsys, helper_modules, where):
+    (folder / "everyday_helpers.py").write_text(HELPERS_PY)
+    (folder / "uses.py").write_text(USES_HELPERS_PY)
+    argv = ["--traceback", "render", "uses.py"] if where == "before" else [
+        "render", "uses.py", "--traceback"]
+    code, out, err = run(argv, capsys)
+    assert code == 2 and out == ""
+    assert "Traceback (most recent call last)" in err
+    assert f'{folder / "everyday_helpers.py"}", line 3, in radius' in err
+    assert 'uses.py", line 4' in err
+    assert err.rstrip().endswith("everyday_helpers.py:3: ZeroDivisionError: division by zero")
+
+
+@pytest.mark.parametrize("path", ["default_material.color", "materials[0].color"])
+def test_set_default_material_color(folder, capsys, gl, path):
+    """scene.py's floor has no material of its own: it turns red."""
+    code, _, err = run(["render", "scene.py", "-o", "red.png", "--set", f"{path}=#ff0000",
+                        *SMALL], capsys)
+    assert code == 0, err
+    assert run(["render", "scene.py", "-o", "plain.png", *SMALL], capsys)[0] == 0
+    red, plain = read_png(folder / "red.png"), read_png(folder / "plain.png")
+    floor = (slice(24, 27), slice(None))
+    assert red[floor][..., 0].mean() > plain[floor][..., 0].mean() + 10
+    assert red[floor][..., 1].mean() < plain[floor][..., 1].mean() - 10
+
+
+@pytest.mark.parametrize(
+    ("setting", "message"),
+    [
+        ("default_material=1", "sdfray: default_material: not a material setting"),
+        ("default_material.gloss=1", "sdfray: default_material.gloss: not a material setting"),
+        ("sdf=1", "sdfray: sdf: no such setting (known: camera, lights,"),
+        ("camera=1", "sdfray: camera: is a group of settings: set one of them (known: position"),
+        ("lights=1", "sdfray: lights: is a group of settings"),
+        ("params=1", "sdfray: params: not a Param setting (like params.radius"),
+    ],
+)
+def test_set_of_a_group_or_a_non_setting_is_one_line(folder, capsys, setting, message):
+    code, out, err = run(["render", "--set", setting, *SMALL], capsys)
+    assert code == 2 and out == ""
+    assert one_line_error(err).startswith(message)
+
+
+def test_version_prints_the_package_version(capsys):
+    code, out, err = run(["--version"], capsys)
+    assert code == 0 and err == ""
+    assert out == f"sdfray {sr.__version__}\n"
+
+
+@pytest.mark.parametrize("shell", ["bash", "zsh"])
+def test_completion_prints_a_script_that_knows_the_commands(capsys, shell):
+    code, out, err = run(["completion", shell], capsys)
+    assert code == 0 and err == ""
+    for command in cli.COMMANDS:
+        assert command in out
+    assert "--size" in out and "--traceback" in out
+    if shell == "bash":
+        check = subprocess.run(["bash", "-n"], input=out, text=True, capture_output=True)
+        assert check.returncode == 0, check.stderr
+
+
+def test_render_without_o_never_replaces_an_earlier_picture(folder, capsys, gl):
+    code, out, err = run(["render", "scene.py", *SMALL], capsys)
+    assert code == 0 and err == "" and out.startswith("wrote out.png ")
+    first = (folder / "out.png").read_bytes()
+    (folder / "out.png").write_bytes(first + b"")   # same bytes; the name is what counts
+    code, out, err = run(["render", "scene.py", "--size", "32x18"], capsys)
+    assert code == 0 and out.startswith("wrote out-1.png ")
+    assert "out-1.png" in one_line_error(err)
+    assert (folder / "out.png").read_bytes() == first
+    assert read_png(folder / "out-1.png").shape == (18, 32, 3)
+    assert run(["render", "scene.py", *SMALL], capsys)[0] == 0
+    assert sorted(p.name for p in folder.glob("out*.png")) == ["out-1.png", "out-2.png", "out.png"]
+
+
+@pytest.mark.parametrize("argv", [["-q", "render"], ["render", "--quiet"]])
+def test_quiet_render_prints_nothing(folder, capsys, gl, argv):
+    (folder / "out.png").write_bytes(b"an earlier picture")
+    code, out, err = run([*argv, "scene.py", *SMALL], capsys)
+    assert code == 0 and out == "" and err == ""
+    assert read_png(folder / "out-1.png").shape == (27, 48, 3)
+
+
+def test_quiet_still_prints_errors(folder, capsys):
+    code, _, err = run(["-q", "render", "missing.py"], capsys)
+    assert code == 2 and one_line_error(err) == "sdfray: missing.py: no such file"
+
+
+def test_verbose_render_names_the_gl_renderer_and_timings(folder, capsys, gl):
+    code, out, err = run(["render", "-v", "scene.py", "-o", "v.png", *SMALL], capsys)
+    assert code == 0 and out.startswith("wrote v.png ")
+    assert f"sdfray: GL renderer: {gl.info['renderer']}" in err
+    assert "sdfray: rendered in " in err and "sdfray: render took " in err
+
+
+def test_quiet_and_verbose_together_is_a_usage_error(folder, capsys):
+    code, out, err = run(["-q", "render", "-v"], capsys)
+    assert code == 2 and out == "" and "-q and -v" in one_line_error(err)
+
+
+@pytest.mark.parametrize(
+    ("argv", "form"), [(["bench"], "QUICK"), (["bench", "--full"], "FULL")]
+)
+def test_bench_is_quick_by_default_and_long_with_full(capsys, monkeypatch, argv, form):
+    from sdfray import bench
+
+    calls = []
+    monkeypatch.setattr(bench, "run_bench", lambda repeats, sizes: calls.append((sizes, repeats)))
+    assert run(argv, capsys)[0] == 0
+    assert calls == [getattr(bench, form)]
+    assert run([*argv, "--repeats", "2"], capsys)[0] == 0
+    assert calls[1] == (getattr(bench, form)[0], 2)
+    assert max(w * h for w, h in bench.QUICK[0]) < max(w * h for w, h in bench.FULL[0])
+
+
+def test_view_without_its_modules_says_what_to_install(folder, capsys, monkeypatch):
+    real = cli.find_spec
+    monkeypatch.setattr(cli, "find_spec", lambda name: None if name == "uvicorn" else real(name))
+    code, out, err = run(["view", "scene.py", "--no-browser"], capsys)
+    assert code == 2 and out == ""
+    assert one_line_error(err) == (
+        "sdfray: the viewer needs uvicorn, not installed here: pip install uvicorn"
+    )

@@ -337,7 +337,8 @@ BAD_SETS = [
     ("lights[2].position", "1,2,3", "lights[2].position: no such setting (there are 2)"),
     ("shading.shadowk", "3", "shading.shadowk: no such setting (known: diffuse,"),
     ("camera.fovv", "3", "camera.fovv: no such setting (known: position, target, up, fov)"),
-    ("nothing", "3", "nothing: no such setting (known: sdf, camera, lights,"),
+    ("nothing", "3", "nothing: no such setting (known: camera, lights,"),
+    ("sdf", "3", "sdf: no such setting (known: camera, lights,"),   # the tree is no setting
     ("camera.fov.x", "3", "camera.fov.x: no such setting (it has no fields)"),
     ("camera..fov", "3", "camera..fov: not a setting path"),
     ("", "3", "not a setting path"),
@@ -350,7 +351,7 @@ BAD_SETS = [
     ("shading.ao", "maybe", "shading.ao: expected true or false"),
     ("shading.max_steps", "1.5", "shading.max_steps: must be a whole number"),
     ("lights[0].color", "#zzzzzz", "lights[0].color: colour '#zzzzzz'"),
-    ("lights[0]", "1", "lights[0]: expected a PointLight or DirectionalLight"),
+    ("lights[0]", "1", "lights[0]: is a group of settings: set one of them (known: position,"),
     ("ambient[0]", "1", "ambient[0]: set the whole value"),
     ("params.nope", "1", "params.nope: no Param named 'nope' (the scene has: radius)"),
     ("params.radius", "big", "params.radius: expected a number"),

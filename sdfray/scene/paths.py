@@ -3,6 +3,7 @@ sweeps and the viewer's saved values.
 
     lights[0].position   shading.shadow_k   camera.fov   ambient
     params.radius        materials[1].shininess   (i = the id `Scene.materials()` gives)
+    default_material.color   (the same as materials[0].color)
 
 A path is dotted names, each optionally followed by ``[i]`` indices. Values given as text are
 parsed to the type of the value they replace (``3,5,-2`` -> a tuple, ``on`` -> True).
@@ -32,6 +33,8 @@ def split_path(path: str) -> list:
         parts += [m.group(1) if m.group(1) is not None else int(m.group(2)) for m in matches]
     if not isinstance(parts[0], str):
         raise SceneError(_NOT_A_PATH, path)
+    if parts[0] == "default_material":   # material 0 is the default material
+        parts = ["materials", 0, *parts[1:]]
     return parts
 
 
@@ -65,12 +68,9 @@ def parse_value(text, current, where):
 def get_path(scene, path: str):
     """The value `path` names in `scene` (SceneError saying why where it names none)."""
     parts = split_path(path)
-    if parts[0] == "params" and len(parts) == 2:
-        values = {p.name: p.value for p in scene.params()}
-        if parts[1] not in values:
-            known = ", ".join(sorted(values)) or "none"
-            raise SceneError(f"no Param named {parts[1]!r} (the scene has: {known})", path)
-        return values[parts[1]]
+    if parts[0] == "params":
+        name = _param_name(scene, parts, path)
+        return {p.name: p.value for p in scene.params()}[name]
     if parts[0] == "materials":
         table, index, name = _material_field(scene, parts, path)
         return getattr(table[index], name)
@@ -81,12 +81,14 @@ def set_path(scene, path: str, value) -> None:
     """Set the value `path` names, in place, then validate the scene. Use `Scene.set`, which
     leaves the scene as it was when the value is refused."""
     parts = split_path(path)
-    if parts[0] == "params" and len(parts) == 2:
-        scene.param_values[parts[1]] = parse_value(value, 0.0, path)
+    if parts[0] == "params":
+        scene.param_values[_param_name(scene, parts, path)] = parse_value(value, 0.0, path)
     elif parts[0] == "materials":
         _set_material(scene, parts, value, path)
     else:
         owner, key, old = _walk(scene, parts, path)
+        if dataclasses.is_dataclass(old) or isinstance(old, list):
+            raise SceneError(f"is a group of settings: set one of them ({_known(old)})", path)
         new = parse_value(value, old, path)
         if isinstance(key, int) and not isinstance(owner, list):
             raise SceneError("set the whole value (like ambient=0.1,0.1,0.1), not one component",
@@ -116,17 +118,29 @@ def _walk(scene, parts: list, path: str):
 
 
 def _field_names(obj) -> list[str]:
-    # a Scene's param_values are reached as params.NAME
-    return [f.name for f in dataclasses.fields(obj) if f.name != "param_values"]
+    # a Scene's param_values are reached as params.NAME; its shape tree is no setting
+    return [f.name for f in dataclasses.fields(obj) if f.name not in ("param_values", "sdf")]
 
 
 def _known(obj) -> str:
     if dataclasses.is_dataclass(obj):
-        has_params = any(f.name == "param_values" for f in dataclasses.fields(obj))
-        return "known: " + ", ".join(_field_names(obj)) + (", params" if has_params else "")
+        is_scene = any(f.name == "param_values" for f in dataclasses.fields(obj))
+        extra = ", materials, params" if is_scene else ""
+        return "known: " + ", ".join(_field_names(obj)) + extra
     if isinstance(obj, list):
         return f"there are {len(obj)}"
     return "it has no fields"
+
+
+def _param_name(scene, parts: list, path: str) -> str:
+    """NAME of ``params.NAME``, checked against the scene's Params."""
+    names = sorted(p.name for p in scene.sdf.params())
+    if len(parts) == 2 and parts[1] in names:
+        return parts[1]
+    known = ", ".join(names) or "none"
+    if len(parts) == 2 and isinstance(parts[1], str):
+        raise SceneError(f"no Param named {parts[1]!r} (the scene has: {known})", path)
+    raise SceneError(f"not a Param setting (like params.radius; the scene has: {known})", path)
 
 
 def _material_field(scene, parts: list, path: str) -> tuple[list, int, str]:

@@ -201,7 +201,8 @@ class Scene:
     def set(self, path: str, value) -> None:
         """Set one value by path, as ``--set`` does: ``lights[0].position``, ``shading.shadow_k``,
         ``camera.fov``, ``fog.density``, ``ambient``, ``params.radius``, and
-        ``materials[i].shininess`` (i = the material id, as `materials()` lists them). Strings
+        ``materials[i].shininess`` (i = the material id, as `materials()` lists them;
+        ``default_material.color`` is ``materials[0].color``). Strings
         are parsed. A value that fails validation raises SceneError and leaves the scene as
         it was."""
         trial = copy.copy(self)   # try it on a copy first: validate() may reject it
@@ -269,6 +270,15 @@ class Scene:
         from .serialize import scene_from_json
 
         return scene_from_json(text)
+
+
+def as_scene(thing: Scene | SDF) -> Scene:
+    """A Scene as it is; a bare shape in a Scene with the default camera and light (what a
+    scene file's `scene = sr.sphere(1)` and a notebook's bare shape both mean)."""
+    if isinstance(thing, Scene):
+        return thing
+    require_sdf(thing, "scene")
+    return Scene(thing)
 
 
 def declared_settings(scene: Scene | None = None):

@@ -111,6 +111,13 @@ class SDF:
         kids = "".join(f", {c!r}" for c in self.children)
         return f"{self.op}({inner}{kids})"
 
+    def _repr_png_(self):
+        """A notebook shows a bare shape as a scene file's bare shape renders: with the
+        default camera and light, at 640x360 like a Scene."""
+        from .scene import as_scene
+
+        return as_scene(self)._repr_png_()
+
     def walk(self):
         """Every node, parents before children (iterative: `a | b | c ...` trees are deep)."""
         stack = [self]

@@ -17,7 +17,9 @@ from importlib import resources
 
 import jinja2
 
+from .bvh import LEAF_SIZE, TEXTURE_SHIFT
 from .program import Algebra, Function, Program, Slot, Step, lower
+from .scene.errors import SceneError
 from .scene.material import Material
 from .scene.params import Param
 from .scene.scene import Scene, Shading, declared_settings
@@ -67,11 +69,82 @@ def _statements(step: Step, algebra: Algebra) -> list[str]:
         return [f"{T} {out} = surfaceOf({call}, {step.material});"]
     if step.kind == "point":
         return [f"vec3 {out} = {call};"]
+    if step.kind == "instances" and T != "vec2":
+        return [f"vec2 {out}v = {call};", f"{T} {out} = surfaceOf({out}v.x, int({out}v.y));"]
     if step.kind == "bound":  # structs and vectors are values: copy, then replace the distance
         child, dist = args[0], algebra.dist
         bound = f"{step.fn}({', '.join([f'{child}.{dist}', *args[1:]])})"
         return [f"{T} {out} = {child};", f"{out}.{dist} = {bound};"]
     return [f"{T} {out} = {call};"]
+
+
+INSTANCE_SEARCH = """\
+vec2 sceneInstances{j}(vec3 p) {{
+    // the nearest copy: depth first through the BVH, nearer child first, skipping nodes
+    // farther than the best so far (each copy counts at least its bounding ball's distance).
+    // No stack: the tree is complete and in heap order, so one bit per level (farSide: the
+    // search at that level has moved on to the far child) says where to go back to.
+    vec2 best = vec2(1e30, 0.0);
+    int bestSlot = -1;
+    int n = 0;
+    int level = 0;
+    int farSide = 0;
+    while (true) {{
+        // a box holding p stays open while p is inside a copy: a deeper one may be in it
+        float boxDist = nodeDistance(u_inst{j}Nodes, n, p);
+        bool open = boxDist < best.x || boxDist <= 0.0;
+        if (open && level == u_inst{j}Levels) {{
+            int base = (n - ((1 << level) - 1)) * INST_LEAF;
+            for (int k = ZERO; k < INST_LEAF; k++) {{
+                int slot = base + k;
+                vec4 a = fetchTexel(u_inst{j}Data, 2 * slot);
+                if (a.w == 0.0) break;  // empty slots end a leaf
+                vec4 b = fetchTexel(u_inst{j}Data, 2 * slot + 1);
+                vec2 d = instanceShape{j}(instanceLocal(a, b, p));
+                float dist = max(d.x * a.w, length(p - a.xyz) - a.w * u_inst{j}Radius);
+                if (dist < best.x || (dist == best.x && slot < bestSlot)) {{
+                    best = vec2(dist, b.w < 0.0 ? d.y : b.w);
+                    bestSlot = slot;
+                }}
+            }}
+            open = false;
+        }}
+        if (open) {{  // down to the nearer child
+            int c = 2 * n + 1;
+            n = nodeDistance(u_inst{j}Nodes, c + 1, p) < nodeDistance(u_inst{j}Nodes, c, p)
+                ? c + 1 : c;
+            level++;
+            continue;
+        }}
+        while (level > 0 && (farSide & (1 << (level - 1))) != 0) {{  // up past finished levels
+            farSide &= ~(1 << (level - 1));
+            n = (n - 1) / 2;
+            level--;
+        }}
+        if (level == 0) break;
+        farSide |= 1 << (level - 1);
+        n = (n & 1) == 1 ? n + 1 : n - 1;  // the sibling (left children are odd)
+    }}
+    return best;
+}}
+"""
+
+
+def _instance_sets_glsl(program: Program) -> str:
+    """Per instance set: its textures and uniforms, the copied shape, and the search."""
+    if not program.instances:
+        return ""
+    out = []
+    for s in program.instances:
+        j = s.index
+        out.append(
+            f"uniform sampler2D u_inst{j}Data;   // instance set {j}: 2 texels per slot\n"
+            f"uniform sampler2D u_inst{j}Nodes;  // its BVH: 2 texels per node\n"
+            f"uniform int u_inst{j}Levels;       // depth of the BVH's leaves\n"
+            f"uniform float u_inst{j}Radius;     // a ball this large holds the shape\n\n"
+            f"vec2 instanceShape{j}(vec3 p) {{\n{_body(s.shape)}}}\n\n"
+            + INSTANCE_SEARCH.format(j=j) + "\n")
+    return "".join(out)
 
 
 def _body(function: Function) -> str:
@@ -109,7 +182,8 @@ def compile_sdf(sdf: SDF) -> CompiledScene:
         + "\nSurface surfaceOf(float d, int id) {\n"
         "    return Surface(d, u_matColor[id], u_matShininess[id], u_matSpecular[id], float(id));\n"
         "}\n\n"
-        "vec2 sceneSDF(vec3 p) {\n" + _body(program.sdf) + "}\n\n"
+        + _instance_sets_glsl(program)
+        + "vec2 sceneSDF(vec3 p) {\n" + _body(program.sdf) + "}\n\n"
         "Surface sceneMaterial(vec3 p) {\n" + material_body + "}\n"
     )
     return CompiledScene(glsl, program.materials, program.params, program)
@@ -117,8 +191,8 @@ def compile_sdf(sdf: SDF) -> CompiledScene:
 
 # ---- composing whole shaders from the library files --------------------------------------
 
-LIBRARY = ("conventions", "settings", "uniforms", "primitives", "operators", "{scene}", "march",
-           "shading", "views")
+LIBRARY = ("conventions", "settings", "uniforms", "primitives", "operators", "instances",
+           "{scene}", "march", "shading", "views")
 ENTRIES = {"compute": ("430", "main_compute"), "fragment": ("430", "main_fragment"),
            "webgl": ("300 es", "main_fragment"), "points": ("430", "main_points")}
 
@@ -193,7 +267,9 @@ def settings_glsl() -> str:
     """The GLSL of what Python declares: MAX_LIGHTS, a FEATURE_<NAME> bit per toggle, a
     VIEW_<NAME> per view mode, and a uniform per declared knob (its setting path as comment)."""
     lines = ["// generated by sdfray.codegen from the declared settings, toggles and view modes",
-             f"#define MAX_LIGHTS {MAX_LIGHTS}"]
+             f"#define MAX_LIGHTS {MAX_LIGHTS}",
+             f"#define INST_LEAF {LEAF_SIZE}",  # instances per BVH leaf (sdfray/bvh.py)
+             f"#define INST_TEXTURE_SHIFT {TEXTURE_SHIFT}"]  # instance textures: 2^n wide
     lines += [f"#define FEATURE_{name.upper()} {bit}"
               for name, bit in feature_bits(Shading).items()]
     lines += [f"#define VIEW_{v.name.upper()} {i}" for i, v in enumerate(VIEW_MODES)]
@@ -241,4 +317,25 @@ def scene_uniforms(scene: Scene, compiled: CompiledScene, width: int, height: in
             u[s.uniform] = value
     for prm in scene.params():
         u[prm.uniform] = prm.value
+    u.update(instance_uniforms(compiled.program))
+    return u
+
+
+def require_no_instances(compiled: CompiledScene, what: str) -> None:
+    """Instance data reaches the headless renderers only, for now: the browser and the exported
+    shaders would need the textures too (not built yet). One clear line instead of a wrong
+    picture."""
+    if compiled.program.instances:
+        raise SceneError(f"{what} cannot show instanced shapes yet; render the scene with "
+                         "`sdfray render` (or Scene.render)")
+
+
+def instance_uniforms(program: Program) -> dict:
+    """Each instance set's uniforms: its two textures' units (2j and 2j + 1; the runtime binds
+    the textures there), the depth of its BVH and its shape's radius."""
+    u = {}
+    for s in program.instances:
+        j = s.index
+        u.update({f"u_inst{j}Data": 2 * j, f"u_inst{j}Nodes": 2 * j + 1,
+                  f"u_inst{j}Levels": s.bvh.levels, f"u_inst{j}Radius": s.radius})
     return u

@@ -16,6 +16,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+import numpy as np
+
+from .bvh import BVH, build_bvh
 from .scene.material import DEFAULT_MATERIAL, Material
 from .scene.params import Param
 from .scene.sdf import SDF, deep_recursion
@@ -58,6 +61,8 @@ class Step:
           "smooth"   a smooth boolean of two values; its last argument is k
           "bound"    a copy of the value args[0] whose distance is replaced by
                      fn(distance of args[0], *args[1:])
+          "instances" the nearest of an InstanceSet's copies (fn = sceneInstances<j>):
+                     vec2(distance, material id) in either algebra
     args: the Slots first, then the values (numbers, Params, Scaled or tuples of them).
     """
 
@@ -77,6 +82,17 @@ class Function:
     result: str
 
 
+@dataclass(frozen=True, eq=False)
+class InstanceSet:
+    """The copies of one instances node: the shape (in its own frame, as a Function of the vec2
+    algebra) and the BVH that places them, which is data (textures), not code."""
+
+    index: int          # j of sceneInstances<j>, instanceShape<j>, u_inst<j>...
+    shape: Function
+    radius: float       # a ball of this radius about the shape's origin holds it
+    bvh: BVH
+
+
 @dataclass(frozen=True)
 class Program:
     """A scene tree, lowered: what codegen prints and the NumPy backend runs."""
@@ -88,6 +104,7 @@ class Program:
     used_materials: frozenset[int]  # the ids some primitive is drawn with
     params: tuple[Param, ...]       # the tree's Params, first use first
     primitives: int                 # how many leaves: getNormal unrolls small scenes
+    instances: tuple[InstanceSet, ...] = ()
 
 
 #: the last few trees lowered, by identity: a frame asks for the same tree's Program several
@@ -118,9 +135,11 @@ def _lower(sdf: SDF) -> Program:
         sdf=scene_sdf,
         material=in_algebra(scene_sdf, SURFACE_ALGEBRA) if blends else None,
         materials=tuple(lowering.materials),
-        used_materials=frozenset(s.material for s in steps if s.kind == "leaf"),
+        used_materials=frozenset(s.material for s in steps if s.kind == "leaf")
+        | lowering.instance_materials,
         params=tuple(sdf.params()),
         primitives=sum(1 for s in steps if s.kind == "leaf"),
+        instances=tuple(lowering.instance_sets),
     )
 
 
@@ -139,9 +158,11 @@ def is_smooth(k) -> bool:
 class _Lowering:
     """One walk of the tree, appending steps in the order the GLSL statements run."""
 
-    def __init__(self):
+    def __init__(self, materials: list[Material] | None = None):
         self.steps: list[Step] = []
-        self.materials: list[Material] = [DEFAULT_MATERIAL]
+        self.materials: list[Material] = [DEFAULT_MATERIAL] if materials is None else materials
+        self.instance_sets: list[InstanceSet] = []
+        self.instance_materials: frozenset[int] = frozenset()  # ids drawn by instances
 
     def step(self, kind: str, fn: str, args: list, prefix: str, material: int = 0) -> Slot:
         # slots are numbered in one sequence, points ("p") and values ("d") alike
@@ -170,6 +191,8 @@ class _Lowering:
             return self.step("combine", spec.glsl, [a, b], "d")
         if spec.kind == "domain":
             return self.domain(node, p, mat_id)
+        if spec.kind == "instances":
+            return self.instances(node, p, mat_id)
         raise TypeError(f"cannot lower a {spec.kind!r} node ({node.op})")
 
     def domain(self, node: SDF, p: Slot, mat_id: int) -> Slot:
@@ -187,3 +210,28 @@ class _Lowering:
             return child
         uses_p = [p] if spec.bound_uses_p else []
         return self.step("bound", spec.bound, [child, *uses_p, *spec.bound_pack(node.args)], "d")
+
+    def instances(self, node: SDF, p: Slot, mat_id: int) -> Slot:
+        """The copied shape becomes a Function of its own (lowered with this material table);
+        the copies' arrays become a BVH; per-instance colours become materials."""
+        sub = _Lowering(self.materials)
+        result = sub.node(node.children[0], P, mat_id)
+        if sub.instance_sets:
+            raise TypeError("instances of instances are not supported")
+        shape = Function(SDF_ALGEBRA, tuple(sub.steps), result.name)
+        data = node.args["data"]
+        ids = None
+        if data.colors is None:
+            used = {s.material for s in sub.steps if s.kind == "leaf"}
+        else:  # one material per distinct colour, with the inherited material's highlight
+            base = self.materials[mat_id]
+            colours, inverse = np.unique(data.colors, axis=0, return_inverse=True)
+            table = [self.material_id(replace(base, color=tuple(float(c) for c in colour)))
+                     for colour in colours]  # fmt: skip
+            ids = np.asarray(table, np.float32)[inverse.reshape(-1)]
+            used = set(table)
+        self.instance_materials |= frozenset(used)
+        bvh = build_bvh(data.positions, data.scales, node.args["radius"], data.rotations, ids)
+        j = len(self.instance_sets)
+        self.instance_sets.append(InstanceSet(j, shape, node.args["radius"], bvh))
+        return self.step("instances", f"sceneInstances{j}", [p], "d")

@@ -15,7 +15,8 @@ from sdfray import codegen
 
 def test_the_scene_uses_everything():
     ops = {node.op for node in everything().walk()}
-    assert ops == {n for n, spec in sr.OPS.items() if spec.kind != "method"}
+    # instances are data, checked with glslang in tests/test_instances.py
+    assert ops == {n for n, spec in sr.OPS.items() if spec.kind not in ("method", "instances")}
     glsl = codegen.compile_sdf(everything()).glsl
     for fn in (
         "opUnion",

@@ -234,6 +234,7 @@ def test_every_operator_and_transform_has_a_case():
         "round",
         "shell",
         "material",
+        "instances",  # tests/test_instances.py: its distance against a brute-force minimum
     }
     ops = {name for name, spec in sr.OPS.items() if spec.kind != "primitive"}
     assert ops == covered, f"operations without a Lipschitz case: {sorted(ops - covered)}"

@@ -36,7 +36,8 @@ def full_scene():
 
 def test_every_operation_is_in_the_round_trip_scene():
     ops = {node.op for node in everything().walk()}
-    registered = {name for name, spec in sr.OPS.items() if spec.kind != "method"}
+    # instances are not saved as JSON yet (test_instances.py checks the one-line refusal)
+    registered = {name for name, spec in sr.OPS.items() if spec.kind not in ("method", "instances")}
     # orient and rotate(euler=...) are conveniences that build rotate nodes
     assert ops == registered, sorted(registered - ops)
 

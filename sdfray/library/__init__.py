@@ -28,7 +28,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from . import evaluate, march, operators, primitives, shading, uniforms, views
+from . import evaluate, instances, march, operators, primitives, shading, uniforms, views
 from .twins import twins_of
 
 F32 = np.float32
@@ -38,8 +38,8 @@ TILE_RAYS = 65536
 
 
 #: every twin by its GLSL name (functions defined in the twin modules)
-TWINS: dict[str, Callable] = twins_of(uniforms, primitives, operators, evaluate, march, shading,
-                                      views)
+TWINS: dict[str, Callable] = twins_of(uniforms, primitives, operators, instances, evaluate, march,
+                                      shading, views)
 
 
 def quantize(color) -> np.ndarray:

@@ -23,6 +23,7 @@ from ..program import Algebra, Function, Slot, Step
 from ..scene.params import Param
 from ..scene.sdf import Scaled
 from . import operators, primitives
+from .instances import nearestInstance
 from .operators import Surface
 from .primitives import _f, _vec
 from .twins import twins_of
@@ -75,8 +76,13 @@ def _value(v, g: Globals):
 
 def _kernel(step: Step, algebra: Algebra, g: Globals) -> Callable:
     """The NumPy function of one step, called as fn(*its slots' values, *its values)."""
-    fn = SCENE_TWINS[step.fn]
     vec2 = algebra.type == "vec2"
+    if step.kind == "instances":  # the generated sceneInstances<j>: vec2(distance, id)
+        nearest = g.instanceSets[step.fn]
+        if vec2:
+            return nearest
+        return lambda p: _surface_of_vec2(g, nearest(p))
+    fn = SCENE_TWINS[step.fn]
     if step.kind == "leaf":
         if vec2:  # vec2(sdXxx(...), id)
             mat = F32(step.material)
@@ -93,6 +99,22 @@ def _kernel(step: Step, algebra: Algebra, g: Globals) -> Callable:
 
         return bound_vec2
     return lambda c, *a: Surface(fn(c.d, *a), c.color, c.shininess, c.specular, c.id)
+
+
+def _surface_of_vec2(g: Globals, d) -> Surface:
+    return surfaceOf(g, d[..., 0], d[..., 1].astype(np.int32))  # surfaceOf(d.x, int(d.y))
+
+
+def _instance_sets(program, g: Globals) -> dict[str, Callable]:
+    """sceneInstances<j> of each instance set: the search over its BVH's textures."""
+    out = {}
+    for s in program.instances:
+        data, nodes = s.bvh.textures()
+        shape = _executable(s.shape, g)
+        out[f"sceneInstances{s.index}"] = (
+            lambda p, data=data, nodes=nodes, s=s, shape=shape: nearestInstance(
+                p, data, nodes, s.bvh.levels, s.radius, shape))
+    return out
 
 
 def _executable(function: Function, g: Globals) -> Callable:
@@ -145,6 +167,7 @@ def scene_globals(
     for name, value in re.findall(r"^#define (\w+) (-?\d+)$", compiled.glsl, re.MULTILINE):
         setattr(g, name, int(value))
     program = compiled.program
+    g.instanceSets = _instance_sets(program, g)
     sdf = _executable(program.sdf, g)
     if program.material is not None:
         material = _executable(program.material, g)
@@ -152,8 +175,7 @@ def scene_globals(
 
         def material(p):
             # hard booleans only: the material is the nearest side's, which sceneSDF knows
-            d = sdf(p)  # vec2 d = sceneSDF(p);
-            return surfaceOf(g, d[..., 0], d[..., 1].astype(np.int32))  # int(d.y)
+            return _surface_of_vec2(g, sdf(p))  # vec2 d = sceneSDF(p); surfaceOf(d.x, ...)
 
     # points component-major (see primitives._vec): the same values, a faster memory layout
     g.sceneSDF = lambda p: sdf(_soa(p))

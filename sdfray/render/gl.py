@@ -58,6 +58,7 @@ class GLRenderer:
         self._textures: dict[tuple[int, int], object] = {}
         self._framebuffers: dict[tuple[int, int], object] = {}
         self._vaos: dict[int, object] = {}      # id(program) -> empty vertex array
+        self._instance_textures: list[tuple[object, tuple]] = []  # (bvh, textures), newest first
 
     @classmethod
     def shared(cls) -> GLRenderer:
@@ -140,9 +141,33 @@ class GLRenderer:
         constants = codegen.scalar_uniforms(uniforms) if specialize else None
         prog = self.program(compiled, mode, constants)
         self.set_uniforms(prog, uniforms)
+        self.bind_instances(compiled.program)
         tiles = [(x0, y0, min(TILE, width - x0), min(TILE, height - y0))
                  for y0 in range(0, height, TILE) for x0 in range(0, width, TILE)]
         return Frame(self, prog, mode, tiles)
+
+    def bind_instances(self, program) -> None:
+        """Bind each instance set's two data textures to the units its uniforms name (2j and
+        2j + 1). The textures are uploaded once per BVH and kept for the last few."""
+        for s in program.instances:
+            data, nodes = self._instance_data(s.bvh)
+            data.use(location=2 * s.index)
+            nodes.use(location=2 * s.index + 1)
+
+    def _instance_data(self, bvh) -> tuple:
+        for known, textures in self._instance_textures:
+            if known is bvh:
+                return textures
+        textures = tuple(self.ctx.texture((img.shape[1], img.shape[0]), 4, data=img.tobytes(),
+                                          dtype="f4") for img in bvh.textures())  # fmt: skip
+        for t in textures:
+            t.filter = (self.moderngl.NEAREST, self.moderngl.NEAREST)
+        self._instance_textures.insert(0, (bvh, textures))
+        for _, old in self._instance_textures[4:]:
+            for t in old:
+                t.release()
+        del self._instance_textures[4:]
+        return textures
 
     def _texture(self, w, h, dtype="f1"):
         tex = self._textures.get((w, h, dtype))

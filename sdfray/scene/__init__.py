@@ -3,9 +3,10 @@
 Every operation registered in OPS (each primitive, boolean and transform, by the decorator of its
 factory) is exported here under its own name, so a new primitive needs no line in this file."""
 
-from . import operators, primitives, transforms  # noqa: F401 - importing registers their ops
+from . import instances, operators, primitives, transforms  # noqa: F401 - registers their ops
 from .camera import Camera
 from .errors import SceneError
+from .instances import spheres
 from .light import DirectionalLight, PointLight
 from .material import DEFAULT_MATERIAL, Material, material
 from .params import Param
@@ -33,5 +34,6 @@ __all__ = [
     "Shading",
     "OPS",
     "SDF",
+    "spheres",
     *OPERATIONS,
 ]

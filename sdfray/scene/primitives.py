@@ -7,19 +7,19 @@ import math
 
 from .errors import SceneError
 from .params import Param, check_number, check_vector
-from .sdf import primitive, scaled
+from .sdf import largest, norm, primitive, scaled
 
 
 def _pos(x, where):
     return check_number(x, where, positive=True)
 
 
-@primitive("sdSphere", lambda a: [a["radius"]])
+@primitive("sdSphere", lambda a: [a["radius"]], radius=lambda a: largest(a["radius"]))
 def sphere(radius=1.0):
     return {"radius": _pos(radius, "sphere.radius")}
 
 
-@primitive("sdBox", lambda a: [scaled(a["size"], 0.5)])
+@primitive("sdBox", lambda a: [scaled(a["size"], 0.5)], radius=lambda a: 0.5 * norm(a["size"]))
 def box(size=1.0):
     return {"size": check_vector(size, 3, "box.size", positive=True)}
 
@@ -36,7 +36,8 @@ def _rounded_box_args(size, radius, where):
     return {"size": size, "radius": radius}
 
 
-@primitive("sdRoundBox", lambda a: [scaled(a["size"], 0.5), a["radius"]])
+@primitive("sdRoundBox", lambda a: [scaled(a["size"], 0.5), a["radius"]],
+           radius=lambda a: 0.5 * norm(a["size"]))
 def rounded_box(size=1.0, radius=0.1):
     return _rounded_box_args(size, radius, "rounded_box")
 
@@ -66,13 +67,15 @@ def plane(normal=(0.0, 1.0, 0.0), offset=0.0, *, x=None, y=None, z=None):
     }
 
 
-@primitive("sdTorus", lambda a: [(a["major"], a["minor"])])
+@primitive("sdTorus", lambda a: [(a["major"], a["minor"])],
+           radius=lambda a: largest(a["major"]) + largest(a["minor"]))
 def torus(major=1.0, minor=0.25):
     """A ring in the xz plane."""
     return {"major": _pos(major, "torus.major"), "minor": _pos(minor, "torus.minor")}
 
 
-@primitive("sdCapsule", lambda a: [a["a"], a["b"], a["radius"]])
+@primitive("sdCapsule", lambda a: [a["a"], a["b"], a["radius"]],
+           radius=lambda a: max(norm(a["a"]), norm(a["b"])) + largest(a["radius"]))
 def capsule(a=(0.0, -0.5, 0.0), b=(0.0, 0.5, 0.0), radius=0.25):
     return {
         "a": check_vector(a, 3, "capsule.a"),
@@ -81,13 +84,16 @@ def capsule(a=(0.0, -0.5, 0.0), b=(0.0, 0.5, 0.0), radius=0.25):
     }
 
 
-@primitive("sdCappedCylinder", lambda a: [scaled(a["height"], 0.5), a["radius"]])
+@primitive("sdCappedCylinder", lambda a: [scaled(a["height"], 0.5), a["radius"]],
+           radius=lambda a: math.hypot(largest(a["radius"]), 0.5 * largest(a["height"])))
 def cylinder(radius=0.5, height=1.0):
     """A capped cylinder along y."""
     return {"radius": _pos(radius, "cylinder.radius"), "height": _pos(height, "cylinder.height")}
 
 
-@primitive("sdCappedCone", lambda a: [scaled(a["height"], 0.5), a["radius1"], a["radius2"]])
+@primitive("sdCappedCone", lambda a: [scaled(a["height"], 0.5), a["radius1"], a["radius2"]],
+           radius=lambda a: math.hypot(max(largest(a["radius1"]), largest(a["radius2"])),
+                                       0.5 * largest(a["height"])))
 def cone(height=1.0, radius1=0.5, radius2=0.0):
     """A capped cone along y: radius1 at the bottom, radius2 at the top (0 = pointed)."""
     return {
@@ -97,31 +103,36 @@ def cone(height=1.0, radius1=0.5, radius2=0.0):
     }
 
 
-@primitive("sdEllipsoid", lambda a: [a["radii"]])
+@primitive("sdEllipsoid", lambda a: [a["radii"]], radius=lambda a: max(largest(a["radii"])))
 def ellipsoid(radii=(1.0, 0.5, 0.5)):
     return {"radii": check_vector(radii, 3, "ellipsoid.radii", positive=True)}
 
 
-@primitive("sdOctahedron", lambda a: [a["size"]])
+@primitive("sdOctahedron", lambda a: [a["size"]], radius=lambda a: largest(a["size"]))
 def octahedron(size=1.0):
     """Vertices at distance `size` along each axis."""
     return {"size": _pos(size, "octahedron.size")}
 
 
-@primitive("sdHexPrism", lambda a: [(a["radius"], scaled(a["height"], 0.5))])
+@primitive("sdHexPrism", lambda a: [(a["radius"], scaled(a["height"], 0.5))],
+           radius=lambda a: math.hypot(2.0 / math.sqrt(3.0) * largest(a["radius"]),
+                                       0.5 * largest(a["height"])))
 def hex_prism(radius=0.5, height=1.0):
     """A hexagonal prism along z; radius is the apothem (centre to flat side)."""
     return {"radius": _pos(radius, "hex_prism.radius"), "height": _pos(height, "hex_prism.height")}
 
 
-@primitive("sdTriPrism", lambda a: [(a["radius"], scaled(a["height"], 0.5))])
+@primitive("sdTriPrism", lambda a: [(a["radius"], scaled(a["height"], 0.5))],
+           radius=lambda a: math.hypot(largest(a["radius"]), 0.5 * largest(a["height"])))
 def tri_prism(radius=0.5, height=1.0):
     """A triangular prism along z, `height` long; radius is the circumradius (centre to each
     vertex, one vertex toward +y), so the flat sides are radius / 2 from the centre."""
     return {"radius": _pos(radius, "tri_prism.radius"), "height": _pos(height, "tri_prism.height")}
 
 
-@primitive("sdLink", lambda a: [scaled(a["length"], 0.5), a["major"], a["minor"]])
+@primitive("sdLink", lambda a: [scaled(a["length"], 0.5), a["major"], a["minor"]],
+           radius=lambda a: (0.5 * largest(a["length"]) + largest(a["major"])
+                             + largest(a["minor"])))
 def link(length=0.5, major=0.4, minor=0.1):
     """A chain link: a torus of radius `major` stretched by `length` along y."""
     return {
@@ -136,7 +147,8 @@ def _half_angle_sincos(a):
     return (math.sin(half), math.cos(half))
 
 
-@primitive("sdCappedTorus", lambda a: [_half_angle_sincos(a), a["major"], a["minor"]])
+@primitive("sdCappedTorus", lambda a: [_half_angle_sincos(a), a["major"], a["minor"]],
+           radius=lambda a: largest(a["major"]) + largest(a["minor"]))
 def capped_torus(angle=240.0, major=1.0, minor=0.2):
     """A torus arc in the xy plane, `angle` degrees long, open at -y."""
     if isinstance(angle, Param):
@@ -151,7 +163,8 @@ def capped_torus(angle=240.0, major=1.0, minor=0.2):
     }
 
 
-@primitive("sdBoxFrame", lambda a: [scaled(a["size"], 0.5), scaled(a["thickness"], 0.5)])
+@primitive("sdBoxFrame", lambda a: [scaled(a["size"], 0.5), scaled(a["thickness"], 0.5)],
+           radius=lambda a: 0.5 * norm(a["size"]))
 def box_frame(size=1.0, thickness=0.05):
     """The edges of a box, as bars `thickness` thick."""
     return {
@@ -160,7 +173,8 @@ def box_frame(size=1.0, thickness=0.05):
     }
 
 
-@primitive("sdPyramid", lambda a: [a["height"]])
+@primitive("sdPyramid", lambda a: [a["height"]],
+           radius=lambda a: max(math.sqrt(0.5), largest(a["height"])))
 def pyramid(height=1.0):
     """A square pyramid: unit base on y = 0, apex at y = height."""
     return {"height": _pos(height, "pyramid.height")}

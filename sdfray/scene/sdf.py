@@ -59,6 +59,9 @@ class OpSpec:
     bound_pack: Callable | None = None
     bound_uses_p: bool = False
     extra: dict = field(default_factory=dict)
+    # radius(args) of a primitive, radius(args, child's radius) of a domain operator: a ball
+    # about the origin that holds the shape (None: unknown, treated as unbounded)
+    radius: Callable | None = None
 
 
 OPS: dict[str, OpSpec] = {}
@@ -175,15 +178,17 @@ def _register(spec: OpSpec):
     OPS[spec.name] = spec
 
 
-def primitive(glsl: str, pack: Callable):
-    """Register a primitive factory that returns its validated arguments as a dict."""
+def primitive(glsl: str, pack: Callable, radius: Callable | None = None):
+    """Register a primitive factory that returns its validated arguments as a dict.
+    radius(args): the radius of a ball about the origin that holds the shape."""
 
     def deco(fn):
         @functools.wraps(fn)
         def factory(*a, **kw):
             return SDF(fn.__name__, fn(*a, **kw))
 
-        _register(OpSpec(fn.__name__, "primitive", factory, glsl=glsl, pack=pack))
+        _register(OpSpec(fn.__name__, "primitive", factory, glsl=glsl, pack=pack,
+                         radius=radius))
         return factory
 
     return deco
@@ -196,9 +201,11 @@ def domain(
     bound_pack: Callable | None = None,
     bound_uses_p: bool = False,
     extra: dict | None = None,
+    radius: Callable | None = None,
 ):
     """Register a domain operator/transform: fn(child, ...) returns its validated arguments
-    (or an already built tree, as rotate(euler=...) does)."""
+    (or an already built tree, as rotate(euler=...) does). radius(args, r): the radius of a
+    ball about the origin holding the result when the child fits in one of radius r."""
 
     def deco(fn):
         @functools.wraps(fn)
@@ -218,6 +225,7 @@ def domain(
                 bound_pack=bound_pack,
                 bound_uses_p=bound_uses_p,
                 extra=extra or {},
+                radius=radius,
             )
         )
         return factory
@@ -264,6 +272,42 @@ def register_material(fn):
 
     _register(OpSpec("material", "material", factory))
     return factory
+
+
+def largest(x):
+    """The largest magnitude a value can take: a Param's over its range (its slider may reach
+    it live), a number's own; tuples item by item."""
+    if isinstance(x, (tuple, list)):
+        return tuple(largest(v) for v in x)
+    if isinstance(x, Param):
+        return max(abs(x.min), abs(x.max), abs(x.value))
+    if isinstance(x, Scaled):
+        return abs(x.factor) * largest(x.param)
+    return abs(float(x))
+
+
+def norm(v) -> float:
+    return math.sqrt(sum(c * c for c in largest(v)))
+
+
+def bounding_radius(node: SDF) -> float:
+    """The radius of a ball about the origin that holds the shape, for any values of its
+    Params; math.inf when it is unbounded (a plane, an infinite repeat) or not known."""
+    spec = node.spec
+    if spec.kind == "primitive":
+        return spec.radius(node.args) if spec.radius else math.inf
+    with deep_recursion():
+        kids = [bounding_radius(c) for c in node.children]
+    if spec.kind == "material":
+        return kids[0]
+    if spec.kind == "combine":
+        grow = largest(node.args["k"])  # a smooth blend may bulge by up to k
+        if node.op == "union":
+            return max(kids) + grow
+        return (min(kids) if node.op == "intersection" else kids[0]) + grow
+    if spec.kind == "domain" and spec.radius is not None and kids[0] < math.inf:
+        return spec.radius(node.args, kids[0])
+    return math.inf
 
 
 def rotation_to(src, dst) -> tuple[tuple[float, float, float], float]:

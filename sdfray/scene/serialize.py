@@ -41,6 +41,9 @@ def _value_from_json(v, where):
 
 
 def node_to_json(node: SDF) -> dict:
+    if node.op == "instances":  # arrays of any size: a binary sidecar is planned, not built
+        raise SceneError("scenes with instances cannot be saved as JSON yet (keep them in a "
+                         ".py scene file)", "sdf")
     out = {"op": node.op}
     if node.op == "material":
         out["args"] = dataclasses.asdict(node.args["material"])
@@ -55,7 +58,7 @@ def node_from_json(d, where="sdf") -> SDF:
     if not isinstance(d, dict) or "op" not in d:
         raise SceneError('expected a node {"op": ..., "args": {...}}', where)
     spec = OPS.get(d["op"])
-    if spec is None or spec.kind == "method":
+    if spec is None or spec.kind in ("method", "instances"):
         raise SceneError(f"unknown operation {d['op']!r}", where)
     args = d.get("args", {})
     if not isinstance(args, dict):

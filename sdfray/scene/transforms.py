@@ -7,12 +7,13 @@ import math
 
 from .errors import SceneError
 from .params import Param, check_number, check_vector
-from .sdf import domain, method, rotation_to, scaled
+from .sdf import domain, largest, method, norm, rotation_to, scaled
 
 _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 
-@domain(point="opTranslate", pack=lambda a: [a["offset"]])
+@domain(point="opTranslate", pack=lambda a: [a["offset"]],
+        radius=lambda a, r: r + norm(a["offset"]))
 def translate(child, offset=None, *, x=0.0, y=0.0, z=0.0):
     """Move the shape: ``translate((1, 0, 0))`` or ``translate(x=1)``."""
     if offset is None:
@@ -36,7 +37,8 @@ def _unit_axis(axis, where):
     return tuple(c / n for c in v)
 
 
-@domain(point="opRotateAxis", pack=lambda a: [a["axis"], scaled(a["angle"], math.pi / 180.0)])
+@domain(point="opRotateAxis", pack=lambda a: [a["axis"], scaled(a["angle"], math.pi / 180.0)],
+        radius=lambda a, r: r)
 def rotate(child, angle=None, axis=(0.0, 0.0, 1.0), *, euler=None):
     """Rotate by `angle` degrees about `axis` (right-hand rule), or by ``euler=(x, y, z)``
     degrees: about x first, then y, then z."""
@@ -65,6 +67,7 @@ def orient(child, axis):
     pack=lambda a: [a["factor"]],
     bound="opScaleBound",
     bound_pack=lambda a: [a["factor"]],
+    radius=lambda a, r: r * largest(a["factor"]),
 )
 def scale(child, factor):
     """Uniform scale; the distance is scaled back so it stays a true distance."""
@@ -89,7 +92,7 @@ def repeat(child, spacing, count=None):
     return {"spacing": spacing, "count": count}
 
 
-@domain(point="opMirror", pack=lambda a: [a["axes"]])
+@domain(point="opMirror", pack=lambda a: [a["axes"]], radius=lambda a, r: r)
 def mirror(child, x=True, y=False, z=False, *, axes=None):
     """Reflect the positive side onto the negative side of each chosen axis:
     ``mirror()`` mirrors x; ``mirror("xz")`` or ``mirror(x=True, z=True)``;
@@ -113,6 +116,7 @@ def mirror(child, x=True, y=False, z=False, *, axes=None):
     bound="opTwistBound",
     bound_pack=lambda a: [a["k"]],
     bound_uses_p=True,
+    radius=lambda a, r: r,  # each point turns about the y axis: |p| is kept
 )
 def twist(child, k):
     """Twist about y by k radians per unit of height."""
@@ -125,25 +129,29 @@ def twist(child, k):
     bound="opBendBound",
     bound_pack=lambda a: [a["k"]],
     bound_uses_p=True,
+    radius=lambda a, r: r,  # each point turns in the xy plane about the origin: |p| is kept
 )
 def bend(child, k):
     """Bend in the xy plane by k radians per unit along x."""
     return {"k": check_number(k, "bend.k")}
 
 
-@domain(point="opElongate", pack=lambda a: [a["amount"]])
+@domain(point="opElongate", pack=lambda a: [a["amount"]],
+        radius=lambda a, r: r + norm(a["amount"]))
 def elongate(child, amount):
     """Stretch by inserting `amount` (per axis) at the centre on each side."""
     return {"amount": check_vector(amount, 3, "elongate.amount", nonnegative=True)}
 
 
-@domain(bound="opRound", bound_pack=lambda a: [a["radius"]])
+@domain(bound="opRound", bound_pack=lambda a: [a["radius"]],
+        radius=lambda a, r: r + largest(a["radius"]))
 def round(child, radius):  # noqa: A001 - fogleman/sdf's name
     """Grow the shape by `radius`, rounding its edges."""
     return {"radius": check_number(radius, "round.radius", nonnegative=True)}
 
 
-@domain(bound="opShell", bound_pack=lambda a: [a["thickness"]])
+@domain(bound="opShell", bound_pack=lambda a: [a["thickness"]],
+        radius=lambda a, r: r + 0.5 * largest(a["thickness"]))
 def shell(child, thickness):
     """Hollow the shape into a skin `thickness` thick, centred on the old surface (half of it
     inside, half outside)."""

@@ -24,6 +24,7 @@ def scene_payload(
     """Everything the page needs to draw the scene: the composed WebGL2 shader, the controls
     panel, the uniforms for the scene's values, the camera."""
     compiled = compiled or codegen.compile_sdf(scene.sdf)
+    codegen.require_no_instances(compiled, "the viewer")
     shader = codegen.compose(compiled, "webgl")
     return {
         "type": "scene",

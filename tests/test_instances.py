@@ -1,0 +1,222 @@
+"""Instanced shapes: N copies placed by arrays, stored as data (a BVH in two textures), searched
+the same way by the shader and the NumPy twin. Their distance is the exact minimum over all
+copies; their pictures equal the inline union's; the shader does not depend on N."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from _primitives import RECORDS
+from _util import glslang_check, psnr
+
+import sdfray as sr
+from sdfray import codegen
+from sdfray.bvh import LEAF_SIZE, build_bvh
+from sdfray.scene.sdf import bounding_radius
+
+RNG = np.random.default_rng(7)
+CAM = sr.Camera(position=(0, 2.5, 7), target=(0, 0, 0))
+
+
+def cloud(n, seed=1, spread=2.0):
+    rng = np.random.default_rng(seed)
+    pos = rng.uniform(-spread, spread, (n, 3))
+    return pos, rng.uniform(0.1, 0.35, n)
+
+
+def quaternions(n, seed=2):
+    q = np.random.default_rng(seed).normal(size=(n, 4))
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+def rotate(q, v):
+    """v turned by unit quaternions q (x, y, z, w), in float64."""
+    u, w = q[:, :3], q[:, 3:4]
+    t = 2.0 * np.cross(u, v)
+    return v + w * t + np.cross(u, t)
+
+
+# ---- distances ----------------------------------------------------------------------------
+
+
+def test_sphere_distances_are_the_brute_force_minimum():
+    pos, rad = cloud(300)
+    scene = sr.Scene(sr.spheres(pos, rad))
+    pts = np.concatenate([RNG.uniform(-4, 4, (1500, 3)),
+                          pos[:200] + rad[:200, None] * 1.001 * RNG.normal(size=(200, 3)) /
+                          np.linalg.norm(RNG.normal(size=(200, 3)), axis=1, keepdims=True),
+                          pos[:100]])  # fmt: skip
+    brute = (np.linalg.norm(pts[:, None] - pos[None], axis=2) - rad[None]).min(axis=1)
+    np.testing.assert_allclose(scene.distance(pts), brute, atol=1e-5)
+
+
+def test_rotated_scaled_boxes_match_the_inline_union():
+    pos, _ = cloud(40, seed=3)
+    q = quaternions(40)
+    scales = RNG.uniform(0.3, 0.8, 40)
+    inst = sr.instances(sr.box((1.0, 0.5, 0.25)), pos, rotations=q, scales=scales)
+    # the same copies as an ordinary tree: scale, then turn (axis-angle of q), then move
+    parts = []
+    for p, qi, s in zip(pos, q, scales):
+        angle = 2 * math.degrees(math.acos(min(1.0, abs(qi[3]))))
+        axis = qi[:3] * (1 if qi[3] >= 0 else -1)
+        shape = sr.box((1.0, 0.5, 0.25)).scale(float(s))
+        if np.linalg.norm(axis) > 1e-9:
+            shape = shape.rotate(angle, tuple(map(float, axis)))
+        parts.append(shape.translate(tuple(map(float, p))))
+    pts = RNG.uniform(-3, 3, (2000, 3))
+    inline = sr.Scene(sr.union(*parts)).distance(pts)
+    np.testing.assert_allclose(sr.Scene(inst).distance(pts), inline, atol=2e-5)
+
+
+def test_far_points_and_points_inside_are_exact_and_ties_are_stable():
+    pos = np.array([[0.0, 0, 0], [0.0, 0, 0], [3.0, 0, 0]])  # two identical copies: a tie
+    scene = sr.Scene(sr.spheres(pos, [1.0, 1.0, 0.5], colors=[(1, 0, 0), (0, 1, 0), (0, 0, 1)]))
+    pts = np.array([[0.0, 0, 0], [50.0, 0, 0], [0, 0, -1e3], [3.0, 0.2, 0]])
+    np.testing.assert_allclose(scene.distance(pts), [-1.0, 46.5, 999.0, -0.3], atol=1e-4)
+    ids = scene.material_at(pts)
+    colours = [scene.materials()[i].color for i in ids]
+    assert colours[0] == (1.0, 0.0, 0.0)  # of two equal copies, the first one listed
+    assert colours[1] == colours[3] == (0.0, 0.0, 1.0)
+
+
+def test_colours_become_materials_and_the_nearest_copy_gives_its_colour():
+    pos, rad = cloud(60, seed=4)
+    palette = np.array([[0.8, 0.1, 0.1], [0.1, 0.5, 0.9], [0.9, 0.9, 0.9]])
+    which = RNG.integers(0, 3, 60)
+    scene = sr.Scene(sr.spheres(pos, rad, colors=palette[which]) | sr.plane(y=-5))
+    table = scene.materials()
+    assert len(table) == 4  # the default, then one per distinct colour
+    ids = scene.material_at(pos)  # each centre is inside its own sphere
+    got = np.array([table[i].color for i in ids])
+    inside_one = (np.linalg.norm(pos[:, None] - pos[None], axis=2) < rad[None]).sum(axis=1) == 1
+    np.testing.assert_allclose(got[inside_one], palette[which][inside_one], atol=1e-6)
+
+
+def test_bounding_radius_holds_every_primitive():
+    for rec in RECORDS:
+        for shape in rec.shapes:
+            r = bounding_radius(shape)
+            if not math.isfinite(r):
+                assert rec.name == "plane"
+                continue
+            dirs = RNG.normal(size=(400, 3))
+            dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
+            outside = dirs * r * RNG.uniform(1.001, 3.0, (400, 1))
+            assert (sr.Scene(shape).distance(outside) > 0).all(), rec.name
+
+
+def test_bvh_holds_every_instance_once_and_boxes_nest():
+    pos, rad = cloud(1000, seed=5)
+    bvh = build_bvh(pos, rad, 1.0)
+    held = bvh.index[bvh.index >= 0]
+    assert sorted(held) == list(range(1000))
+    first = bvh.first_leaf
+    assert len(bvh.node_min) == 2 * first + 1 and len(bvh.positions) == (first + 1) * LEAF_SIZE
+    for n in range(first):  # a parent's box holds both children's
+        for c in (2 * n + 1, 2 * n + 2):
+            assert (bvh.node_min[n] <= bvh.node_min[c]).all()
+            assert (bvh.node_max[n] >= bvh.node_max[c]).all()
+    leaf = bvh.index[: LEAF_SIZE]
+    ball_lo = (pos[leaf] - rad[leaf, None]).min(axis=0)
+    np.testing.assert_allclose(bvh.node_min[first], ball_lo, rtol=1e-6)
+
+
+# ---- code independent of N, pictures equal ------------------------------------------------
+
+
+def test_the_shader_is_the_same_for_ten_and_ten_thousand_copies():
+    sources = set()
+    for n in (10, 10_000):
+        pos, rad = cloud(n)
+        compiled = codegen.compile_sdf((sr.spheres(pos, rad) | sr.plane(y=-3)))
+        sources.add(codegen.compose(compiled, "compute"))
+    assert len(sources) == 1
+
+
+@pytest.mark.parametrize("entry, stage", [("compute", "comp"), ("webgl", "frag")])
+def test_instance_shaders_compile_as_glsl_430_and_es_300(tmp_path, entry, stage):
+    pos, rad = cloud(20)
+    tree = sr.instances(sr.torus(0.5, 0.1).rotate(30, "x"), pos, rotations=quaternions(20),
+                        scales=rad) | sr.plane(y=-3)  # fmt: skip
+    path = tmp_path / f"instances.{stage}"
+    path.write_text(codegen.compose(codegen.compile_sdf(tree), entry))
+    glslang_check(path)
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("n", [10, 100])
+def test_instances_draw_the_inline_unions_picture(gl, n):
+    pos, rad = cloud(n, spread=2.2)
+    palette = np.array([[0.8, 0.3, 0.1], [0.2, 0.5, 0.8]])
+    colours = palette[np.arange(n) % 2]
+    floor = sr.plane(y=-2.6).material(color="#bbbbbb")
+    inst = sr.Scene(sr.spheres(pos, rad, colors=colours) | floor, camera=CAM)
+    inline = sr.Scene(sr.union(*[
+        sr.sphere(float(r)).translate(tuple(map(float, p))).material(color=tuple(map(float, c)))
+        for p, r, c in zip(pos, rad, colours)]) | floor, camera=CAM)  # fmt: skip
+    a, b = gl.render(inst, 160, 90), gl.render(inline, 160, 90)
+    assert psnr(a, b) >= 45.0, psnr(a, b)
+    assert a.std() > 10  # a picture, not a blank
+
+
+@pytest.mark.gl
+def test_gl_and_numpy_agree_on_instances(gl):
+    pos, _ = cloud(30, seed=9, spread=1.8)
+    inst = sr.instances(sr.rounded_box(0.6, 0.1), pos, rotations=quaternions(30, seed=3),
+                        scales=0.7, colors=[(0.9, 0.6, 0.2)] * 30)  # fmt: skip
+    scene = sr.Scene(inst | sr.plane(y=-2.4), camera=CAM)
+    a = gl.render(scene, 48, 27)
+    b = scene.render(48, 27, backend="numpy")
+    assert psnr(a, b) >= 40.0, psnr(a, b)
+
+
+# ---- bad input ----------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "kwargs, where, message",
+    [
+        ({"positions": [[0, 0]]}, "instances.positions", "shape (N, 3)"),
+        ({"positions": [[0, 0, math.nan]]}, "instances.positions", "row 0 is not finite"),
+        ({"positions": [[0, 0, 0]], "scales": [-1.0]}, "instances.scales", "must be > 0"),
+        ({"positions": [[0, 0, 0]] * 2, "scales": [1.0]}, "instances.scales", "has 1 rows"),
+        ({"positions": [[0, 0, 0]], "rotations": [[0, 0, 0, 0]]}, "instances.rotations",
+         "zero quaternion"),
+        ({"positions": []}, "instances.positions", "shape (N, 3)"),
+        ({"positions": [[0, 0, 0]], "k": 0.2}, "instances.k", "not supported yet"),
+    ],
+)
+def test_bad_arrays_get_one_clear_line(kwargs, where, message):
+    with pytest.raises(sr.SceneError) as e:
+        sr.instances(sr.sphere(1), **kwargs)
+    assert str(e.value).startswith(where) and message in str(e.value), str(e.value)
+    assert "\n" not in str(e.value)
+
+
+def test_unbounded_shapes_need_a_radius_and_json_and_viewer_refuse():
+    with pytest.raises(sr.SceneError, match="give radius="):
+        sr.instances(sr.plane(), [[0, 0, 0]])
+    sr.instances(sr.sphere(1).repeat(3), [[0, 0, 0]], radius=10.0)  # given: accepted
+    scene = sr.Scene(sr.spheres([[0, 0, 0]], 1.0))
+    with pytest.raises(sr.SceneError, match="cannot be saved as JSON yet"):
+        scene.to_json()
+    from sdfray.viewer.payload import scene_payload
+
+    with pytest.raises(sr.SceneError, match="the viewer cannot show instanced shapes yet"):
+        scene_payload(scene, "x")
+
+
+def test_cli_reports_a_bad_array_in_one_line(tmp_path):
+    f = tmp_path / "bad.py"
+    f.write_text("import sdfray as sr\nscene = sr.spheres([[0, 0, 0], [1, 2]], 1.0)\n")
+    out = subprocess.run([sys.executable, "-m", "sdfray", "render", str(f), "-o",
+                          str(tmp_path / "x.png"), "--backend", "numpy", "--size", "8x8"],
+                         capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert out.returncode == 2
+    assert out.stderr.count("\n") == 1 and "instances.positions" in out.stderr, out.stderr
+    assert not (tmp_path / "x.png").exists()

@@ -133,7 +133,7 @@ def test_the_shader_is_the_same_for_ten_and_ten_thousand_copies():
     sources = set()
     for n in (10, 10_000):
         pos, rad = cloud(n)
-        compiled = codegen.compile_sdf((sr.spheres(pos, rad) | sr.plane(y=-3)))
+        compiled = codegen.compile_sdf(sr.spheres(pos, rad) | sr.plane(y=-3))
         sources.add(codegen.compose(compiled, "compute"))
     assert len(sources) == 1
 

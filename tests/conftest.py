@@ -1,10 +1,10 @@
 """Test fixtures: one GL context for the whole session (per xdist worker), checked for GL
-errors around every test that uses it, and `backend`, a render function on each backend.
+errors around every test that uses it, `backend`, a render function on each backend, and
+`browser`, one headless Chromium for the session (Playwright's sync API allows one per process).
 
 Markers (registered in pyproject.toml) follow from the fixtures a test uses, so a new test
 cannot forget them: `gl` for the GL context (the gl or gl_renderer fixture, or the "gl" case of
-backend), `browser` for Chromium (the browser fixture of test_viewer_browser.py). Shared helpers
-live in _util.py."""
+backend), `browser` for Chromium (the browser fixture). Shared helpers live in _util.py."""
 
 from __future__ import annotations
 
@@ -59,3 +59,17 @@ def backend(request):
 
     render.name = name
     return render
+
+
+@pytest.fixture(scope="session")
+def browser():
+    """Debian's /usr/bin/chromium driven by Playwright (sdfray/viewer/headless.py)."""
+    from playwright.sync_api import sync_playwright
+
+    from sdfray.viewer import headless
+
+    pw = sync_playwright().start()
+    b = headless.launch(pw)
+    yield b
+    b.close()
+    pw.stop()

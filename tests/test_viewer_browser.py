@@ -21,7 +21,6 @@ from sdfray.cli import main
 from sdfray.loader import load_scene
 from sdfray.render.image import read_png
 from sdfray.scene.color import parse_color
-from sdfray.viewer import headless as chromium
 from sdfray.viewer.server import Viewer, start_in_thread
 
 pytestmark = pytest.mark.gl  # the pictures are compared with headless GL renders
@@ -51,17 +50,6 @@ BALL_MATERIAL = 1  # compile order: the default, the ball, the block, the floor
 
 
 # ---- fixtures --------------------------------------------------------------------------------
-
-
-@pytest.fixture(scope="session")
-def browser():
-    from playwright.sync_api import sync_playwright
-
-    pw = sync_playwright().start()
-    b = chromium.launch(pw)
-    yield b
-    b.close()
-    pw.stop()
 
 
 def write_scene(folder: Path) -> Path:
@@ -194,7 +182,11 @@ def test_webgl2_context_no_console_errors_and_headless_match(page, scene_file):
     img = page.capture()
     assert img.shape == (H, W, 3)
     assert_matches("beauty", img, headless(scene_file))
-    assert re.fullmatch(r"\d+\.\d ms · \d+(\.\d)? fps · 320×180", page.page.inner_text("#fps"))
+    # the frame time of each scale drawn, the picture's size last
+    time = r"\d+(\.\d)? m?s"
+    assert re.fullmatch(
+        rf"((1/16|⅛|¼|½): {time} · )*1: {time} · 320×180", page.page.inner_text("#fps")
+    )
 
 
 @pytest.mark.parametrize(
@@ -400,11 +392,15 @@ def test_orbit_pan_zoom_reset_and_scale(page, scene_file):
         dist(cam0),
     )
     page.wait("() => location.hash.includes('cam=')")
-    # lower resolution while dragging, full resolution after
+    # lower resolution while dragging (no frame fits a zero budget), full resolution after;
+    # tests/test_viewer_interaction.py checks the mechanism in detail
+    budget = page.js("window.sdfray.frameBudgetMs")
+    page.js("window.sdfray.frameBudgetMs = 0")
     drag(page, 10, 0, release=False)
-    page.wait("() => document.getElementById('canvas').width === 160")
+    page.wait("() => window.sdfray.lastFrame.width < 320")
     page.page.mouse.up()
-    page.wait("() => document.getElementById('canvas').width === 320")
+    page.wait("() => window.sdfray.idle && window.sdfray.lastFrame.width === 320")
+    page.js(f"window.sdfray.frameBudgetMs = {budget}")
     # double-click: the scene's camera exactly
     page.page.locator("#canvas").dblclick()
     page.wait("c => JSON.stringify(window.sdfray.state().camera) === JSON.stringify(c)", cam0)

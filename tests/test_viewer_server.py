@@ -1,11 +1,17 @@
 """`sdfray view`'s server over real sockets on 127.0.0.1: only its own files (traversal -> 404),
-Host and Origin checks, message validation that never takes the server down, Save, and live
-reload of the scene file and the modules it imports."""
+Host and Origin checks, message validation that never takes the server down, Save, live
+reload of the scene file and the modules it imports, and the lines the terminal shows."""
 
 from __future__ import annotations
 
 import http.client
 import json
+import logging
+import re
+import socket
+import subprocess
+import sys
+import threading
 import time
 
 import pytest
@@ -221,3 +227,83 @@ def test_live_reload_error_overlay_and_imported_module(served):
         assert "SyntaxError" in recv_json(ws, "error")["message"]
         (scene.parent / "helpers.py").write_text(HELPERS)
         assert recv_json(ws, "scene")["hash"] == first["hash"]
+
+
+# ---- the terminal ------------------------------------------------------------------------------
+
+
+def viewer_lines(caplog, expect: str) -> list[str]:
+    """The sdfray.viewer log lines so far, once one of them contains `expect` (the server's
+    thread logs a page leaving a moment after the socket closes)."""
+    deadline = time.monotonic() + RECV
+    while True:
+        lines = [r.getMessage() for r in caplog.records if r.name == "sdfray.viewer"]
+        if any(expect in line for line in lines) or time.monotonic() > deadline:
+            return lines
+        time.sleep(0.02)
+
+
+def test_reloads_errors_and_pages_are_logged_one_line_each(served, caplog):
+    caplog.set_level(logging.INFO, logger="sdfray.viewer")
+    running, scene = served
+    with ws_connect(running) as ws:
+        recv_json(ws, "scene")
+        scene.write_text(SCENE.replace("sr.sphere(", "sr.box(0.2) | sr.sphere("))
+        recv_json(ws, "scene")
+        scene.write_text(SCENE + "oops = undefined_name + 1\n")
+        recv_json(ws, "error")
+    lines = viewer_lines(caplog, "disconnected")
+    page = r"page 127\.0\.0\.1:\d+"
+    assert len(lines) == 4, lines
+    assert re.fullmatch(rf"{page} connected \(1 open\)", lines[0]), lines
+    assert lines[1] == "reloaded ball.py (version 2)"
+    assert lines[2].endswith("ball.py:6: NameError: name 'undefined_name' is not defined")
+    assert re.fullmatch(rf"{page} disconnected \(0 open\)", lines[3]), lines
+    assert all(r.exc_info is None for r in caplog.records)  # no tracebacks
+
+
+def test_sdfray_view_prints_its_log_lines(tmp_path):
+    (tmp_path / "helpers.py").write_text(HELPERS)
+    scene = tmp_path / "ball.py"
+    scene.write_text(SCENE)
+    with socket.socket() as s:  # a free port
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    cmd = [sys.executable, "-m", "sdfray", "view", str(scene), "--port", str(port), "--no-browser"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    lines: list[str] = []
+    threading.Thread(target=lambda: lines.extend(proc.stderr), daemon=True).start()
+
+    def wait_line(text):
+        deadline = time.monotonic() + 60
+        while not any(text in line for line in lines):
+            assert proc.poll() is None and time.monotonic() < deadline, lines
+            time.sleep(0.05)
+
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                ws = connect(
+                    f"ws://127.0.0.1:{port}/ws",
+                    origin=f"http://127.0.0.1:{port}",
+                    proxy=None,
+                    open_timeout=10,
+                )
+                break
+            except OSError:
+                assert proc.poll() is None and time.monotonic() < deadline, lines
+                time.sleep(0.1)
+        with ws:
+            recv_json(ws, "scene")
+            wait_line("connected (1 open)")
+            scene.write_text(SCENE.replace("sr.sphere(", "sr.box(0.2) | sr.sphere("))
+            recv_json(ws, "scene")
+            wait_line("reloaded ball.py (version 2)")
+        wait_line("disconnected (0 open)")
+        assert re.fullmatch(
+            r"\d\d:\d\d:\d\d page 127\.0\.0\.1:\d+ connected \(1 open\)\n", lines[0]
+        ), lines
+    finally:
+        proc.terminate()
+        proc.wait(10)

@@ -9,7 +9,9 @@
 watchfiles watches the scene file and the local modules it imported; a change reloads the scene
 in a worker thread (the loader's SceneError carries file:line), and the new payload goes to every
 page. The server binds 127.0.0.1 unless told otherwise, checks the Host header (DNS rebinding) and
-the websocket Origin, and validates every message.
+the websocket Origin, and validates every message. Each reload, scene error (file:line message)
+and page connecting or leaving is one line of the `sdfray.viewer` logger; `sdfray view` prints
+them on stderr.
 """
 
 from __future__ import annotations
@@ -25,7 +27,6 @@ import math
 import socket
 import sys
 import threading
-import traceback
 from collections.abc import Callable
 from pathlib import Path
 from urllib.parse import urlsplit
@@ -102,10 +103,12 @@ class Viewer:
                 payload = scene_payload(scene, self.name, self.version + 1, compiled)
             except SceneError as e:
                 self.error = str(e)
+                log.warning("%s", self.error)  # file:line: message
                 return False
             except Exception as e:  # a bug, or a scene mistake the loader let through
-                log.error("reloading %s failed:\n%s", self.name, traceback.format_exc())
                 self.error = f"{self.name}: {type(e).__name__}: {e}"
+                log.error("%s", self.error)
+                log.debug("loading %s failed", self.name, exc_info=True)
                 return False
             finally:
                 self._track_modules(set(sys.modules) - before)
@@ -164,6 +167,7 @@ class Viewer:
     async def reload(self) -> None:
         ok = await asyncio.to_thread(self.load)
         if ok:
+            log.info("reloaded %s (version %d)", self.name, self.version)
             await self.broadcast([self.payload, {"type": "ok"}])
         else:
             await self.broadcast([{"type": "error", "message": self.error}])
@@ -314,6 +318,10 @@ def _origin_ok(ws: WebSocket) -> bool:
     return parts.scheme in ("http", "https") and parts.netloc.lower() == host_header.lower()
 
 
+def _client_name(ws: WebSocket) -> str:
+    return f"{ws.client.host}:{ws.client.port}" if ws.client else "?"
+
+
 def _not_found() -> Response:
     return PlainTextResponse("not found", status_code=404, headers=HEADERS)
 
@@ -354,6 +362,8 @@ class _Handlers:
             return
         await ws.accept()
         self.viewer.clients.add(ws)
+        page = _client_name(ws)
+        log.info("page %s connected (%d open)", page, len(self.viewer.clients))
         try:
             for m in self.viewer.current_messages():
                 await ws.send_text(json.dumps(m))
@@ -369,6 +379,7 @@ class _Handlers:
             pass
         finally:
             self.viewer.clients.discard(ws)
+            log.info("page %s disconnected (%d open)", page, len(self.viewer.clients))
 
     async def answer(self, text) -> dict:
         """The reply to one message from the page."""
@@ -493,6 +504,16 @@ def start_in_thread(
     return RunningServer(viewer, server, thread, sock.getsockname()[1], host)
 
 
+def log_to_terminal() -> None:
+    """The viewer's INFO lines (reloads, scene errors, pages connecting) on stderr, once."""
+    if not log.handlers:
+        handler = logging.StreamHandler(sys.stderr)
+        handler.setFormatter(logging.Formatter("%(asctime)s %(message)s", "%H:%M:%S"))
+        log.addHandler(handler)
+    log.setLevel(logging.INFO)
+    log.propagate = False  # one line each, whatever the root logger does
+
+
 def serve(
     scene_path: str | None,
     load: Callable[[], Scene],
@@ -502,9 +523,10 @@ def serve(
     open_browser: bool = True,
 ) -> None:
     """`sdfray view`: serve until Ctrl-C."""
+    log_to_terminal()
     viewer = Viewer(scene_path, load)
-    if not viewer.load():
-        print(f"sdfray view: {viewer.error} (fix the file; the page will update)", file=sys.stderr)
+    if not viewer.load():  # the error is logged
+        print("sdfray view: fix the file; the page will update", file=sys.stderr)
     if not _is_loopback(host):
         print(
             f"sdfray view: warning: listening on {host}: anyone who can reach this machine "

@@ -26,8 +26,6 @@ const S = {
   interactUntil: 0,
   error: null,
   hashApplied: false,
-  frames: 0,
-  lastMs: 0,
 };
 let P = null;           // {prog, uniforms}
 let ws = null;
@@ -176,11 +174,6 @@ function computeUniforms(w, h) {
   return u;
 }
 
-function currentScale() {
-  const interacting = S.dragging || performance.now() < S.interactUntil;
-  return interacting ? Math.max(S.scale / 2, 0.125) : S.scale;
-}
-
 function bufferSize(scale) {
   if (S.fixedSize) return S.fixedSize.map((x) => Math.max(1, Math.round(x * scale)));
   const r = $('#stage').getBoundingClientRect();
@@ -188,8 +181,86 @@ function bufferSize(scale) {
   return [Math.max(1, Math.round(r.width * dpr * scale)), Math.max(1, Math.round(r.height * dpr * scale))];
 }
 
-const px1 = new Uint8Array(4);
-function draw(scale = currentScale()) {
+// ---- frames: adaptive resolution, one frame in flight -------------------------------------
+// A change (a drag, the wheel, a slider, a key) renders at the largest scale of LADDER, up to
+// the chosen scale S.scale, whose frame time fits the budget, so interaction stays at >= 10
+// frames/s even on a CPU rasteriser; when nothing changes the next frames refine one step at a
+// time up to S.scale. The GPU draws one frame at a time: input meanwhile only marks the state
+// dirty and the next frame draws the newest state, so stale frames never queue up.
+const LADDER = [1, 1 / 2, 1 / 4, 1 / 8, 1 / 16];
+const FIRST_SCALE = 1 / 4;        // nothing measured yet: a cheap first frame measures the machine
+const WHEEL_MS = 250;             // a wheel turn counts as interaction this long
+const F = {
+  budgetMs: 100,                  // an interactive frame's time: 10 frames/s
+  times: new Map(),               // scale -> its last frame (as `last`)
+  dirty: false,                   // the state changed since the last frame began
+  shownScale: 0,                  // the scale of the picture on screen
+  scheduled: false,               // a requestAnimationFrame is pending
+  inFlight: null,                 // {scale, w, h, t0, sync}: the frame the GPU is drawing
+  started: 0,
+  finished: 0,
+  maxInFlight: 0,
+  last: null,                     // {scale, width, height, pixels, ms}: the last finished frame
+};
+
+const interacting = () => S.dragging || performance.now() < S.interactUntil;
+const targetLadder = () => LADDER.filter((s) => s <= S.scale);
+
+// A frame's time grows with its pixels. The lower of this scale's last time and the last
+// frame's, each in proportion to the pixels: one slow frame (the shader's first draw compiles
+// it, another program took the CPU) must not keep a scale out for good.
+function predictMs(scale) {
+  const [w, h] = bufferSize(scale);
+  const atScale = (t) => (t ? (t.ms * w * h) / t.pixels : Infinity);
+  return Math.min(atScale(F.times.get(scale)), atScale(F.last));
+}
+
+function interactiveScale() {
+  const ladder = targetLadder();
+  if (!F.last) return Math.max(FIRST_SCALE, ladder[ladder.length - 1]);
+  return ladder.find((s) => predictMs(s) <= F.budgetMs) ?? ladder[ladder.length - 1];
+}
+
+// The scale of the next frame, or 0 when the picture on screen is current and sharp.
+function nextScale() {
+  if (F.dirty) return interactiveScale();
+  if (interacting() || F.shownScale >= S.scale) return 0;
+  const finer = targetLadder().filter((s) => s > F.shownScale);
+  return Math.max(finer[finer.length - 1], interactiveScale());
+}
+
+function requestRender() {
+  F.dirty = true;
+  scheduleFrame();
+}
+
+function scheduleFrame() {
+  if (!P || F.scheduled || F.inFlight || !nextScale()) return;
+  F.scheduled = true;
+  requestAnimationFrame(beginFrame);
+}
+
+function beginFrame() {
+  F.scheduled = false;
+  const scale = P && !F.inFlight ? nextScale() : 0;
+  if (!scale) return;
+  F.dirty = false;
+  const frame = submit(scale);
+  frame.sync = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0);
+  gl.flush();
+  F.inFlight = frame;
+  pollFrame(frame);
+}
+
+// A fence's status changes only between tasks: look again shortly.
+function pollFrame(frame) {
+  if (F.inFlight !== frame) return;   // capture() finished it
+  if (gl.getSyncParameter(frame.sync, gl.SYNC_STATUS) !== gl.SIGNALED) { setTimeout(pollFrame, 1, frame); return; }
+  finishFrame();
+  beginFrame();   // the next one, if any, now: waiting for the display's next frame costs fps
+}
+
+function submit(scale) {
   const [w, h] = bufferSize(scale);
   if (canvas.width !== w || canvas.height !== h) { canvas.width = w; canvas.height = h; }
   gl.viewport(0, 0, w, h);
@@ -198,30 +269,41 @@ function draw(scale = currentScale()) {
   for (const [name, info] of Object.entries(P.uniforms)) if (name in u) setUniform(info, u[name]);
   const t0 = performance.now();
   gl.drawArrays(gl.TRIANGLES, 0, 3);
+  F.started += 1;
+  F.maxInFlight = Math.max(F.maxInFlight, F.started - F.finished);
+  return { scale, w, h, t0, sync: null };
+}
+
+function finishFrame() {
+  const f = F.inFlight;
+  F.inFlight = null;
+  if (f.sync) gl.deleteSync(f.sync);
+  const ms = performance.now() - f.t0;
+  F.last = { scale: f.scale, width: f.w, height: f.h, pixels: f.w * f.h, ms };
+  F.times.set(f.scale, F.last);
+  F.finished += 1;
+  F.shownScale = f.scale;
+  showFrameTimes();
+  if (api.onFrame) api.onFrame({ ...F.last });
+}
+
+// Draw now at the chosen scale and wait for it (capture): the in-flight frame finishes first.
+const px1 = new Uint8Array(4);
+function drawNow() {
+  if (F.inFlight) { gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px1); finishFrame(); }
+  F.dirty = false;
+  F.inFlight = submit(S.scale);
   gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px1);   // waits for the frame
-  S.lastMs = performance.now() - t0;
-  S.frames += 1;
-  const frac = scale === 1 ? '' : ` @${scale === 0.5 ? '½' : scale === 0.25 ? '¼' : scale}`;
-  const fps = Math.min(999, 1000 / Math.max(S.lastMs, 1e-3));
-  $('#fps').textContent = `${S.lastMs.toFixed(1)} ms · ${fps.toFixed(fps < 10 ? 1 : 0)} fps · ${w}×${h}${frac}`;
+  const { w, h } = F.inFlight;
+  finishFrame();
   return [w, h];
 }
 
-let pending = false;
-let settleTimer = 0;
-function requestRender() {
-  if (pending || !P) return;
-  pending = true;
-  requestAnimationFrame(() => {
-    pending = false;
-    if (!P) return;
-    const scale = currentScale();
-    draw(scale);
-    if (scale !== S.scale) {          // a fast frame while interacting: sharpen afterwards
-      clearTimeout(settleTimer);
-      settleTimer = setTimeout(requestRender, Math.max(30, S.interactUntil - performance.now() + 10));
-    }
-  });
+const SCALE_NAMES = new Map([[1, '1'], [1 / 2, '½'], [1 / 4, '¼'], [1 / 8, '⅛'], [1 / 16, '1/16']]);
+const fmtMs = (ms) => (ms >= 1000 ? `${(ms / 1000).toFixed(1)} s` : `${ms.toFixed(ms < 10 ? 1 : 0)} ms`);
+function showFrameTimes() {
+  const times = [...F.times].sort((a, b) => a[0] - b[0]).map(([s, t]) => `${SCALE_NAMES.get(s)}: ${fmtMs(t.ms)}`);
+  $('#fps').textContent = `${times.join(' · ')} · ${F.last.width}×${F.last.height}`;
 }
 
 // ---- scenes and state -------------------------------------------------------------------
@@ -235,6 +317,8 @@ function loadScene(payload) {
   }
   if (P) gl.deleteProgram(P.prog);
   P = program;
+  F.times.clear();   // a new shader: its frame times are still to be measured
+  F.last = null;
   const controls = new Map();
   for (const s of payload.controls.sections) for (const c of s.controls) controls.set(c.path, c);
   const defaults = {};
@@ -490,14 +574,16 @@ canvas.addEventListener('pointermove', (e) => {
   if (drag.mode === 'pan') pan(dx, dy); else orbit(dx, dy);
   requestRender();
 });
-// a slider or the picture being dragged renders at a lower scale until the pointer lets go
-window.addEventListener('pointerup', () => { if (S.dragging && !drag) { S.dragging = false; requestRender(); } });
-window.addEventListener('pointercancel', () => { if (S.dragging && !drag) { S.dragging = false; requestRender(); } });
+// a slider or the picture being dragged renders at an interactive scale until the pointer
+// lets go; then the picture refines (the state itself did not change)
+const endSliderDrag = () => { if (S.dragging && !drag) { S.dragging = false; scheduleFrame(); } };
+window.addEventListener('pointerup', endSliderDrag);
+window.addEventListener('pointercancel', endSliderDrag);
 const endDrag = () => {
   if (!drag) return;
   drag = null;
   S.dragging = false;
-  requestRender();
+  scheduleFrame();
   writeHashSoon();
 };
 canvas.addEventListener('pointerup', endDrag);
@@ -508,7 +594,8 @@ canvas.addEventListener('wheel', (e) => {
   e.preventDefault();
   if (!S.camera) return;
   zoom(e.deltaMode === 1 ? e.deltaY * 33 : e.deltaY);
-  S.interactUntil = performance.now() + 250;
+  S.interactUntil = performance.now() + WHEEL_MS;
+  setTimeout(scheduleFrame, WHEEL_MS + 1);   // refine once the wheel rests
   requestRender();
   writeHashSoon();
 }, { passive: false });
@@ -653,8 +740,17 @@ const api = {
   version: 0,
   saved: 0,
   error: null,
-  get frames() { return S.frames; },
-  get lastFrameMs() { return S.lastMs; },
+  get frames() { return F.finished; },
+  get lastFrameMs() { return F.last ? F.last.ms : 0; },
+  // the last finished frame {scale, width, height, pixels, ms}; idle: nothing more to draw
+  get lastFrame() { return F.last && { ...F.last }; },
+  get idle() { return !F.inFlight && !F.scheduled && !nextScale(); },
+  onFrame: null,   // called with each finished frame's {scale, width, height, pixels, ms}
+  get framesStarted() { return F.started; },
+  get maxFramesInFlight() { return F.maxInFlight; },
+  // the interactive frame time (tests set 0: every interactive frame at the smallest scale)
+  get frameBudgetMs() { return F.budgetMs; },
+  set frameBudgetMs(ms) { F.budgetMs = ms; },
   state: () => ({ values: clone(S.values), camera: clone(S.camera), scale: S.scale, view: S.values.view }),
   saveMessage,
   setValue: (path, v) => setValue(path, v, 'api'),
@@ -666,11 +762,11 @@ const api = {
     writeHash();
     requestRender();
   },
-  uniforms: () => computeUniforms(canvas.width, canvas.height),
-  // Draw now at the chosen scale and read every pixel back (gl.readPixels), rows flipped so
-  // row 0 is the top, as sdfray's images: {width, height, rgb: base64}.
+  uniforms: () => computeUniforms(...bufferSize(S.scale)),   // at the chosen scale
+  // Draw now at the chosen scale, wait for it and read every pixel back (gl.readPixels), rows
+  // flipped so row 0 is the top, as sdfray's images: {width, height, rgb: base64}.
   capture() {
-    const [w, h] = draw(S.scale);
+    const [w, h] = drawNow();
     const rgba = new Uint8Array(w * h * 4);
     gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, rgba);
     const rgb = new Uint8Array(w * h * 3);

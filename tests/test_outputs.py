@@ -295,3 +295,11 @@ def test_render_draws_progress_on_a_terminal_only(folder, capsys, monkeypatch):
     monkeypatch.setattr("sys.stderr", terminal)
     assert run(argv, capsys)[0] == 0
     assert f"rendering {W}x{H}" in terminal.getvalue()
+
+
+def test_quiet_turns_the_render_progress_off(folder, capsys, monkeypatch):
+    terminal = FakeTerminal()
+    monkeypatch.setattr("sys.stderr", terminal)
+    argv = ["render", "-q", "-o", "a.png", "--backend", "numpy", *SMALL]
+    assert run(argv, capsys)[0] == 0
+    assert terminal.getvalue() == ""

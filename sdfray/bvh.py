@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-LEAF_SIZE = 4  # instances per leaf
+LEAF_SIZE = 8  # instances per leaf: fewer levels, independent fetches within a leaf
 MAX_LEVELS = 30  # the search keeps one bit per level in a 32-bit int
 EMPTY = np.float32(1e18)  # the box of an empty leaf: farther than anything (squared: finite)
 TEXTURE_SHIFT = 12  # the data textures are 2^12 = 4096 texels wide: entry i is at

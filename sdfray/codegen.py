@@ -83,16 +83,16 @@ vec2 sceneInstances{j}(vec3 p) {{
     // the nearest copy: depth first through the BVH, nearer child first, skipping nodes
     // farther than the best so far (each copy counts at least its bounding ball's distance).
     // No stack: the tree is complete and in heap order, so one bit per level (farSide: the
-    // search at that level has moved on to the far child) says where to go back to.
+    // far child there is searched, or need not be) says where to go back to.
     vec2 best = vec2(1e30, 0.0);
     int bestSlot = -1;
     int n = 0;
     int level = 0;
     int farSide = 0;
+    float nodeDist = nodeDistance(u_inst{j}Nodes, 0, p);
     while (true) {{
         // a box holding p stays open while p is inside a copy: a deeper one may be in it
-        float boxDist = nodeDistance(u_inst{j}Nodes, n, p);
-        bool open = boxDist < best.x || boxDist <= 0.0;
+        bool open = nodeDist < best.x || nodeDist <= 0.0;
         if (open && level == u_inst{j}Levels) {{
             int base = (n - ((1 << level) - 1)) * INST_LEAF;
             for (int k = ZERO; k < INST_LEAF; k++) {{
@@ -109,10 +109,15 @@ vec2 sceneInstances{j}(vec3 p) {{
             }}
             open = false;
         }}
-        if (open) {{  // down to the nearer child
+        if (open) {{  // down to the nearer child; a far child already too far stays shut
             int c = 2 * n + 1;
-            n = nodeDistance(u_inst{j}Nodes, c + 1, p) < nodeDistance(u_inst{j}Nodes, c, p)
-                ? c + 1 : c;
+            float da = nodeDistance(u_inst{j}Nodes, c, p);
+            float db = nodeDistance(u_inst{j}Nodes, c + 1, p);
+            bool right = db < da;
+            float far = right ? da : db;
+            n = right ? c + 1 : c;
+            nodeDist = right ? db : da;
+            if (!(far < best.x || far <= 0.0)) farSide |= 1 << level;
             level++;
             continue;
         }}
@@ -124,6 +129,7 @@ vec2 sceneInstances{j}(vec3 p) {{
         if (level == 0) break;
         farSide |= 1 << (level - 1);
         n = (n & 1) == 1 ? n + 1 : n - 1;  // the sibling (left children are odd)
+        nodeDist = nodeDistance(u_inst{j}Nodes, n, p);
     }}
     return best;
 }}

@@ -14,6 +14,7 @@ runs once per pixel). Both are the same steps; only the combinations' names diff
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -105,6 +106,32 @@ class Program:
     params: tuple[Param, ...]       # the tree's Params, first use first
     primitives: int                 # how many leaves: getNormal unrolls small scenes
     instances: tuple[InstanceSet, ...] = ()
+
+
+#: instance sets of at most this many copies are lowered as an ordinary union of their copies:
+#: faster below this size on both an H100 and llvmpipe (benchmarks/instances.py)
+INLINE_INSTANCES = 32
+
+
+def copies_as_union(shape: SDF, data) -> SDF:
+    """The copies of an instances node written out as the tree they stand for: each scaled,
+    turned (axis and angle of its quaternion), moved and coloured, then a union of them all."""
+    from .scene.operators import union
+
+    copies = []
+    for i in range(len(data)):
+        s = shape.scale(float(data.scales[i])) if data.scales[i] != 1.0 else shape
+        if data.rotations is not None:
+            x, y, z, w = (float(v) for v in data.rotations[i])
+            axis_length = math.sqrt(x * x + y * y + z * z)
+            if axis_length > 1e-12:
+                angle = math.degrees(2.0 * math.atan2(axis_length, w))
+                s = s.rotate(angle, (x / axis_length, y / axis_length, z / axis_length))
+        s = s.translate(tuple(float(v) for v in data.positions[i]))
+        if data.colors is not None:
+            s = s.material(color=tuple(float(v) for v in data.colors[i]))
+        copies.append(s)
+    return copies[0] if len(copies) == 1 else union(*copies)
 
 
 #: the last few trees lowered, by identity: a frame asks for the same tree's Program several
@@ -213,13 +240,17 @@ class _Lowering:
 
     def instances(self, node: SDF, p: Slot, mat_id: int) -> Slot:
         """The copied shape becomes a Function of its own (lowered with this material table);
-        the copies' arrays become a BVH; per-instance colours become materials."""
+        the copies' arrays become a BVH; per-instance colours become materials. A few copies
+        are faster written out as an ordinary union (measured: README "Large scenes")."""
+        data = node.args["data"]
+        inline = node.args.get("inline")
+        if inline or (inline is None and len(data) <= INLINE_INSTANCES):
+            return self.node(copies_as_union(node.children[0], data), p, mat_id)
         sub = _Lowering(self.materials)
         result = sub.node(node.children[0], P, mat_id)
         if sub.instance_sets:
             raise TypeError("instances of instances are not supported")
         shape = Function(SDF_ALGEBRA, tuple(sub.steps), result.name)
-        data = node.args["data"]
         ids = None
         if data.colors is None:
             used = {s.material for s in sub.steps if s.kind == "leaf"}

@@ -75,7 +75,8 @@ def test_rotated_scaled_boxes_match_the_inline_union():
 
 def test_far_points_and_points_inside_are_exact_and_ties_are_stable():
     pos = np.array([[0.0, 0, 0], [0.0, 0, 0], [3.0, 0, 0]])  # two identical copies: a tie
-    scene = sr.Scene(sr.spheres(pos, [1.0, 1.0, 0.5], colors=[(1, 0, 0), (0, 1, 0), (0, 0, 1)]))
+    scene = sr.Scene(sr.spheres(pos, [1.0, 1.0, 0.5], colors=[(1, 0, 0), (0, 1, 0), (0, 0, 1)],
+                                 inline=False))
     pts = np.array([[0.0, 0, 0], [50.0, 0, 0], [0, 0, -1e3], [3.0, 0.2, 0]])
     np.testing.assert_allclose(scene.distance(pts), [-1.0, 46.5, 999.0, -0.3], atol=1e-4)
     ids = scene.material_at(pts)
@@ -133,7 +134,7 @@ def test_the_shader_is_the_same_for_ten_and_ten_thousand_copies():
     sources = set()
     for n in (10, 10_000):
         pos, rad = cloud(n)
-        compiled = codegen.compile_sdf(sr.spheres(pos, rad) | sr.plane(y=-3))
+        compiled = codegen.compile_sdf(sr.spheres(pos, rad, inline=False) | sr.plane(y=-3))
         sources.add(codegen.compose(compiled, "compute"))
     assert len(sources) == 1
 
@@ -142,7 +143,7 @@ def test_the_shader_is_the_same_for_ten_and_ten_thousand_copies():
 def test_instance_shaders_compile_as_glsl_430_and_es_300(tmp_path, entry, stage):
     pos, rad = cloud(20)
     tree = sr.instances(sr.torus(0.5, 0.1).rotate(30, "x"), pos, rotations=quaternions(20),
-                        scales=rad) | sr.plane(y=-3)  # fmt: skip
+                        scales=rad, inline=False) | sr.plane(y=-3)  # fmt: skip
     path = tmp_path / f"instances.{stage}"
     path.write_text(codegen.compose(codegen.compile_sdf(tree), entry))
     glslang_check(path)
@@ -155,7 +156,7 @@ def test_instances_draw_the_inline_unions_picture(gl, n):
     palette = np.array([[0.8, 0.3, 0.1], [0.2, 0.5, 0.8]])
     colours = palette[np.arange(n) % 2]
     floor = sr.plane(y=-2.6).material(color="#bbbbbb")
-    inst = sr.Scene(sr.spheres(pos, rad, colors=colours) | floor, camera=CAM)
+    inst = sr.Scene(sr.spheres(pos, rad, colors=colours, inline=False) | floor, camera=CAM)
     inline = sr.Scene(sr.union(*[
         sr.sphere(float(r)).translate(tuple(map(float, p))).material(color=tuple(map(float, c)))
         for p, r, c in zip(pos, rad, colours)]) | floor, camera=CAM)  # fmt: skip
@@ -168,11 +169,32 @@ def test_instances_draw_the_inline_unions_picture(gl, n):
 def test_gl_and_numpy_agree_on_instances(gl):
     pos, _ = cloud(30, seed=9, spread=1.8)
     inst = sr.instances(sr.rounded_box(0.6, 0.1), pos, rotations=quaternions(30, seed=3),
-                        scales=0.7, colors=[(0.9, 0.6, 0.2)] * 30)  # fmt: skip
+                        scales=0.7, colors=[(0.9, 0.6, 0.2)] * 30, inline=False)  # fmt: skip
     scene = sr.Scene(inst | sr.plane(y=-2.4), camera=CAM)
     a = gl.render(scene, 48, 27)
     b = scene.render(48, 27, backend="numpy")
     assert psnr(a, b) >= 40.0, psnr(a, b)
+
+
+def test_a_few_copies_become_an_ordinary_union_and_draw_the_same_picture():
+    from sdfray.program import INLINE_INSTANCES
+
+    pos, _ = cloud(12, seed=11, spread=1.8)
+    q, colours = quaternions(12, seed=5), np.tile([[0.2, 0.6, 0.9]], (12, 1))
+    shape = sr.capped_torus(200, 0.4, 0.1)
+    auto = sr.instances(shape, pos, rotations=q, scales=0.8, colors=colours)
+    data = sr.instances(shape, pos, rotations=q, scales=0.8, colors=colours, inline=False)
+    assert 12 <= INLINE_INSTANCES
+    assert not codegen.compile_sdf(auto).program.instances  # written out: no data
+    assert len(codegen.compile_sdf(data).program.instances) == 1
+    big = sr.spheres(*cloud(INLINE_INSTANCES + 1))
+    assert len(codegen.compile_sdf(big).program.instances) == 1  # past the limit: data
+    pts = RNG.uniform(-3, 3, (3000, 3))
+    np.testing.assert_allclose(sr.Scene(auto).distance(pts), sr.Scene(data).distance(pts),
+                               atol=2e-5)  # fmt: skip
+    a = sr.Scene(auto, camera=CAM).render(48, 27, backend="numpy")
+    b = sr.Scene(data, camera=CAM).render(48, 27, backend="numpy")
+    assert psnr(a, b) >= 45.0, psnr(a, b)
 
 
 # ---- bad input ----------------------------------------------------------------------------
@@ -202,7 +224,7 @@ def test_unbounded_shapes_need_a_radius_and_json_and_viewer_refuse():
     with pytest.raises(sr.SceneError, match="give radius="):
         sr.instances(sr.plane(), [[0, 0, 0]])
     sr.instances(sr.sphere(1).repeat(3), [[0, 0, 0]], radius=10.0)  # given: accepted
-    scene = sr.Scene(sr.spheres([[0, 0, 0]], 1.0))
+    scene = sr.Scene(sr.spheres([[0, 0, 0]], 1.0, inline=False))
     with pytest.raises(sr.SceneError, match="cannot be saved as JSON yet"):
         scene.to_json()
     from sdfray.viewer.payload import scene_payload

@@ -126,13 +126,14 @@ def _colors(x, n: int) -> np.ndarray | None:
 
 
 def instances(shape, positions, *, rotations=None, scales=None, colors=None, k=0.0,
-              radius=None) -> SDF:
+              radius=None, inline=None) -> SDF:
     """N copies of `shape`, copy i moved to positions[i] (N, 3), turned by rotations[i] (unit
     quaternions x, y, z, w; optional), scaled by scales[i] (optional; one number for all), and
     coloured colors[i] (linear RGB (N, 3) or one colour; optional: the shape's own material).
     The copies are combined by a hard union. `radius` overrides the radius of the ball about
     the shape's origin that holds it (found from the shape tree; needed only where it is
-    unbounded or unknown)."""
+    unbounded or unknown). inline: None chooses (a few copies are written out as an ordinary
+    union, which is faster; more become data), True or False forces one way."""
     shape = require_sdf(shape, "instances.shape")
     if isinstance(k, Param) or float(check_number(k, "instances.k", nonnegative=True)) > 0.0:
         raise SceneError("smooth unions of instances are not supported yet (k must be 0)",
@@ -147,15 +148,18 @@ def instances(shape, positions, *, rotations=None, scales=None, colors=None, k=0
     if not math.isfinite(r):
         raise SceneError("the shape is unbounded or its size is not known; give radius= (the "
                          "radius of a ball about its origin that holds it)", "instances.shape")
-    return SDF("instances", {"data": data, "radius": r}, (shape,))
+    if inline not in (None, True, False):
+        raise SceneError(f"must be None, True or False, got {inline!r}", "instances.inline")
+    return SDF("instances", {"data": data, "radius": r, "inline": inline}, (shape,))
 
 
-def spheres(centers, radii=1.0, *, colors=None) -> SDF:
+def spheres(centers, radii=1.0, *, colors=None, inline=None) -> SDF:
     """Spheres at centers (N, 3) with radii (N,) or one radius: the molecule and particle case
     (instances of a unit sphere, scaled)."""
     from .primitives import sphere
 
-    return instances(sphere(1.0), centers, scales=radii, colors=colors, radius=1.0)
+    return instances(sphere(1.0), centers, scales=radii, colors=colors, radius=1.0,
+                     inline=inline)
 
 
 _register(OpSpec("instances", "instances", instances))

@@ -1,0 +1,219 @@
+"""Large scenes: frame and compile time against the number of instances, three peers in one run.
+
+    python -m benchmarks.instances                 # GPU sizes: 1920x1080, N = 10 .. 10^6
+    python -m benchmarks.instances --cpu           # llvmpipe: 640x360, N = 10 .. 10^4
+
+The scene is a sphere field over a floor with one point light and every technique of the
+chapter on (normals, diffuse, specular, soft shadows, AO, fog), at constant density: the spheres
+fill the same slab whatever N is, their radius shrinking as N^(-1/3).
+  pruned   sdfray's instances: the BVH in two textures, searched per distance evaluation
+  brute    the same textures, every copy visited (no pruning): the shader's search replaced
+           by a loop over all slots
+  inline   today's expression path: a union of N translated spheres (only where it compiles
+           in reasonable time)
+Frame time is the median GPU time of the compute shader (GL timer queries on NVIDIA, the wall
+clock around glFinish on llvmpipe); compile time is the wall time of the first build and draw.
+Writes benchmarks/results/<machine>-instances.{json,md}, and a plot in docs/images/ where
+matplotlib is installed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+import sdfray as sr
+from sdfray import codegen
+from sdfray.bench import time_gl
+from sdfray.render.gl import GLRenderer
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "benchmarks" / "results"
+IMAGES = ROOT / "docs" / "images"
+SLAB = (12.0, 1.5, 12.0)  # the field's extent (x, y, z); the floor is at y = 0
+FILL = 0.15  # fraction of the slab's volume inside spheres
+
+
+def field(n: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    pos = rng.uniform(-0.5, 0.5, (n, 3)) * SLAB + (0.0, SLAB[1] / 2 + 0.05, 0.0)
+    r = (FILL * np.prod(SLAB) / n * 3 / (4 * np.pi)) ** (1 / 3)
+    return pos, np.full(n, r)
+
+
+def scene_of(tree) -> sr.Scene:
+    return sr.Scene(tree | sr.plane(y=0).material(color="#b0b0b0"),
+                    camera=sr.Camera(position=(0, 7, 13), target=(0, 0.5, 0), fov=50),
+                    lights=[sr.PointLight(position=(6, 10, 6), intensity=1.2)],
+                    fog=sr.Fog(0.02, (0.7, 0.75, 0.8)))  # fmt: skip
+
+
+BRUTE_SEARCH = """vec2 sceneInstances0(vec3 p) {
+    vec2 best = vec2(1e30, 0.0);
+    int slots = (1 << u_inst0Levels) * INST_LEAF;
+    for (int slot = ZERO; slot < slots; slot++) {
+        vec4 a = fetchTexel(u_inst0Data, 2 * slot);
+        if (a.w == 0.0) continue;
+        vec4 b = fetchTexel(u_inst0Data, 2 * slot + 1);
+        vec2 d = instanceShape0(instanceLocal(a, b, p));
+        float dist = max(d.x * a.w, length(p - a.xyz) - a.w * u_inst0Radius);
+        if (dist < best.x) best = vec2(dist, b.w < 0.0 ? d.y : b.w);
+    }
+    return best;
+}
+"""
+
+
+def brute(compiled: codegen.CompiledScene) -> codegen.CompiledScene:
+    """The same scene with the BVH search replaced by a visit of every slot."""
+    glsl = re.sub(r"vec2 sceneInstances0\(vec3 p\) \{.*?\n\}\n", BRUTE_SEARCH, compiled.glsl,
+                  count=1, flags=re.S)  # fmt: skip
+    assert glsl != compiled.glsl
+    return codegen.CompiledScene(glsl, compiled.materials, compiled.params, compiled.program)
+
+
+def measure(r: GLRenderer, scene, compiled, size, repeats) -> dict:
+    w, h = size
+    t0 = time.perf_counter()
+    frame = r.prepare(scene, w, h, mode="compute", compiled=compiled)
+    frame.draw(0)
+    r.ctx.finish()
+    compile_s = time.perf_counter() - t0
+    times = [time_gl(r.ctx, lambda: frame.draw(0)) for _ in range(repeats)]
+    # a frame of several seconds can make the driver's timer query read 0: no number then
+    ms = statistics.median(times) if min(times) > 0 else None
+    return {"ms": ms, "compile_s": compile_s,
+            "image": frame.read(0)[:, :, :3].copy()}  # fmt: skip
+
+
+def run(ns, size, inline_max, brute_max, repeats) -> dict:
+    r = GLRenderer.shared()
+    out = {"renderer": r.info["renderer"], "version": r.info["version"], "size": list(size),
+           "runs": []}  # fmt: skip
+    print(f"{out['renderer']}  {size[0]}x{size[1]}", flush=True)
+    for n in ns:
+        pos, rad = field(n)
+        t0 = time.perf_counter()
+        scene = scene_of(sr.spheres(pos, rad, inline=False))  # the data path, whatever N
+        compiled = codegen.compile_sdf(scene.sdf)
+        build_s = time.perf_counter() - t0
+        peers = {"pruned": (scene, compiled)}
+        if n <= brute_max:
+            peers["brute"] = (scene, brute(compiled))
+        if n <= inline_max:
+            tree = sr.union(*[sr.sphere(float(rr)).translate(tuple(map(float, p)))
+                              for p, rr in zip(pos, rad)]) if n > 1 else sr.sphere(float(rad[0]))
+            inline = scene_of(tree)
+            peers["inline"] = (inline, codegen.compile_sdf(inline.sdf))
+        images = {}
+        for peer, (s, c) in peers.items():
+            m = measure(r, s, c, size, repeats)
+            images[peer] = m.pop("image")
+            row = {"n": n, "peer": peer, **m,
+                   "scene_build_s": build_s if peer != "inline" else None}
+            if peer != "pruned":
+                row["psnr_vs_pruned"] = _psnr(images["pruned"], images[peer])
+            out["runs"].append(row)
+            extra = f"  [{row['psnr_vs_pruned']:.1f} dB]" if "psnr_vs_pruned" in row else ""
+            ms = "timer failed" if m["ms"] is None else f"{m['ms']:.2f} ms"
+            print(f"  N={n:>8}  {peer:<7} {ms:>13}  compile {m['compile_s']:6.2f} s{extra}",
+                  flush=True)  # fmt: skip
+        if n == ns[-1] or n == 10_000:
+            from PIL import Image
+
+            Image.fromarray(images["pruned"]).save(RESULTS / f"instances-{n}.png")
+    return out
+
+
+def _psnr(a, b) -> float:
+    mse = np.mean((a.astype(np.float64) - b.astype(np.float64)) ** 2)
+    return float("inf") if mse == 0 else float(10 * np.log10(255.0**2 / mse))
+
+
+def table(results) -> str:
+    lines = [f"# Instances: {results['renderer']}", "",
+             f"{results['version']}; {results['size'][0]}x{results['size'][1]}, sphere field, "
+             "all six techniques on; ms of GPU time per frame (compile s)", "",
+             "| N | pruned | brute force | inline | BVH build + lowering |",
+             "|---|---|---|---|---|"]
+    by = {(x["n"], x["peer"]): x for x in results["runs"]}
+    for n in sorted({x["n"] for x in results["runs"]}):
+        cells = []
+        for peer in ("pruned", "brute", "inline"):
+            x = by.get((n, peer))
+            if x is None:
+                cells.append("–")
+            else:
+                ms = "timer failed" if x["ms"] is None else f"{x['ms']:.2f}"
+                cells.append(f"{ms} ({x['compile_s']:.2f} s)")
+        cells.append(f"{by[(n, 'pruned')]['scene_build_s'] * 1e3:.0f} ms")
+        lines.append(f"| {n:,} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def plot(results, name) -> None:
+    try:
+        import matplotlib
+    except ImportError:
+        return
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    for peer in ("pruned", "brute", "inline"):
+        pts = [(x["n"], x["ms"], x["compile_s"]) for x in results["runs"]
+               if x["peer"] == peer and x["ms"] is not None]  # fmt: skip
+        if pts:
+            ns, ms, cs = zip(*pts)
+            axes[0].plot(ns, ms, marker="o", label=peer)
+            axes[1].plot(ns, cs, marker="o", label=peer)
+    axes[0].set(xscale="log", yscale="log", xlabel="instances", ylabel="ms per frame",
+                title=f"frame time, {results['size'][0]}x{results['size'][1]}")
+    axes[1].set(xscale="log", yscale="log", xlabel="instances", ylabel="s",
+                title="compile time (first build and draw)")
+    for ax in axes:
+        ax.legend(fontsize=8)
+    fig.suptitle(results["renderer"], fontsize=9)
+    fig.tight_layout()
+    IMAGES.mkdir(parents=True, exist_ok=True)
+    fig.savefig(IMAGES / f"instances-{name}.png", dpi=90)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cpu", action="store_true", help="llvmpipe sizes: 640x360, N <= 10^4")
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--report", metavar="JSON", help="rewrite the table and plot of a results file")
+    args = ap.parse_args(argv)
+    if args.report:
+        path = Path(args.report)
+        results = json.loads(path.read_text())
+        path.with_suffix(".md").write_text(table(results))
+        plot(results, path.stem.removesuffix("-instances"))
+        print(table(results))
+        return 0
+    if args.cpu:
+        results = run([10, 100, 1000, 10_000], (640, 360), 100, 1000, args.repeats)
+    else:
+        results = run([10, 100, 1000, 10_000, 100_000, 1_000_000], (1920, 1080), 1000, 10_000,
+                      args.repeats)  # fmt: skip
+    name = re.sub(r"[^a-z0-9]+", "-", results["renderer"].lower().split("/")[0]).strip("-")
+    if "llvmpipe" in name:
+        name = "cpu-llvmpipe-2core"
+    RESULTS.mkdir(parents=True, exist_ok=True)
+    (RESULTS / f"{name}-instances.json").write_text(json.dumps(results, indent=1))
+    (RESULTS / f"{name}-instances.md").write_text(table(results))
+    plot(results, name)
+    print(table(results))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -95,7 +95,9 @@ vec2 sceneInstances{j}(vec3 p) {{
         bool open = nodeDist < best.x || nodeDist <= 0.0;
         if (open && level == u_inst{j}Levels) {{
             int base = (n - ((1 << level) - 1)) * INST_LEAF;
-            for (int k = ZERO; k < INST_LEAF; k++) {{
+            // a constant bound: unrolled, so Mesa's llvmpipe does not count these iterations
+            // against its cap on loop iterations per outermost loop (65535)
+            for (int k = 0; k < INST_LEAF; k++) {{
                 int slot = base + k;
                 vec4 a = fetchTexel(u_inst{j}Data, 2 * slot);
                 if (a.w == 0.0) break;  // empty slots end a leaf

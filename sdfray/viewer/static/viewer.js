@@ -184,12 +184,13 @@ function bufferSize(scale) {
 // ---- frames: adaptive resolution, one frame in flight -------------------------------------
 // A change (a drag, the wheel, a slider, a key) renders at the largest scale of LADDER, up to
 // the chosen scale S.scale, whose frame time fits the budget, so interaction stays at >= 10
-// frames/s even on a CPU rasteriser; when nothing changes the next frames refine one step at a
-// time up to S.scale. The GPU draws one frame at a time: input meanwhile only marks the state
+// frames/s even on a CPU rasteriser; when nothing changes the next frames refine up to S.scale
+// (see nextScale). The GPU draws one frame at a time: input meanwhile only marks the state
 // dirty and the next frame draws the newest state, so stale frames never queue up.
 const LADDER = [1, 1 / 2, 1 / 4, 1 / 8, 1 / 16];
 const FIRST_SCALE = 1 / 4;        // nothing measured yet: a cheap first frame measures the machine
 const WHEEL_MS = 250;             // a wheel turn counts as interaction this long
+const REFINE_SHARE = 1 / 8;
 const F = {
   budgetMs: 100,                  // an interactive frame's time: 10 frames/s
   times: new Map(),               // scale -> its last frame (as `last`)
@@ -221,12 +222,15 @@ function interactiveScale() {
   return ladder.find((s) => predictMs(s) <= F.budgetMs) ?? ladder[ladder.length - 1];
 }
 
-// The scale of the next frame, or 0 when the picture on screen is current and sharp.
+// The scale of the next frame, or 0 when the picture on screen is current and sharp. Idle, the
+// picture sharpens one step a frame through the steps that cost at most REFINE_SHARE of the
+// chosen scale's frame (a quarter of its size and below: together they delay it by about 7%;
+// half its size would cost 25%), then draws the chosen scale.
 function nextScale() {
   if (F.dirty) return interactiveScale();
   if (interacting() || F.shownScale >= S.scale) return 0;
-  const finer = targetLadder().filter((s) => s > F.shownScale);
-  return Math.max(finer[finer.length - 1], interactiveScale());
+  const steps = targetLadder().filter((s) => s > F.shownScale && (s === S.scale || (s / S.scale) ** 2 <= REFINE_SHARE));
+  return Math.max(steps[steps.length - 1], interactiveScale());
 }
 
 function requestRender() {

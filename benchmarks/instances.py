@@ -126,9 +126,7 @@ def run(ns, size, inline_max, brute_max, repeats) -> dict:
             print(f"  N={n:>8}  {peer:<7} {ms:>13}  compile {m['compile_s']:6.2f} s{extra}",
                   flush=True)  # fmt: skip
         if n == ns[-1] or n == 10_000:
-            from PIL import Image
-
-            Image.fromarray(images["pruned"]).save(RESULTS / f"instances-{n}.png")
+            out.setdefault("pictures", {})[n] = images["pruned"]
     return out
 
 
@@ -208,6 +206,10 @@ def main(argv=None) -> int:
     if "llvmpipe" in name:
         name = "cpu-llvmpipe-2core"
     RESULTS.mkdir(parents=True, exist_ok=True)
+    from PIL import Image
+
+    for n, picture in results.pop("pictures", {}).items():
+        Image.fromarray(picture).save(RESULTS / f"{name}-instances-{n}.png")
     (RESULTS / f"{name}-instances.json").write_text(json.dumps(results, indent=1))
     (RESULTS / f"{name}-instances.md").write_text(table(results))
     plot(results, name)

@@ -79,17 +79,29 @@ def _statements(step: Step, algebra: Algebra) -> list[str]:
 
 
 INSTANCE_SEARCH = """\
+// the slot that was nearest at the last evaluation: a ray moves a little between two, so its
+// leaf is searched first and gives a close bound (a hint only: the search stays complete)
+int inst{j}Hint = -1;
+
 vec2 sceneInstances{j}(vec3 p) {{
     // the nearest copy: depth first through the BVH, nearer child first, skipping nodes
     // farther than the best so far (each copy counts at least its bounding ball's distance).
     // No stack: the tree is complete and in heap order, so one bit per level (farSide: the
-    // far child there is searched, or need not be) says where to go back to.
+    // far child there is searched, or need not be) says where to go back to. Starting at the
+    // hint's leaf, going back up visits every sibling subtree on its way to the root: the
+    // whole tree.
     vec2 best = vec2(1e30, 0.0);
     int bestSlot = -1;
     int n = 0;
     int level = 0;
     int farSide = 0;
-    float nodeDist = nodeDistance(u_inst{j}Nodes, 0, p);
+    float nodeDist = -1.0;  // the hint's leaf is searched whatever its distance
+    if (inst{j}Hint >= 0 && u_inst{j}Levels > 0) {{
+        level = u_inst{j}Levels;
+        n = (1 << level) - 1 + inst{j}Hint / INST_LEAF;
+    }} else {{
+        nodeDist = nodeDistance(u_inst{j}Nodes, 0, p);
+    }}
     while (true) {{
         // a box holding p stays open while p is inside a copy: a deeper one may be in it
         bool open = nodeDist < best.x || nodeDist <= 0.0;
@@ -99,14 +111,18 @@ vec2 sceneInstances{j}(vec3 p) {{
             // against its cap on loop iterations per outermost loop (65535)
             for (int k = 0; k < INST_LEAF; k++) {{
                 int slot = base + k;
-                vec4 a = fetchTexel(u_inst{j}Data, 2 * slot);
-                if (a.w == 0.0) break;  // empty slots end a leaf
-                vec4 b = fetchTexel(u_inst{j}Data, 2 * slot + 1);
-                vec2 d = instanceShape{j}(instanceLocal(a, b, p));
-                float dist = max(d.x * a.w, length(p - a.xyz) - a.w * u_inst{j}Radius);
-                if (dist < best.x || (dist == best.x && slot < bestSlot)) {{
-                    best = vec2(dist, b.w < 0.0 ? d.y : b.w);
-                    bestSlot = slot;
+                vec4 a = fetchTexel(u_inst{j}Data, 2 * slot);  // no break: the loads overlap
+                float ball = length(p - a.xyz) - a.w * u_inst{j}Radius;
+                // a copy counts at least its ball's distance: one beyond the best cannot win
+                // (scale 0 marks an empty slot)
+                if (a.w > 0.0 && ball <= best.x) {{
+                    vec4 b = fetchTexel(u_inst{j}Data, 2 * slot + 1);
+                    vec2 d = instanceShape{j}(instanceLocal(a, b, p));
+                    float dist = max(d.x * a.w, ball);
+                    if (dist < best.x || (dist == best.x && slot < bestSlot)) {{
+                        best = vec2(dist, b.w < 0.0 ? d.y : b.w);
+                        bestSlot = slot;
+                    }}
                 }}
             }}
             open = false;
@@ -133,6 +149,7 @@ vec2 sceneInstances{j}(vec3 p) {{
         n = (n & 1) == 1 ? n + 1 : n - 1;  // the sibling (left children are odd)
         nodeDist = nodeDistance(u_inst{j}Nodes, n, p);
     }}
+    inst{j}Hint = bestSlot;
     return best;
 }}
 """

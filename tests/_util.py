@@ -87,3 +87,24 @@ class Pinhole:
         """(column, row) of the pixel whose square holds the image of a world point."""
         col, row = self.project(point)
         return math.floor(col + 0.5), math.floor(row + 0.5)
+
+
+def run_cli(argv, capsys):
+    """sdfray.cli.main(argv) -> (exit code, stdout, stderr); argparse's exits count as exit
+    codes."""
+    from sdfray import cli
+
+    try:
+        code = cli.main(argv)
+    except SystemExit as e:
+        code = e.code
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def one_line_error(err: str) -> str:
+    """The one line a user mistake prints (no traceback), or a failed test."""
+    lines = err.splitlines()
+    assert len(lines) == 1, f"expected one line on stderr, got:\n{err}"
+    assert "Traceback" not in err
+    return lines[0]

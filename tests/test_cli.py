@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _util import one_line_error, run_cli
 
 import sdfray as sr
 from sdfray import cli
@@ -33,21 +34,7 @@ scene = sr.Scene(
 """
 
 
-def run(argv, capsys):
-    """main(argv) -> (exit code, stdout, stderr); argparse's exits count as exit codes."""
-    try:
-        code = cli.main(argv)
-    except SystemExit as e:
-        code = e.code
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def one_line_error(err: str) -> str:
-    lines = err.splitlines()
-    assert len(lines) == 1, f"expected one line on stderr, got:\n{err}"
-    assert "Traceback" not in err
-    return lines[0]
+run = run_cli
 
 
 @pytest.fixture

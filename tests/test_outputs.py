@@ -9,10 +9,11 @@ import os
 
 import numpy as np
 import pytest
+from _util import one_line_error, run_cli
 from PIL import Image
 
 import sdfray as sr
-from sdfray import cli, progress
+from sdfray import progress
 from sdfray.default_scene import default_scene
 from sdfray.library import quantize
 from sdfray.render import render_scene
@@ -24,19 +25,7 @@ SMALL = ["--size", f"{W}x{H}"]
 GAMMA = sr.Shading().gamma   # what the PNG is encoded with
 
 
-def run(argv, capsys):
-    try:
-        code = cli.main(argv)
-    except SystemExit as e:
-        code = e.code
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def one_line(err: str) -> str:
-    lines = err.splitlines()
-    assert len(lines) == 1 and "Traceback" not in err, err
-    return lines[0]
+run, one_line = run_cli, one_line_error
 
 
 def rgb_of(channels: dict) -> np.ndarray:

@@ -121,13 +121,7 @@ class GLRenderer:
         if len(frame.tiles) == 1:
             frame.draw(0)
             return frame.read(0)[:, :, :3]   # a view of the RGBA read-back: no CPU conversion
-        out = np.empty((height, width, 3), np.uint8)
-        for i, (x0, y0, tw, th) in enumerate(frame.tiles):
-            frame.draw(i)
-            out[y0 : y0 + th, x0 : x0 + tw] = frame.read(i)[:, :, :3]
-            if progress is not None:
-                progress((i + 1) / len(frame.tiles))
-        return out
+        return frame.draw_all(width, height, np.uint8, progress)
 
     def prepare(self, scene, width: int, height: int, *, view: str = "beauty",
                 mode: str = "auto", compiled: codegen.CompiledScene | None = None,
@@ -192,13 +186,7 @@ class GLRenderer:
         frame = self.prepare(scene, width, height, view=view, mode="fragment",
                              specialize=specialize)
         frame.dtype = "f4"
-        out = np.empty((height, width, 3), np.float32)
-        for i, (x0, y0, tw, th) in enumerate(frame.tiles):
-            frame.draw(i)
-            out[y0 : y0 + th, x0 : x0 + tw] = frame.read(i)[:, :, :3]
-            if progress is not None:
-                progress((i + 1) / len(frame.tiles))
-        return out
+        return frame.draw_all(width, height, np.float32, progress)
 
 
 class Frame:
@@ -209,6 +197,16 @@ class Frame:
 
     def __init__(self, renderer: GLRenderer, prog, mode: str, tiles: list):
         self.renderer, self.prog, self.mode, self.tiles = renderer, prog, mode, tiles
+
+    def draw_all(self, width: int, height: int, dtype, progress=None) -> np.ndarray:
+        """Every tile drawn and read into one (height, width, 3) image."""
+        out = np.empty((height, width, 3), dtype)
+        for i, (x0, y0, tw, th) in enumerate(self.tiles):
+            self.draw(i)
+            out[y0 : y0 + th, x0 : x0 + tw] = self.read(i)[:, :, :3]
+            if progress is not None:
+                progress((i + 1) / len(self.tiles))
+        return out
 
     def draw(self, i: int = 0) -> None:
         r, prog = self.renderer, self.prog

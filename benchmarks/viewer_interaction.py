@@ -1,11 +1,11 @@
 """How the live viewer feels while you drag: python -m benchmarks.viewer_interaction
 
 Serves the default scene (`sdfray view` with no file), opens it in Debian's headless Chromium
-(WebGL2 through SwiftShader, as the browser tests do) in a 1280x720 window (--page WxH) and,
-with Playwright's mouse:
+(WebGL2 through SwiftShader, as the browser tests do) in a 1280x720 and a 1920x1080 window
+(--pages) and, with Playwright's mouse:
 
-- orbit: drags the picture in circles for about 3 s;
-- slider: drags the fog density slider's thumb back and forth for about 3 s.
+- orbit: drags the picture around one circle in about 3 s;
+- slider: drags the fog density slider's thumb one way and the other in about 3 s.
 
 For each it reports the frames per second the page finished during the drag and the time from
 releasing the mouse to the first full-resolution frame, then writes
@@ -49,11 +49,13 @@ def wait_sharp(page):
     page.wait_for_function(SHARP, timeout=SETTLE_TIMEOUT)
 
 
-def drag(page, start, point_at, seconds) -> dict:
-    """Press at `start`, move to point_at(t) every MOVE_EVERY until `seconds` pass, release,
-    wait for the full-resolution frame; what the page recorded, summed up."""
+def drag(page, point_at, seconds) -> dict:
+    """Press at point_at(0), move to point_at(t) every MOVE_EVERY until `seconds` pass, end
+    where it started (the frame after release then costs what it did before: how long a frame
+    takes depends on the view), release, wait for the full-resolution frame; what the page
+    recorded, summed up."""
     m = page.mouse
-    m.move(*start)
+    m.move(*point_at(0))
     m.down()
     t0 = time.perf_counter()
     moves = 0
@@ -61,6 +63,7 @@ def drag(page, start, point_at, seconds) -> dict:
         m.move(*point_at(t))
         moves += 1
         time.sleep(max(0.0, MOVE_EVERY - (time.perf_counter() - t0 - t)))
+    m.move(*point_at(0))
     m.up()
     wait_sharp(page)
     log = page.evaluate("window.interactionLog")
@@ -83,13 +86,9 @@ def drag(page, start, point_at, seconds) -> dict:
 def orbit(page, seconds):
     box = page.locator("#canvas").bounding_box()
     cx, cy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
-    r = min(box["width"], box["height"]) / 4
-    return drag(
-        page,
-        (cx + r, cy),
-        lambda t: (cx + r * math.cos(2 * t), cy + r * math.sin(2 * t)),
-        seconds,
-    )
+    r = min(box["width"], box["height"]) / 8  # the camera's pitch stays inside its limits
+    turn = 2 * math.pi / seconds  # one circle
+    return drag(page, lambda t: (cx + r * math.cos(turn * t), cy + r * math.sin(turn * t)), seconds)
 
 
 def slider(page, seconds):
@@ -99,7 +98,20 @@ def slider(page, seconds):
     y = box["y"] + box["height"] / 2
     left, width = box["x"] + 4, box["width"] - 8
     at = lambda f: left + width * f  # noqa: E731
-    return drag(page, (at(0.3), y), lambda t: (at(0.3 + 0.25 * math.sin(3 * t)), y), seconds)
+    swing = 2 * math.pi / seconds  # one swing each way
+    return drag(page, lambda t: (at(0.3 + 0.25 * math.sin(swing * t)), y), seconds)
+
+
+def webgl_renderer(browser, url) -> str:
+    page = browser.new_page()
+    page.goto(url)
+    name = page.evaluate("""() => {
+        const gl = document.getElementById('canvas').getContext('webgl2');
+        const ext = gl.getExtension('WEBGL_debug_renderer_info');
+        return gl.getParameter(ext ? ext.UNMASKED_RENDERER_WEBGL : gl.RENDERER);
+    }""")
+    page.close()
+    return name
 
 
 def machine_name(renderer: str) -> str:
@@ -110,56 +122,64 @@ def machine_name(renderer: str) -> str:
     return re.sub(r"[^a-z0-9]+", "-", renderer.lower()).strip("-")[:60]
 
 
+def measure(browser, url, page_size: str, seconds: float) -> list[dict]:
+    """Both drags on a fresh page of this window size."""
+    w, h = (int(x) for x in page_size.lower().split("x"))
+    page = browser.new_page(viewport={"width": w, "height": h}, device_scale_factor=1)
+    page.goto(url)
+    page.wait_for_function("() => window.sdfray && window.sdfray.frames > 0")
+    wait_sharp(page)
+    page.evaluate(RECORD)
+    full = page.evaluate("window.sdfray.lastFrame")
+    rows = []
+    for name, run in (("orbit", orbit), ("slider", slider)):
+        r = run(page, seconds)
+        r.update(drag=name, page=page_size, canvas=f"{full['width']}x{full['height']}")
+        rows.append(r)
+        print(f"{page_size} {name}: {r['fps']:.1f} frames/s, sharp {r['settle_ms']:.0f} ms later")
+    page.close()
+    return rows
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=3.0, help="length of each drag")
-    ap.add_argument("--page", default="1280x720", metavar="WxH", help="the browser window")
+    ap.add_argument(
+        "--pages", default="1280x720,1920x1080", metavar="WxH,...", help="browser window sizes"
+    )
     ap.add_argument("--no-write", action="store_true", help="print the table only")
     args = ap.parse_args(argv)
-    w, h = (int(x) for x in args.page.lower().split("x"))
-    viewport = {"width": w, "height": h}
     from playwright.sync_api import sync_playwright
 
+    load = os.getloadavg()[0]  # other programs on the machine slow the CPU rasteriser down
     running = start_in_thread(Viewer(None), watch=False)
     rows = []
     try:
         with sync_playwright() as pw:
             browser = headless.launch(pw)
-            page = browser.new_page(viewport=viewport, device_scale_factor=1)
-            page.goto(running.url)
-            page.wait_for_function("() => window.sdfray && window.sdfray.frames > 0")
-            wait_sharp(page)
-            page.evaluate(RECORD)
-            renderer = page.evaluate("""() => {
-                const gl = document.getElementById('canvas').getContext('webgl2');
-                const ext = gl.getExtension('WEBGL_debug_renderer_info');
-                return gl.getParameter(ext ? ext.UNMASKED_RENDERER_WEBGL : gl.RENDERER);
-            }""")
-            size = page.evaluate("[window.sdfray.lastFrame.width, window.sdfray.lastFrame.height]")
-            for name, run in (("orbit", orbit), ("slider", slider)):
-                r = run(page, args.seconds)
-                rows.append((name, r))
-                print(f"{name}: {r['fps']:.1f} frames/s, sharp {r['settle_ms']:.0f} ms later")
+            renderer = webgl_renderer(browser, running.url)
+            for page_size in args.pages.split(","):
+                rows += measure(browser, running.url, page_size, args.seconds)
             browser.close()
     finally:
         running.stop()
 
     lines = [
-        f"Viewer interaction: default scene, {w}x{h} page, "
-        f"canvas {size[0]}x{size[1]} at full resolution",
-        f"WebGL renderer: {renderer}; {os.cpu_count()} CPUs; {platform.platform()}",
+        "Viewer interaction: the default scene in headless Chromium",
+        f"WebGL renderer: {renderer}; {os.cpu_count()} CPUs; {platform.platform()}; "
+        f"load average {load:.1f} before the run",
         "",
         f"Each drag lasts {args.seconds:g} s (mouse moves at 60 Hz). Targets: >= 10 frames/s "
         "while dragging, full resolution <= 3 s after release.",
         "",
-        "| drag | frames/s while dragging | mouse moves | scale while dragging | "
+        "| page (canvas) | drag | frames/s while dragging | mouse moves | scale while dragging | "
         "release -> full resolution | frames after release | frame times (status line) |",
-        "|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|",
     ]
-    for name, r in rows:
+    for r in rows:
         lines.append(
-            f"| {name} | {r['fps']:.1f} | {r['moves']} | {r['scale']} | "
-            f"{r['settle_ms'] / 1e3:.2f} s | {r['steps']} | {r['status']} |"
+            f"| {r['page']} ({r['canvas']}) | {r['drag']} | {r['fps']:.1f} | {r['moves']} | "
+            f"{r['scale']} | {r['settle_ms'] / 1e3:.2f} s | {r['steps']} | {r['status']} |"
         )
     text = "\n".join(lines) + "\n"
     print()

@@ -229,7 +229,8 @@ function interactiveScale() {
 function nextScale() {
   if (F.dirty) return interactiveScale();
   if (interacting() || F.shownScale >= S.scale) return 0;
-  const steps = targetLadder().filter((s) => s > F.shownScale && (s === S.scale || (s / S.scale) ** 2 <= REFINE_SHARE));
+  const cheap = (s) => s === S.scale || (s / S.scale) ** 2 <= REFINE_SHARE;
+  const steps = targetLadder().filter((s) => s > F.shownScale && cheap(s));
   return Math.max(steps[steps.length - 1], interactiveScale());
 }
 

@@ -71,8 +71,8 @@ def test_drag_draws_below_full_resolution_then_refines_to_the_undragged_picture(
     assert dragged[-1]["width"] == W // 16
     page.page.mouse.up()
     page.wait(SHARP)
-    # after release: one ladder step a frame up to a quarter of full resolution, then full
-    assert [f["scale"] for f in frame_log(page, len(dragged))] == [1 / 8, 1 / 4, 1]
+    # after release: a quarter of full resolution, then full resolution
+    assert [f["scale"] for f in frame_log(page, len(dragged))] == [1 / 4, 1]
     assert page.js("window.sdfray.lastFrame")["width"] == W
     shown = on_screen(page)
     assert shown.shape == (H, W, 3)

@@ -190,7 +190,7 @@ function bufferSize(scale) {
 const LADDER = [1, 1 / 2, 1 / 4, 1 / 8, 1 / 16];
 const FIRST_SCALE = 1 / 4;        // nothing measured yet: a cheap first frame measures the machine
 const WHEEL_MS = 250;             // a wheel turn counts as interaction this long
-const REFINE_SHARE = 1 / 8;
+const REFINE_SHARE = 1 / 8;        // the time a preview after a drag may take, of the sharp frame's
 const F = {
   budgetMs: 100,                  // an interactive frame's time: 10 frames/s
   times: new Map(),               // scale -> its last frame (as `last`)
@@ -222,16 +222,15 @@ function interactiveScale() {
   return ladder.find((s) => predictMs(s) <= F.budgetMs) ?? ladder[ladder.length - 1];
 }
 
-// The scale of the next frame, or 0 when the picture on screen is current and sharp. Idle, the
-// picture sharpens one step a frame through the steps that cost at most REFINE_SHARE of the
-// chosen scale's frame (a quarter of its size and below: together they delay it by about 7%;
-// half its size would cost 25%), then draws the chosen scale.
+// The scale of the next frame, or 0 when the picture on screen is current and sharp. Idle, a
+// coarse picture sharpens first to the largest step that costs at most REFINE_SHARE of the
+// chosen scale's frame (a quarter of its size: 1/16 of its time; half its size would delay the
+// sharp picture by a quarter), then to the chosen scale.
 function nextScale() {
   if (F.dirty) return interactiveScale();
   if (interacting() || F.shownScale >= S.scale) return 0;
-  const cheap = (s) => s === S.scale || (s / S.scale) ** 2 <= REFINE_SHARE;
-  const steps = targetLadder().filter((s) => s > F.shownScale && cheap(s));
-  return Math.max(steps[steps.length - 1], interactiveScale());
+  const preview = targetLadder().find((s) => s > F.shownScale && (s / S.scale) ** 2 <= REFINE_SHARE);
+  return Math.max(preview ?? S.scale, interactiveScale());
 }
 
 function requestRender() {

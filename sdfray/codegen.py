@@ -102,52 +102,60 @@ vec2 sceneInstances{j}(vec3 p) {{
     }} else {{
         nodeDist = nodeDistance(u_inst{j}Nodes, 0, p);
     }}
+    // two loops, so that the costly leaf search runs once per leaf reached, not once per
+    // node visited (lanes that run in step, on a GPU and in llvmpipe, wait less)
     while (true) {{
-        // a box holding p stays open while p is inside a copy: a deeper one may be in it
-        bool open = nodeDist < best.x || nodeDist <= 0.0;
-        if (open && level == u_inst{j}Levels) {{
-            int base = (n - ((1 << level) - 1)) * INST_LEAF;
-            // a constant bound: unrolled, so Mesa's llvmpipe does not count these iterations
-            // against its cap on loop iterations per outermost loop (65535)
-            for (int k = 0; k < INST_LEAF; k++) {{
-                int slot = base + k;
-                vec4 a = fetchTexel(u_inst{j}Data, 2 * slot);  // no break: the loads overlap
-                float ball = length(p - a.xyz) - a.w * u_inst{j}Radius;
-                // a copy counts at least its ball's distance: one beyond the best cannot win
-                // (scale 0 marks an empty slot)
-                if (a.w > 0.0 && ball <= best.x) {{
-                    vec4 b = fetchTexel(u_inst{j}Data, 2 * slot + 1);
-                    vec2 d = instanceShape{j}(instanceLocal(a, b, p));
-                    float dist = max(d.x * a.w, ball);
-                    if (dist < best.x || (dist == best.x && slot < bestSlot)) {{
-                        best = vec2(dist, b.w < 0.0 ? d.y : b.w);
-                        bestSlot = slot;
-                    }}
+        bool leaf = false;
+        while (true) {{  // to the next leaf worth searching, or to the end of the tree
+            // a box holding p stays open while p is inside a copy: a deeper one may be in it
+            bool open = nodeDist < best.x || nodeDist <= 0.0;
+            if (open && level == u_inst{j}Levels) {{
+                leaf = true;
+                break;
+            }}
+            if (open) {{  // down to the nearer child; a far child already too far stays shut
+                int c = 2 * n + 1;
+                float da = nodeDistance(u_inst{j}Nodes, c, p);
+                float db = nodeDistance(u_inst{j}Nodes, c + 1, p);
+                bool right = db < da;
+                float far = right ? da : db;
+                n = right ? c + 1 : c;
+                nodeDist = right ? db : da;
+                if (!(far < best.x || far <= 0.0)) farSide |= 1 << level;
+                level++;
+                continue;
+            }}
+            while (level > 0 && (farSide & (1 << (level - 1))) != 0) {{  // up past finished
+                farSide &= ~(1 << (level - 1));
+                n = (n - 1) / 2;
+                level--;
+            }}
+            if (level == 0) break;
+            farSide |= 1 << (level - 1);
+            n = (n & 1) == 1 ? n + 1 : n - 1;  // the sibling (left children are odd)
+            nodeDist = nodeDistance(u_inst{j}Nodes, n, p);
+        }}
+        if (!leaf) break;
+        int base = (n - ((1 << level) - 1)) * INST_LEAF;
+        // a constant bound: unrolled, so Mesa's llvmpipe does not count these iterations
+        // against its cap on loop iterations per outermost loop (65535)
+        for (int k = 0; k < INST_LEAF; k++) {{
+            int slot = base + k;
+            vec4 a = fetchTexel(u_inst{j}Data, 2 * slot);  // no break: the loads overlap
+            float ball = length(p - a.xyz) - a.w * u_inst{j}Radius;
+            // a copy counts at least its ball's distance: one beyond the best cannot win
+            // (scale 0 marks an empty slot)
+            if (a.w > 0.0 && ball <= best.x) {{
+                vec4 b = fetchTexel(u_inst{j}Data, 2 * slot + 1);
+                vec2 d = instanceShape{j}(instanceLocal(a, b, p));
+                float dist = max(d.x * a.w, ball);
+                if (dist < best.x || (dist == best.x && slot < bestSlot)) {{
+                    best = vec2(dist, b.w < 0.0 ? d.y : b.w);
+                    bestSlot = slot;
                 }}
             }}
-            open = false;
         }}
-        if (open) {{  // down to the nearer child; a far child already too far stays shut
-            int c = 2 * n + 1;
-            float da = nodeDistance(u_inst{j}Nodes, c, p);
-            float db = nodeDistance(u_inst{j}Nodes, c + 1, p);
-            bool right = db < da;
-            float far = right ? da : db;
-            n = right ? c + 1 : c;
-            nodeDist = right ? db : da;
-            if (!(far < best.x || far <= 0.0)) farSide |= 1 << level;
-            level++;
-            continue;
-        }}
-        while (level > 0 && (farSide & (1 << (level - 1))) != 0) {{  // up past finished levels
-            farSide &= ~(1 << (level - 1));
-            n = (n - 1) / 2;
-            level--;
-        }}
-        if (level == 0) break;
-        farSide |= 1 << (level - 1);
-        n = (n & 1) == 1 ? n + 1 : n - 1;  // the sibling (left children are odd)
-        nodeDist = nodeDistance(u_inst{j}Nodes, n, p);
+        nodeDist = 1e30;  // searched: the inner loop goes on from here
     }}
     inst{j}Hint = bestSlot;
     return best;

@@ -40,8 +40,19 @@ def load_scene(path: str | None) -> Scene:
     return _load_python(p)
 
 
+def _forget_shadowing_modules(folder: Path) -> None:
+    """A scene imports its neighbours by name: a module of the same name imported earlier from
+    elsewhere (another scene's helpers.py, in the same process) would stand in for them."""
+    for f in folder.glob("*.py"):
+        mod = sys.modules.get(f.stem)
+        mod_file = getattr(mod, "__file__", None)
+        if mod is not None and (mod_file is None or Path(mod_file).resolve() != f.resolve()):
+            del sys.modules[f.stem]
+
+
 def _load_python(p: Path) -> Scene:
     folder = str(p.resolve().parent)
+    _forget_shadowing_modules(Path(folder))
     sys.path.insert(0, folder)  # let a scene import its neighbours
     try:
         namespace = runpy.run_path(str(p), run_name="__sdfray_scene__")

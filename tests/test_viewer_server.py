@@ -307,3 +307,23 @@ def test_sdfray_view_prints_its_log_lines(tmp_path):
     finally:
         proc.terminate()
         proc.wait(10)
+
+
+def test_a_helper_module_of_another_scene_does_not_stand_in_for_this_ones(tmp_path):
+    """Two scenes in one process, each with its own helpers.py: the second sees its own
+    module and its edits are watched (a cached module of the same name once hid them)."""
+    for name in ("a", "b"):
+        (tmp_path / name).mkdir()
+        other = 'BALL = "#3060c0"\n'
+        (tmp_path / name / "helpers.py").write_text(HELPERS if name == "a" else other)
+        (tmp_path / name / "ball.py").write_text(SCENE)
+    first = Viewer(str(tmp_path / "a" / "ball.py"))
+    assert first.load()
+    second = Viewer(str(tmp_path / "b" / "ball.py"))  # "a" is not closed: its module stays
+    assert second.load()
+    assert str((tmp_path / "b" / "helpers.py").resolve()) in second.watched
+    colours = {tuple(c["value"]) for c in ctl.iter_controls(second.payload["controls"])
+               if c["path"].startswith("materials") and c["path"].endswith(".color")}
+    assert any(abs(c[2] - 0.5271) < 1e-3 for c in colours), colours
+    first.close()
+    second.close()

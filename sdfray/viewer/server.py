@@ -96,7 +96,7 @@ class Viewer:
         with self._lock:
             for mod in self._local_modules:  # a scene's helpers are re-imported fresh
                 sys.modules.pop(mod, None)
-            before = set(sys.modules)
+            before = dict(sys.modules)  # by identity: the loader may replace a module by name
             try:
                 scene = self._load()
                 compiled = codegen.compile_sdf(scene.sdf)
@@ -111,7 +111,8 @@ class Viewer:
                 log.debug("loading %s failed", self.name, exc_info=True)
                 return False
             finally:
-                self._track_modules(set(sys.modules) - before)
+                self._track_modules({n for n, m in list(sys.modules.items())
+                                     if before.get(n) is not m})
             self.version += 1
             self.reloads += 1
             payload["version"] = self.version

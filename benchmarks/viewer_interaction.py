@@ -167,7 +167,7 @@ def main(argv=None) -> int:
     lines = [
         "Viewer interaction: the default scene in headless Chromium",
         f"WebGL renderer: {renderer}; {os.cpu_count()} CPUs; {platform.platform()}; "
-        f"load average {load:.1f} before the run",
+        f"load average {load:.1f} before the run, {os.getloadavg()[0]:.1f} after",
         "",
         f"Each drag lasts {args.seconds:g} s (mouse moves at 60 Hz). Targets: >= 10 frames/s "
         "while dragging, full resolution <= 3 s after release.",

@@ -242,3 +242,13 @@ def test_cli_reports_a_bad_array_in_one_line(tmp_path):
     assert out.returncode == 2
     assert out.stderr.count("\n") == 1 and "instances.positions" in out.stderr, out.stderr
     assert not (tmp_path / "x.png").exists()
+
+
+def test_the_molecule_example_is_one_instance_set_of_twelve_thousand_atoms():
+    from sdfray.loader import load_scene
+
+    scene = load_scene("examples/large/molecule.py")
+    program = codegen.compile_sdf(scene.sdf).program
+    (atoms,) = program.instances
+    assert (atoms.bvh.index >= 0).sum() == 12_000
+    assert len(scene.materials()) == 1 + 4 + 1  # default, the four elements, the floor

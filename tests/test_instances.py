@@ -247,7 +247,9 @@ def test_cli_reports_a_bad_array_in_one_line(tmp_path):
 def test_the_molecule_example_is_one_instance_set_of_twelve_thousand_atoms():
     from sdfray.loader import load_scene
 
-    scene = load_scene("examples/large/molecule.py")
+    from pathlib import Path
+
+    scene = load_scene(str(Path(__file__).parents[1] / "examples" / "large" / "molecule.py"))
     program = codegen.compile_sdf(scene.sdf).program
     (atoms,) = program.instances
     assert (atoms.bvh.index >= 0).sum() == 12_000

@@ -22,7 +22,7 @@ import numpy as np
 from .bvh import BVH, build_bvh
 from .scene.material import DEFAULT_MATERIAL, Material
 from .scene.params import Param
-from .scene.sdf import SDF, deep_recursion
+from .scene.sdf import SDF, Scaled, deep_recursion
 
 
 @dataclass(frozen=True)
@@ -134,6 +134,64 @@ def copies_as_union(shape: SDF, data) -> SDF:
     return copies[0] if len(copies) == 1 else union(*copies)
 
 
+#: a hard union of more than this many moved copies of one shape becomes an instance set: the
+#: union written out is faster to draw on llvmpipe, but its compile time and the driver's memory
+#: grow with it (1,000 spheres: 37 s to compile on llvmpipe; 5,000 crashed its compiler)
+UNION_AS_INSTANCES = 500
+
+
+def union_operands(node: SDF) -> list[SDF]:
+    """The shapes of a chain of hard unions (`a | b | c ...`, any nesting), in order; found
+    without recursion, since a chain of thousands is as deep as it is long."""
+    out, stack = [], [node]
+    while stack:
+        n = stack.pop()
+        if n.op == "union" and not is_smooth(n.args["k"]):
+            stack.extend(reversed(n.children))
+        else:
+            out.append(n)
+    return out
+
+
+def copies_as_instances(shapes: list[SDF]) -> list[SDF]:
+    """The shapes with each large group of moved copies of one shape (and one material),
+    `shape.translate(offset)`, replaced by one instances node: a union of thousands of spheres
+    written in Python becomes scene data, as sr.spheres would make it."""
+    from .scene.errors import SceneError
+    from .scene.instances import instances
+
+    groups: dict[tuple, list[int]] = {}
+    for i, s in enumerate(shapes):
+        key = _copy_key(s)
+        if key is not None:
+            groups.setdefault(key, []).append(i)
+    replaced: dict[int, SDF | None] = {}
+    for (template, material), members in groups.items():
+        if len(members) <= UNION_AS_INSTANCES:
+            continue
+        offsets = [_moved(shapes[i]).args["offset"] for i in members]
+        try:
+            copies = instances(template, offsets, inline=False)
+        except SceneError:  # unbounded shapes stay as they are
+            continue
+        replaced[members[0]] = copies if material is None else copies.material(material)
+        replaced.update({i: None for i in members[1:]})
+    return [replaced.get(i, s) for i, s in enumerate(shapes) if replaced.get(i, s) is not None]
+
+
+def _moved(s: SDF) -> SDF:
+    return s.children[0] if s.op == "material" else s
+
+
+def _copy_key(s: SDF):
+    """(shape, material) of a moved copy `[material(]shape.translate(numbers)[)]`, else None."""
+    material = s.args["material"] if s.op == "material" else None
+    moved = _moved(s)
+    if moved.op != "translate" or any(isinstance(v, (Param, Scaled)) for v in moved.args["offset"]):
+        return None
+    return moved.children[0], material
+
+
 #: the last few trees lowered, by identity: a frame asks for the same tree's Program several
 #: times (codegen, the material table, the panel) and trees are never changed in place
 _RECENT: list[tuple[SDF, Program]] = []
@@ -209,6 +267,10 @@ class _Lowering:
             return self.step("leaf", spec.glsl, [p, *spec.pack(node.args)], "d", mat_id)
         if spec.kind == "material":
             return self.node(node.children[0], p, self.material_id(node.args["material"]))
+        if node.op == "union" and not is_smooth(node.args["k"]):
+            operands = union_operands(node)
+            if len(operands) > UNION_AS_INSTANCES:  # many copies of one shape: instance them
+                return self.union_of(copies_as_instances(operands), p, mat_id)
         if spec.kind == "combine":
             a = self.node(node.children[0], p, mat_id)
             b = self.node(node.children[1], p, mat_id)
@@ -221,6 +283,13 @@ class _Lowering:
         if spec.kind == "instances":
             return self.instances(node, p, mat_id)
         raise TypeError(f"cannot lower a {spec.kind!r} node ({node.op})")
+
+    def union_of(self, shapes: list[SDF], p: Slot, mat_id: int) -> Slot:
+        """A hard union of the shapes, folded left as `a | b | c` is."""
+        out = self.node(shapes[0], p, mat_id)
+        for s in shapes[1:]:
+            out = self.step("combine", "opUnion", [out, self.node(s, p, mat_id)], "d")
+        return out
 
     def domain(self, node: SDF, p: Slot, mat_id: int) -> Slot:
         """Map the point, evaluate the child there, correct the child's distance."""

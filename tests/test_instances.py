@@ -245,12 +245,53 @@ def test_cli_reports_a_bad_array_in_one_line(tmp_path):
 
 
 def test_the_molecule_example_is_one_instance_set_of_twelve_thousand_atoms():
-    from sdfray.loader import load_scene
-
     from pathlib import Path
+
+    from sdfray.loader import load_scene
 
     scene = load_scene(str(Path(__file__).parents[1] / "examples" / "large" / "molecule.py"))
     program = codegen.compile_sdf(scene.sdf).program
     (atoms,) = program.instances
     assert (atoms.bvh.index >= 0).sum() == 12_000
     assert len(scene.materials()) == 1 + 4 + 1  # default, the four elements, the floor
+
+
+def test_a_long_union_of_moved_copies_becomes_instances_with_the_same_field():
+    """`sr.union(*[shape.translate(p) for p in ...])` written in Python takes the data path:
+    a group of more than UNION_AS_INSTANCES copies of one shape and material becomes one
+    instance set (the shader stays small however long the union), with the same distances."""
+    from sdfray.program import UNION_AS_INSTANCES
+
+    n = UNION_AS_INSTANCES + 1
+    pos = np.random.default_rng(8).uniform(-2, 2, (2 * n, 3))
+    red = sr.Material(color=(1.0, 0.0, 0.0))
+    tree = sr.union(*[sr.sphere(0.05).translate(tuple(p)) for p in pos[:n]],
+                    *[sr.box(0.07).translate(tuple(p)).material(red) for p in pos[n:]],
+                    sr.plane(y=-3))  # fmt: skip
+    program = codegen.compile_sdf(tree).program
+    assert len(program.instances) == 2 and program.primitives == 1  # the plane stays code
+    pts = RNG.uniform(-3, 3, (3000, 3))
+    spheres = np.linalg.norm(pts[:, None] - pos[None, :n], axis=2) - 0.05
+    q = np.abs(pts[:, None] - pos[None, n:]) - 0.035
+    boxes = (np.linalg.norm(np.maximum(q, 0), axis=2) + np.minimum(q.max(axis=2), 0))
+    brute = np.minimum(np.minimum(spheres.min(axis=1), boxes.min(axis=1)), pts[:, 1] + 3)
+    scene = sr.Scene(tree)
+    np.testing.assert_allclose(scene.distance(pts), brute, atol=2e-5)
+    nearest_box = boxes.min(axis=1) < np.minimum(spheres.min(axis=1), pts[:, 1] + 3) - 1e-4
+    colours = np.array([scene.materials()[i].color for i in scene.material_at(pts)])
+    assert (colours[nearest_box] == (1.0, 0.0, 0.0)).all()
+    assert (colours[~nearest_box & (brute < 1.0)] != (1.0, 0.0, 0.0)).any(axis=1).all()
+
+
+@pytest.mark.gl
+def test_five_thousand_unioned_spheres_render_instead_of_crashing(tmp_path):
+    """Such a union once made a shader too large for llvmpipe's compiler (a segfault)."""
+    f = tmp_path / "line.py"
+    f.write_text("import sdfray as sr\n"
+                 "scene = sr.Scene(sr.union(*[sr.sphere(0.05).translate(x=i * 0.01)\n"
+                 "                            for i in range(5000)]))\n")  # fmt: skip
+    out = subprocess.run([sys.executable, "-m", "sdfray", "render", str(f), "-o",
+                          str(tmp_path / "line.png"), "--size", "32x18"],
+                         capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    assert (tmp_path / "line.png").exists()

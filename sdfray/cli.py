@@ -79,6 +79,9 @@ def add_scene_arguments(p: argparse.ArgumentParser) -> None:
         what = f"use {labels[name]}" if value else f"turn {labels[name]} off"
         p.add_argument(flag, dest=f"toggle_{name}", action="store_const", const=value,
                        default=None, help=what)
+    p.add_argument("--load-timeout", type=parse_seconds, default=30.0, metavar="SECONDS",
+                   help="give up on a scene file that takes longer to load (an endless loop, "
+                        "a wait for input; default: 30)")
     p.add_argument("--backend", default="gl",
                    choices=("gl", "gl-compute", "gl-fragment", "numpy", "auto"),
                    help="gl: OpenGL compute shader (fragment when GL < 4.3); numpy: no GL "
@@ -89,7 +92,7 @@ def scene_from_args(args):
     """Load SCENE and apply --params, --set and the toggles."""
     from .loader import load_scene
 
-    scene = load_scene(args.scene)
+    scene = load_scene(args.scene, timeout=getattr(args, "load_timeout", 30.0))
     if getattr(args, "params", None):
         from .viewfile import apply_view_file
 
@@ -109,17 +112,29 @@ def scene_from_args(args):
 def check_output(path: str, *, aovs=(), floats: bool = True) -> Path:
     """The output path, checked before any rendering: its folder exists and sdfray writes
     its format (floats=False: 8-bit pictures only) with the layers asked for."""
-    from .render.image import check_format
+    from .render.image import check_format, output_target
 
     out = Path(path)
-    if out.is_dir():
-        raise SceneError("is a folder; give a file name like out.png", str(out))
-    if not out.parent.exists():
-        raise SceneError(f"folder {str(out.parent)!r} does not exist", str(out))
-    if not out.parent.is_dir():
-        raise SceneError(f"{str(out.parent)!r} is not a folder", str(out))
+    if path == "-":   # stdout: a PNG
+        check_format(path, aovs=aovs, floats=floats)
+        return path
+    target = output_target(out)   # a folder, a device, a FIFO, a name too long: refused
+    if not target.parent.exists():
+        raise SceneError(f"folder {str(target.parent)!r} does not exist", str(out))
+    if not target.parent.is_dir():
+        raise SceneError(f"{str(target.parent)!r} is not a folder", str(out))
     check_format(out, aovs=aovs, floats=floats)
     return out
+
+
+def parse_seconds(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected seconds, got {text!r}") from None
+    if not 0 < v <= 86400:
+        raise argparse.ArgumentTypeError(f"must be above 0 and at most 86400, got {text!r}")
+    return v
 
 
 def parse_aovs(text: str) -> tuple[str, ...]:
@@ -139,7 +154,8 @@ def configure_render(p):
     add_scene_arguments(p)
     p.add_argument("-o", "--output", default=None,
                    help="image to write, in the format of its extension (.png .jpg .webp .tif "
-                        ".bmp; linear float .exr .npy .npz), replaced if it exists "
+                        ".bmp; linear float .exr .npy .npz), replaced if it exists (a "
+                        "symlink's target is replaced; - writes a PNG to stdout) "
                         "(default: out.png, or the next "
                         "free out-1.png, out-2.png, ... when out.png exists)")
     p.add_argument("--size", type=parse_size, default=(1280, 720), metavar="WxH",
@@ -177,7 +193,11 @@ def run_render(args):
         write_image(out, image)
     except OSError as e:   # permissions, a full disk: the old file is kept (atomic write)
         raise SceneError(f"cannot write: {e.strerror or e}", str(out)) from None
-    info(f"wrote {out} ({w}x{h}, {args.view}, {time.perf_counter() - t0:.2f} s)")
+    done = f"({w}x{h}, {args.view}, {time.perf_counter() - t0:.2f} s)"
+    if out == "-":   # stdout holds the picture: the line goes to stderr
+        detail(f"wrote the picture to stdout {done}")
+    else:
+        info(f"wrote {out} {done}")
 
 
 def default_output(requested: str | None, default: str = "out.png") -> str:

@@ -1,12 +1,22 @@
 """Load a scene from a .py file (module-level `scene`) or a .json file, with errors that say
-where: ``scene.py:12: NameError: name 'sphre' is not defined``."""
+where: ``scene.py:12: NameError: name 'sphre' is not defined``.
+
+A scene file is the user's own Python and may hang (an endless loop, a wait for input): it runs
+on a loader thread and the caller waits at most `timeout` seconds for it. The thread cannot be
+stopped; it is a daemon, left behind, and a later load starts a new one. (A child process could
+be killed, but would have to hand back the scene by pickling, which closures and the modules a
+scene imports, tracked by the viewer for live reload, do not survive; and it would add an
+interpreter start to every load.)"""
 
 from __future__ import annotations
 
+import os
 import runpy
 import site
+import stat
 import sys
 import sysconfig
+import threading
 import traceback
 from pathlib import Path
 
@@ -14,18 +24,56 @@ from .scene.errors import SceneError
 from .scene.scene import Scene, as_scene
 from .scene.sdf import SDF
 
+#: seconds a scene file may take to load (`--load-timeout`)
+LOAD_TIMEOUT = 30.0
 
-def load_scene(path: str | None) -> Scene:
-    """The scene in `path`; None gives the built-in default scene."""
+
+def load_scene(path: str | None, timeout: float | None = LOAD_TIMEOUT) -> Scene:
+    """The scene in `path`; None gives the built-in default scene. A load that takes longer
+    than `timeout` seconds raises SceneError (None: wait for ever)."""
     if path is None:
         from .default_scene import default_scene
 
         return default_scene()
+    if timeout is None:
+        return _load_file(path)
+    return _with_timeout(lambda: _load_file(path), timeout, str(path))
+
+
+def _with_timeout(load, timeout: float, where: str):
+    """load() on a daemon thread; its result or exception, or SceneError after `timeout` s."""
+    result: dict = {}
+
+    def run():
+        try:
+            result["scene"] = load()
+        except BaseException as e:   # handed to the waiting caller, raised there
+            result["error"] = e
+
+    thread = threading.Thread(target=run, name="sdfray-load-scene", daemon=True)
+    thread.start()
+    thread.join(timeout)
+    if thread.is_alive():
+        raise SceneError(f"still loading after {timeout:g} s (an endless loop, or waiting for "
+                         f"input?); fix the file, or allow longer with --load-timeout", where)
+    if "error" in result:
+        raise result["error"]
+    return result["scene"]
+
+
+def _load_file(path: str) -> Scene:
     p = Path(path)
-    if not p.exists():
-        raise SceneError("no such file", str(path))
-    if p.is_dir():
+    try:
+        mode = p.stat().st_mode
+    except FileNotFoundError:
+        raise SceneError("no such file", str(path)) from None
+    except OSError as e:   # a name too long, a loop of symlinks, no permission
+        raise SceneError(f"cannot open: {e.strerror or e}", _short(path)) from None
+    if stat.S_ISDIR(mode):
         raise SceneError("is a folder, expected a .py or .json scene file", str(path))
+    if not stat.S_ISREG(mode):   # a FIFO would block the read for ever
+        raise SceneError("is not a regular file (a FIFO, device or socket); give a .py or "
+                         ".json scene file", str(path))
     if p.suffix == ".json":
         try:
             text = p.read_text()
@@ -55,15 +103,20 @@ def _load_python(p: Path) -> Scene:
     _forget_shadowing_modules(Path(folder))
     sys.path.insert(0, folder)  # let a scene import its neighbours
     try:
-        namespace = runpy.run_path(str(p), run_name="__sdfray_scene__")
+        with _no_os_exit():
+            namespace = runpy.run_path(str(p), run_name="__sdfray_scene__")
     except SceneError as e:
         raise SceneError(str(e), _user_frame(e, p)) from None
     except SyntaxError as e:   # in the scene file, or in a module it imports
-        where = f"{p if e.filename is None else _shown(e.filename, p)}:{e.lineno}"
+        where = f"{p if e.filename is None else _shown(e.filename, p)}"
+        where += f":{e.lineno}" if e.lineno else ""   # a NUL byte has no line
         raise SceneError(f"{type(e).__name__}: {e.msg}", where) from None
-    except SystemExit:
-        raise SceneError("the scene file called exit()", str(p)) from None
-    except Exception as e:
+    except (SystemExit, _ExitCalled) as e:
+        called = "os._exit()" if isinstance(e, _ExitCalled) else "exit()"
+        raise SceneError(f"the scene file called {called}", _user_frame(e, p)) from None
+    except KeyboardInterrupt:
+        raise
+    except BaseException as e:   # GeneratorExit and other BaseExceptions too: a scene mistake
         raise SceneError(f"{type(e).__name__}: {e}", _user_frame(e, p)) from None
     finally:
         if sys.path and sys.path[0] == folder:
@@ -74,6 +127,43 @@ def _load_python(p: Path) -> Scene:
     if not isinstance(scene, (Scene, SDF)):
         raise SceneError(f"`scene` is a {type(scene).__name__}, expected sdfray.Scene", str(p))
     return as_scene(scene)   # a bare shape gets the default camera and light
+
+
+class _ExitCalled(Exception):
+    """os._exit() called by a scene while it loads: it would end the process without a word."""
+
+
+_exit_guard = threading.Lock()
+
+
+class _no_os_exit:
+    """os._exit raises _ExitCalled while a scene loads (the scene is the user's code: a stray
+    os._exit(0) would make `sdfray render` exit 0 without writing anything)."""
+
+    def __enter__(self):
+        with _exit_guard:
+            if os._exit is not _raise_exit:
+                _no_os_exit.real = os._exit
+                os._exit = _raise_exit
+            _no_os_exit.depth += 1
+
+    def __exit__(self, *exc):
+        with _exit_guard:
+            _no_os_exit.depth -= 1
+            if _no_os_exit.depth == 0:
+                os._exit = _no_os_exit.real
+
+    depth = 0
+    real = os._exit
+
+
+def _raise_exit(status=0):
+    raise _ExitCalled(status)
+
+
+def _short(path: str, limit: int = 120) -> str:
+    """A file name as a message shows it: long ones cut in the middle."""
+    return path if len(path) <= limit else f"{path[:limit // 2]}...{path[-limit // 2:]}"
 
 
 def _user_frame(exc: BaseException, p: Path) -> str:

@@ -220,7 +220,8 @@ BAD_INPUT = [
         "sdfray: bad_import.py:2: ModuleNotFoundError: No module named 'no_such_module_here'",
     ),
     ("zero division", ["render", "zero.py"], "sdfray: zero.py:1: ZeroDivisionError: "),
-    ("exit in the file", ["render", "exits.py"], "sdfray: exits.py: the scene file called exit()"),
+    ("exit in the file", ["render", "exits.py"],
+     "sdfray: exits.py:1: the scene file called exit()"),
     ("bad json", ["render", "bad.json"], "sdfray: bad.json: line 3: invalid JSON: "),
     (
         "bad json node",

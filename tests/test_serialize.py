@@ -144,7 +144,7 @@ BAD = [
     (
         "bad arg value",
         base(sdf={"op": "sphere", "args": {"radius": -1}}),
-        "sphere.radius: must be positive",
+        "sdf.radius: must be positive",
     ),
     (
         "bad arg object",

@@ -11,9 +11,14 @@ The float formats hold linear values; what the layers mean is in render/output.p
 
 from __future__ import annotations
 
+import glob
 import io
 import os
+import signal
+import stat
+import sys
 import tempfile
+import threading
 from collections.abc import Callable
 from pathlib import Path
 
@@ -34,7 +39,8 @@ AOVS = ("depth", "normals")
 
 
 def _extension(path) -> str:
-    return Path(path).suffix.lower()
+    """The format's extension; `-` (stdout) is a PNG."""
+    return ".png" if str(path) == "-" else Path(path).suffix.lower()
 
 
 def is_float_format(path) -> bool:
@@ -62,26 +68,176 @@ def check_format(path, *, aovs=(), floats: bool = True) -> str:
 
 # ---- writing -------------------------------------------------------------------------------
 
+#: temporary files are named .<name>.sdfray-<pid>-<random>.tmp beside the file they become
+TEMP_INFIX = ".sdfray-"
+
+
+def output_target(path) -> Path:
+    """The file a write to `path` replaces: `path` itself, or the file a symlink at `path`
+    points to (the link stays a link). SceneError for a folder or for anything at the path
+    that is not a regular file (a device, FIFO or socket: renaming over it would replace
+    /dev/null with a picture), and for a name the file system cannot hold."""
+    path = Path(path)
+    try:
+        target = Path(os.path.realpath(path)) if path.is_symlink() else path
+        st = target.stat()
+    except (FileNotFoundError, NotADirectoryError):   # a new file, a dangling link (written
+        return target                                 # where it points), or a bad folder
+    except OSError as e:   # a name too long, a loop of symlinks, no permission
+        raise SceneError(f"cannot write: {e.strerror or e}", _short(path)) from None
+    if stat.S_ISDIR(st.st_mode):
+        raise SceneError("is a folder; give a file name like out.png", str(path))
+    if not stat.S_ISREG(st.st_mode):
+        raise SceneError("is not a regular file (a device, FIFO or socket); sdfray replaces "
+                         "only files (-o - writes to stdout)", str(path))
+    return target
+
+
+def _short(path, limit: int = 120) -> str:
+    text = str(path)
+    return text if len(text) <= limit else f"{text[:limit // 2]}...{text[-limit // 2:]}"
+
+
+def _temp_prefix(target: Path) -> str:
+    """.<name>.sdfray-: the name cut so that the temporary name fits in 255 bytes."""
+    name = target.name.encode()[:160].decode(errors="ignore")
+    return f".{name}{TEMP_INFIX}"
+
+
+def remove_stale_temps(target: Path) -> list[Path]:
+    """Delete temporary files of earlier writes to `target` whose process is gone (killed
+    between creating the temporary file and renaming it); returns those removed."""
+    removed = []
+    prefix = _temp_prefix(target)
+    try:
+        candidates = list(target.parent.glob(f"{glob.escape(prefix)}*.tmp"))
+    except OSError:
+        return removed
+    for tmp in candidates:
+        pid = tmp.name[len(prefix):].split("-", 1)[0]
+        if not pid.isdigit() or _alive(int(pid)):
+            continue
+        try:
+            tmp.unlink()
+            removed.append(tmp)
+        except OSError:
+            pass
+    return removed
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:   # another user's process
+        return True
+    return True
+
+
+class _Terminated(SystemExit):
+    """SIGTERM during a write: unwinds like Ctrl-C so the temporary file is removed."""
+
+
+class _cleanup_on_sigterm:
+    """While a temporary file exists, SIGTERM raises (main thread only; elsewhere signals
+    cannot be caught) so that the `except` below deletes it; Ctrl-C already raises."""
+
+    def __enter__(self):
+        self.old = None
+        if threading.current_thread() is threading.main_thread():
+            def stop(signum, frame):
+                raise _Terminated(128 + signum)
+            self.old = signal.signal(signal.SIGTERM, stop)
+
+    def __exit__(self, *exc):
+        if self.old is not None:
+            signal.signal(signal.SIGTERM, self.old)
+
+
 def atomic_write(path, write: Callable[[str], None]) -> None:
     """Call write(temporary path), then rename it to `path`: `path` is either the old file or
-    the complete new one, never half."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
+    the complete new one, never half. The rules are those of atomic_write_all."""
+    atomic_write_all([(path, write)])
+
+
+def atomic_write_all(jobs) -> None:
+    """Write several files so that either all are replaced or none: every write(temporary
+    path) runs first, and only when all succeeded are the temporary files renamed over their
+    paths (`jobs`: (path, write) pairs). Each file:
+
+    - a symlink is followed: its target is replaced and the link stays;
+    - anything but a regular file is refused (output_target); a hard link gets a new file
+      (the other names keep the old contents: a rename cannot keep a link);
+    - an existing file keeps its permission bits; a new one gets 0666 less the umask;
+    - the data and the folder entry are fsync'ed before the call returns;
+    - the temporary file is removed on any failure, Ctrl-C and SIGTERM; one left by a
+      killed process (SIGKILL) is removed by the next write of the same file."""
+    done = []   # (temporary path, target)
     try:
-        os.close(fd)
-        write(tmp)
-        os.chmod(tmp, 0o666 & ~_umask())   # mkstemp makes 0600; give the usual permissions
-        os.replace(tmp, path)
+        with _cleanup_on_sigterm():
+            for path, write in jobs:
+                target = output_target(path)
+                remove_stale_temps(target)
+                mode = _mode_for(target)
+                fd, tmp = tempfile.mkstemp(prefix=f"{_temp_prefix(target)}{os.getpid()}-",
+                                           suffix=".tmp", dir=target.parent)
+                done.append((tmp, target))
+                os.close(fd)
+                write(tmp)
+                os.chmod(tmp, mode)
+                _fsync(tmp)
+            for tmp, target in done:
+                os.replace(tmp, target)
+            for folder in {target.parent for _, target in done}:
+                _fsync_folder(folder)
     except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
+        for tmp, _ in done:
+            try:
+                os.unlink(tmp)
+            except FileNotFoundError:   # renamed already, or never made
+                pass
         raise
 
 
+def _mode_for(target: Path) -> int:
+    try:
+        return stat.S_IMODE(target.stat().st_mode)
+    except FileNotFoundError:
+        return 0o666 & ~_umask()   # mkstemp makes 0600; give the usual permissions
+
+
+def _fsync(path: str) -> None:
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _fsync_folder(folder: Path) -> None:
+    """The rename is durable once the folder is synced (where the system lets us open one)."""
+    try:
+        fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
 def atomic_write_bytes(path, data: bytes) -> None:
-    """Write bytes so that `path` is either the old file or the complete new one, never half."""
+    """Write bytes so that `path` is either the old file or the complete new one, never half;
+    `-` writes them to stdout."""
+    if str(path) == "-":
+        sys.stdout.buffer.write(data)
+        sys.stdout.buffer.flush()
+        return
     atomic_write(path, lambda tmp: Path(tmp).write_bytes(data))
 
 

@@ -1,9 +1,16 @@
 """The one exception type a user mistake raises; the CLI prints it as one line, exit 2."""
 
 
+def one_line(text: str) -> str:
+    """`text` with its line breaks shown as " / ": an error is one line of the terminal."""
+    return " / ".join(part.strip() for part in str(text).splitlines() if part.strip())
+
+
 class SceneError(ValueError):
-    """Invalid scene input. `where` names the field (``lights[0].position``) or file position."""
+    """Invalid scene input. `where` names the field (``lights[0].position``), the JSON path
+    (``sdf.children[3].radius``) or the file position (``scene.py:12``)."""
 
     def __init__(self, message: str, where: str | None = None):
         self.where = where
-        super().__init__(f"{where}: {message}" if where else message)
+        message = one_line(message)
+        super().__init__(f"{one_line(where)}: {message}" if where else message)

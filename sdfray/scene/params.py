@@ -10,6 +10,23 @@ from dataclasses import dataclass
 from .errors import SceneError
 
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+#: the largest magnitude a float32 holds: every uniform is one
+FLOAT32_MAX = 3.4028234663852886e38
+
+
+def _finite(v) -> bool:
+    """math.isfinite, false for an integer too large for a float (10**400) too."""
+    try:
+        return math.isfinite(v)
+    except OverflowError:
+        return False
+
+
+def _show(v) -> str:
+    """A number as a message shows it: short (str() of a 5,000-digit int is an error)."""
+    if isinstance(v, int) and not isinstance(v, bool) and v.bit_length() > 80:
+        return f"an integer of {len(str(v)) if v.bit_length() < 13000 else 'thousands of'} digits"
+    return repr(v)[:24]
 
 
 @dataclass(frozen=True)
@@ -17,7 +34,9 @@ class Param:
     """A live number: ``sr.sphere(sr.Param("radius", 1.0, 0.2, 2.0))``.
 
     Usable wherever a number is. Inside the SDF tree it becomes the uniform ``prm_<name>``,
-    so changing it re-renders without recompiling; elsewhere its value is used.
+    so changing it re-renders without recompiling; elsewhere its value is used. The value may
+    be animated (``sr.Keyframes(...)`` or a function of t): ``animation`` keeps it, ``value``
+    is its value at t = 0, and every frame uploads the uniform anew (scene/animation.py).
     """
 
     name: str
@@ -28,10 +47,18 @@ class Param:
     def __post_init__(self):
         if not isinstance(self.name, str) or not _NAME.match(self.name):
             raise SceneError(f"Param name {self.name!r} must be an identifier (letters, digits, _)")
+        from .animation import as_animation, evaluate
+
+        anim = as_animation(self.value)
+        if anim is not None:   # not a field: equality and JSON see the value at t = 0
+            object.__setattr__(self, "animation", anim)
+            object.__setattr__(self, "value", evaluate(anim, 0.0, f"params.{self.name}"))
         for field in ("value", "min", "max"):
             v = getattr(self, field)
-            if not isinstance(v, numbers.Real) or isinstance(v, bool) or not math.isfinite(v):
-                raise SceneError(f"Param {self.name!r}: {field} must be a finite number, got {v!r}")
+            if (not isinstance(v, numbers.Real) or isinstance(v, bool) or not _finite(v)
+                    or abs(v) > FLOAT32_MAX):
+                raise SceneError(f"Param {self.name!r}: {field} must be a finite number, got "
+                                 f"{_show(v)}")
             object.__setattr__(self, field, float(v))
         if self.min > self.max:
             raise SceneError(f"Param {self.name!r}: min {self.min} is above max {self.max}")
@@ -58,8 +85,10 @@ def check_number(x, where: str, *, positive=False, nonnegative=False) -> float |
     v = x.value if isinstance(x, Param) else x
     if isinstance(v, bool) or not isinstance(v, numbers.Real):
         raise SceneError(f"expected a number, got {x!r}", where)
-    if not math.isfinite(v):
-        raise SceneError(f"must be finite, got {v!r}", where)
+    if not _finite(v):
+        raise SceneError(f"must be finite, got {_show(v)}", where)
+    if abs(v) > FLOAT32_MAX:   # a uniform is a float32: it would be inf in the shader
+        raise SceneError(f"is beyond float32 (at most {FLOAT32_MAX:.3g}), got {_show(v)}", where)
     if positive and v <= 0:
         raise SceneError(f"must be positive, got {v!r}", where)
     if nonnegative and v < 0:

@@ -5,12 +5,13 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import sys
 
 from .camera import Camera
 from .errors import SceneError
 from .light import LIGHT_TYPES
 from .material import Material
-from .params import Param
+from .params import FLOAT32_MAX, Param
 from .sdf import OPS, SDF
 
 SCHEMA = "sdfray.scene"
@@ -27,20 +28,116 @@ def _value_to_json(v):
     return v
 
 
+PARAM_KEYS = {"param", "value", "min", "max"}
+NODE_KEYS = {"op", "args", "children"}
+
+
 def _value_from_json(v, where):
     if isinstance(v, dict):
         if "param" in v:
+            unknown = sorted(set(v) - PARAM_KEYS)
+            if unknown:
+                raise SceneError(f"unknown field {unknown[0]!r} of a Param (known: "
+                                 f"{', '.join(sorted(PARAM_KEYS))})", where)
             try:
                 return Param(v["param"], v["value"], v.get("min", 0.0), v.get("max", 1.0))
             except KeyError as e:
                 raise SceneError(f"a Param needs {e.args[0]!r}", where) from None
-        raise SceneError(f"unexpected object {v!r}", where)
+            except SceneError as e:   # Param's own message names the Param, not the field
+                raise SceneError(str(e), where) from None
+        raise SceneError(f"unexpected object {_clip(v)} (a value is a number, a list of "
+                         f"numbers or a Param {{\"param\": name, \"value\": ...}})", where)
     if isinstance(v, list):
         return tuple(_value_from_json(x, f"{where}[{i}]") for i, x in enumerate(v))
     return v
 
 
-def node_to_json(node: SDF) -> dict:
+def _clip(v, limit: int = 60) -> str:
+    """A JSON value as a message quotes it: short."""
+    text = json.dumps(v) if not isinstance(v, str) else repr(v)
+    return text if len(text) <= limit else text[:limit] + "..."
+
+
+def _check_node_shape(d, where: str) -> None:
+    """SceneError unless `d` looks like {"op": "name", "args": {...}, "children": [...]}."""
+    if not isinstance(d, dict) or "op" not in d:
+        raise SceneError(f'expected a node {{"op": ..., "args": {{...}}}}, got {_clip(d)}', where)
+    unknown = sorted(set(d) - NODE_KEYS)
+    if unknown:
+        raise SceneError(f"unknown field {unknown[0]!r} (a node has op, args, children)", where)
+    if not isinstance(d["op"], str):
+        raise SceneError(f"expected the name of an operation, got {_clip(d['op'])}",
+                         f"{where}.op")
+    spec = OPS.get(d["op"])
+    if spec is None or spec.kind in ("method", "instances"):
+        raise SceneError(f"unknown operation {_clip(d['op'])}", where)
+    if not isinstance(d.get("args", {}), dict):
+        raise SceneError(f"args must be an object, got {_clip(d['args'])}", where)
+    if not isinstance(d.get("children", []), list):
+        raise SceneError(f"expected a list of nodes, got {_clip(d['children'])}",
+                         f"{where}.children")
+
+
+def node_from_json(d, where="sdf") -> SDF:
+    """The node tree of a JSON document, built children first. A loop with its own stack, not
+    recursion: the depth of a tree is limited by memory, not by Python's call depth."""
+    stack = [(d, where, False)]
+    built: list[SDF] = []   # finished nodes, in the order their parents take them
+    while stack:
+        node, path, children_done = stack.pop()
+        if not children_done:
+            _check_node_shape(node, path)
+            stack.append((node, path, True))
+            kids = node.get("children", [])
+            for i in reversed(range(len(kids))):
+                stack.append((kids[i], f"{path}.children[{i}]", False))
+            continue
+        n_kids = len(node.get("children", []))
+        kids = built[len(built) - n_kids:] if n_kids else []
+        del built[len(built) - n_kids:]
+        built.append(_build_node(node, kids, path))
+    return built[0]
+
+
+def _build_node(d: dict, kids: list, where: str) -> SDF:
+    spec = OPS[d["op"]]
+    args = {k: _value_from_json(v, f"{where}.{k}") for k, v in d.get("args", {}).items()}
+    expected = {"primitive": 0, "domain": 1, "material": 1, "combine": 2}[spec.kind]
+    if len(kids) != expected:
+        raise SceneError(f"{d['op']} takes {expected} children, got {len(kids)}", where)
+    try:
+        return spec.factory(*kids, **args)
+    except TypeError as e:   # an argument the factory does not take, or one missing
+        raise SceneError(f"{d['op']}: {e}", where) from None
+    except SceneError as e:   # the factory names "sphere.radius": the JSON path is more use
+        field = (e.where or "").partition(".")[2]
+        message = str(e)[len(e.where) + 2:] if e.where else str(e)
+        raise SceneError(message, f"{where}.{field}" if field else where) from None
+
+
+def check_numbers(doc, where: str = "") -> None:
+    """SceneError naming the JSON path of the first number that no float32 holds (an integer
+    of hundreds of digits, 1e39): a shader would get inf for it. A loop, not recursion."""
+    stack = [(doc, where)]
+    while stack:
+        v, path = stack.pop()
+        if isinstance(v, dict):   # a node's args are named as the node's: sdf.radius
+            node = "op" in v and path.startswith("sdf")
+            stack.extend((x, path if node and k == "args" else f"{path}.{k}" if path else str(k))
+                         for k, x in v.items())
+        elif isinstance(v, list):
+            stack.extend((x, f"{path}[{i}]") for i, x in enumerate(v))
+        elif isinstance(v, (int, float)) and not isinstance(v, bool):
+            try:
+                big = abs(float(v)) > FLOAT32_MAX
+            except OverflowError:   # an int beyond any float
+                big = True
+            if big:
+                raise SceneError(f"{_clip(v, 24)} is beyond float32 (at most {FLOAT32_MAX:.3g})",
+                                 path or "value")
+
+
+def _node_dict(node: SDF) -> dict:
     if node.op == "instances":  # arrays of any size: a binary sidecar is planned, not built
         raise SceneError("scenes with instances cannot be saved as JSON yet (keep them in a "
                          ".py scene file)", "sdf")
@@ -49,31 +146,19 @@ def node_to_json(node: SDF) -> dict:
         out["args"] = dataclasses.asdict(node.args["material"])
     else:
         out["args"] = {k: _value_to_json(v) for k, v in node.args.items()}
-    if node.children:
-        out["children"] = [node_to_json(c) for c in node.children]
     return out
 
 
-def node_from_json(d, where="sdf") -> SDF:
-    if not isinstance(d, dict) or "op" not in d:
-        raise SceneError('expected a node {"op": ..., "args": {...}}', where)
-    spec = OPS.get(d["op"])
-    if spec is None or spec.kind in ("method", "instances"):
-        raise SceneError(f"unknown operation {d['op']!r}", where)
-    args = d.get("args", {})
-    if not isinstance(args, dict):
-        raise SceneError("args must be an object", where)
-    args = {k: _value_from_json(v, f"{where}.{k}") for k, v in args.items()}
-    kids = [
-        node_from_json(c, f"{where}.children[{i}]") for i, c in enumerate(d.get("children", []))
-    ]
-    expected = {"primitive": 0, "domain": 1, "material": 1, "combine": 2}[spec.kind]
-    if len(kids) != expected:
-        raise SceneError(f"{d['op']} takes {expected} children, got {len(kids)}", where)
-    try:
-        return spec.factory(*kids, **args)
-    except TypeError as e:
-        raise SceneError(f"{d['op']}: {e}", where) from None
+def node_to_json(root: SDF) -> dict:
+    """{"op", "args", "children"} for the tree under `root`; a loop, not recursion."""
+    top = _node_dict(root)
+    stack = [(root, top)]
+    while stack:
+        node, out = stack.pop()
+        if node.children:
+            out["children"] = [_node_dict(c) for c in node.children]
+            stack.extend(zip(node.children, out["children"]))
+    return top
 
 
 def scene_to_dict(scene) -> dict:
@@ -93,7 +178,11 @@ def scene_to_dict(scene) -> dict:
 
 
 def scene_to_json(scene) -> str:
-    return json.dumps(scene_to_dict(scene), indent=2)
+    try:
+        return json.dumps(scene_to_dict(scene), indent=2)
+    except RecursionError:   # the json module writes nested objects by recursion
+        raise SceneError("the shape tree is too deep to write as JSON (keep it in a .py scene "
+                         "file)", "sdf") from None
 
 
 def check_fields(cls, d, where) -> None:
@@ -108,25 +197,47 @@ def check_fields(cls, d, where) -> None:
 
 def _build(cls, d, where):
     check_fields(cls, d, where)
-    return cls(**d)
+    try:
+        return cls(**d)
+    except SceneError as e:   # "light.position": the document's path is lights[0].position
+        field = (e.where or "").partition(".")[2]
+        if not field or e.where.startswith(where):
+            raise
+        raise SceneError(str(e)[len(e.where) + 2:], f"{where}.{field}") from None
+
+
+#: the fields of a scene document
+SCENE_KEYS = ("schema", "version", "sdf", "camera", "lights", "fog", "shading", "ambient",
+              "background", "params", "default_material")
 
 
 def scene_from_dict(d):
     from .scene import Fog, Scene, Shading
 
     if not isinstance(d, dict) or d.get("schema") != SCHEMA:
-        raise SceneError(f'not an sdfray scene (expected "schema": "{SCHEMA}")')
-    if d.get("version") != VERSION:
-        raise SceneError(
-            f"scene version {d.get('version')!r} is not supported (this sdfray "
-            f"reads version {VERSION})"
-        )
+        raise SceneError(f'not an sdfray scene (expected "schema": "{SCHEMA}")', "schema")
+    unknown = sorted(set(d) - set(SCENE_KEYS))
+    if unknown:
+        raise SceneError(f"unknown field (known: {', '.join(SCENE_KEYS)})", unknown[0][:60])
+    version = d.get("version")
+    if type(version) is not int or version != VERSION:   # true == 1 in Python: not a version
+        raise SceneError(f"scene version {_clip(version)} is not supported (this sdfray reads "
+                         f"version {VERSION})", "version")
+    if "sdf" not in d:
+        raise SceneError('a scene needs its shape: "sdf": {"op": ..., "args": {...}}', "sdf")
+    check_numbers(d)
     lights = []
+    if not isinstance(d.get("lights", []), list):
+        raise SceneError(f"expected a list of lights, got {_clip(d['lights'])}", "lights")
     for i, ld in enumerate(d.get("lights", [])):
-        ld = dict(ld) if isinstance(ld, dict) else {}
-        cls = LIGHT_TYPES.get(ld.pop("type", None))
+        if not isinstance(ld, dict):
+            raise SceneError(f"expected a light object, got {_clip(ld)}", f"lights[{i}]")
+        ld = dict(ld)
+        kind = ld.pop("type", None)
+        cls = LIGHT_TYPES.get(kind) if isinstance(kind, str) else None
         if cls is None:
-            raise SceneError(f"type must be one of {', '.join(LIGHT_TYPES)}", f"lights[{i}]")
+            raise SceneError(f"type must be one of {', '.join(LIGHT_TYPES)}, got "
+                             f"{_clip(kind)}", f"lights[{i}]")
         lights.append(_build(cls, ld, f"lights[{i}]"))
     if "lights" not in d:  # as in Python: Scene(sdf) has one default point light
         lights = [LIGHT_TYPES["point"]()]
@@ -146,9 +257,23 @@ def scene_from_dict(d):
     )
 
 
-def scene_from_json(text: str):
+def parse_json(text: str):
+    """json.loads, with its failures as one-line SceneErrors that say where."""
     try:
-        d = json.loads(text)
+        return json.loads(text)
     except json.JSONDecodeError as e:
-        raise SceneError(f"invalid JSON: {e.msg}", f"line {e.lineno}") from None
-    return scene_from_dict(d)
+        raise SceneError(f"invalid JSON: {e.msg} (column {e.colno})", f"line {e.lineno}") from None
+    except RecursionError:
+        raise SceneError(f"invalid JSON: nested deeper than the reader allows (about "
+                         f"{sys.getrecursionlimit()} levels)") from None
+    except ValueError:   # an integer of more digits than Python converts
+        raise SceneError(f"invalid JSON: a number of more than {sys.get_int_max_str_digits()} "
+                         f"digits") from None
+
+
+def scene_from_json(text: str):
+    d = parse_json(text)
+    try:
+        return scene_from_dict(d)
+    except RecursionError:   # a builder deeper in the scene model recursed
+        raise SceneError("the shape tree is too deep to build (nest fewer nodes)", "sdf") from None

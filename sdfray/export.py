@@ -19,7 +19,7 @@ from pathlib import Path
 
 from . import codegen
 from .codegen import CompiledScene, compile_sdf, glsl_float, scene_uniforms
-from .render.image import atomic_write_bytes
+from .render.image import atomic_write_all, output_target
 from .scene.errors import SceneError
 from .scene.scene import Scene
 from .scene.settings import VIEWS
@@ -202,7 +202,9 @@ def export_files(
     view: str = "beauty",
     size=(1280, 720),
 ) -> list[Path]:
-    """Write each requested export atomically; returns the paths written."""
+    """Write the requested exports, all or none: each is made and written to a temporary file
+    first, and only when every one succeeded are they renamed into place (a failed --glsl
+    leaves an existing --html untouched). Returns the paths written."""
     jobs = [
         (html, lambda: html_source(scene, name)),
         (shadertoy, lambda: shadertoy_source(scene, view=view, name=name)),
@@ -210,15 +212,19 @@ def export_files(
     ]
     if not any(path for path, _ in jobs):
         raise SceneError("say what to write: --html FILE, --shadertoy FILE and/or --glsl FILE")
-    written = []
+    writes = []
     for path, make in jobs:
         if not path:
             continue
         out = Path(path)
-        if out.is_dir():
-            raise SceneError("is a folder; give a file name", str(out))
-        if not out.parent.exists():
-            raise SceneError(f"folder {str(out.parent)!r} does not exist", str(out))
-        atomic_write_bytes(out, make().encode())
-        written.append(out)
-    return written
+        target = output_target(out)   # a folder, a device, a FIFO, a name too long: refused
+        if not target.parent.exists():
+            raise SceneError(f"folder {str(target.parent)!r} does not exist", str(out))
+        data = make().encode()   # every source is made before any file is touched
+        writes.append((out, lambda tmp, data=data: Path(tmp).write_bytes(data)))
+    try:
+        atomic_write_all(writes)
+    except OSError as e:   # permissions, a full disk: no file was replaced
+        raise SceneError(f"cannot write: {e.strerror or e}; no file was replaced",
+                         str(e.filename or writes[0][0])) from None
+    return [out for out, _ in writes]

@@ -58,15 +58,23 @@ def _text_width(font, text: str) -> float:
 
 def fit_text(text: str, size: int, width: int, *, bold: bool = False, min_size: int = 10):
     """(font, text) that fits `width` pixels: shrink the font down to min_size, then cut the
-    text with an ellipsis."""
+    text with an ellipsis. A glyph is at least a pixel wide, so only the first `width`
+    characters can show; the cut is found by bisection (a 100,000-character title costs as
+    much as a short one)."""
+    text = text[:width + 1]
     for s in range(size, min_size - 1, -1):
         font = load_font(s, bold)
         if _text_width(font, text) <= width:
             return font, text
     font = load_font(min_size, bold)
-    while len(text) > 1 and _text_width(font, text + "…") > width:
-        text = text[:-1]
-    return font, text.rstrip() + "…"
+    lo, hi = 1, len(text)   # the longest prefix that fits with its ellipsis, in lo
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if _text_width(font, text[:mid] + "…") <= width:
+            lo = mid
+        else:
+            hi = mid - 1
+    return font, text[:lo].rstrip() + "…"
 
 
 # ---- colour maps (the same formulas as views.glsl) -----------------------------------------

@@ -180,15 +180,19 @@ def atomic_write_all(jobs) -> None:
         with _cleanup_on_sigterm():
             for path, write in jobs:
                 target = output_target(path)
-                remove_stale_temps(target)
-                mode = _mode_for(target)
-                fd, tmp = tempfile.mkstemp(prefix=f"{_temp_prefix(target)}{os.getpid()}-",
-                                           suffix=".tmp", dir=target.parent)
-                done.append((tmp, target))
-                os.close(fd)
-                write(tmp)
-                os.chmod(tmp, mode)
-                _fsync(tmp)
+                try:
+                    remove_stale_temps(target)
+                    mode = _mode_for(target)
+                    fd, tmp = tempfile.mkstemp(prefix=f"{_temp_prefix(target)}{os.getpid()}-",
+                                               suffix=".tmp", dir=target.parent)
+                    done.append((tmp, target))
+                    os.close(fd)
+                    write(tmp)
+                    os.chmod(tmp, mode)
+                    _fsync(tmp)
+                except OSError as e:   # named by the file asked for, not the temporary one
+                    e.filename = str(path)
+                    raise
             for tmp, target in done:
                 os.replace(tmp, target)
             for folder in {target.parent for _, target in done}:

@@ -225,9 +225,10 @@ def compile_sdf(sdf: SDF) -> CompiledScene:
 # ---- composing whole shaders from the library files --------------------------------------
 
 LIBRARY = ("conventions", "settings", "uniforms", "primitives", "operators", "instances",
-           "{scene}", "march", "shading", "views")
+           "{scene}", "march", "shading", "montecarlo", "views")
 ENTRIES = {"compute": ("430", "main_compute"), "fragment": ("430", "main_fragment"),
-           "webgl": ("300 es", "main_fragment"), "points": ("430", "main_points")}
+           "webgl": ("300 es", "main_fragment"), "points": ("430", "main_points"),
+           "reference": ("430", "main_reference")}
 
 _env = jinja2.Environment(undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
                           autoescape=False)
@@ -305,7 +306,7 @@ def settings_glsl() -> str:
              f"#define INST_TEXTURE_SHIFT {TEXTURE_SHIFT}"]  # instance textures: 2^n wide
     lines += [f"#define FEATURE_{name.upper()} {bit}"
               for name, bit in feature_bits(Shading).items()]
-    lines += [f"#define VIEW_{v.name.upper()} {i}" for i, v in enumerate(VIEW_MODES)]
+    lines += [f"#define {v.define} {i}" for i, v in enumerate(VIEW_MODES)]
     lines += [f"uniform {glsl_type(f, s)} {s.uniform};  // {path}: {s.help or s.label}"
               for path, f, s, _ in declared_settings() if s.uniform]
     return "\n".join(lines) + "\n"
@@ -327,7 +328,9 @@ def scene_uniforms(scene: Scene, compiled: CompiledScene, width: int, height: in
     light_pos = [(0.0, 0.0, 0.0, 0.0)] * MAX_LIGHTS
     light_color = [(0.0, 0.0, 0.0)] * MAX_LIGHTS
     light_k = [sh.shadow_k] * MAX_LIGHTS
+    light_radius = [0.0] * MAX_LIGHTS   # lights[i].radius: the Monte Carlo reference's lights
     for i, light in enumerate(scene.lights):
+        light_radius[i] = light.radius
         if light.kind == "point":
             light_pos[i] = (*light.position, 1.0)
         else:
@@ -339,7 +342,7 @@ def scene_uniforms(scene: Scene, compiled: CompiledScene, width: int, height: in
         "u_camPos": cam.position, "u_camTarget": cam.target, "u_camUp": cam.up,
         "u_fov": cam.fov,
         "u_lightCount": len(scene.lights), "u_lightPos": light_pos,
-        "u_lightColor": light_color, "u_lightK": light_k,
+        "u_lightColor": light_color, "u_lightK": light_k, "u_lightRadius": light_radius,
         "u_features": sh.features, "u_view": VIEWS.index(view),
         "u_matColor": [m.color for m in materials],
         "u_matShininess": [m.shininess for m in materials],

@@ -381,6 +381,7 @@ def test_compose_orders_the_library_and_sets_the_version():
         "scene",
         "march",
         "shading",
+        "montecarlo",
         "views",
         "main_compute",
     ]

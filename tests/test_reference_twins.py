@@ -18,7 +18,7 @@ from sdfray.library import march as M
 from sdfray.library import shading as S
 from sdfray.scene.scene import Shading
 from sdfray.scene.sdf import OPS
-from sdfray.scene.settings import VIEWS
+from sdfray.scene.settings import VIEW_MODES, VIEWS
 
 F32 = np.float32
 
@@ -85,7 +85,7 @@ def _defines(prefix: str) -> dict[str, int]:
 def test_view_and_feature_constants_match_the_glsl():
     glsl_views = _defines("VIEW_")
     assert {k: getattr(views, k) for k in glsl_views} == glsl_views
-    assert [glsl_views[f"VIEW_{v.upper()}"] for v in VIEWS] == list(range(len(VIEWS)))
+    assert [glsl_views[v.define] for v in VIEW_MODES] == list(range(len(VIEWS)))
     assert views.VIEW_NAMES == {v: i for i, v in enumerate(VIEWS)}
     glsl_features = _defines("FEATURE_")
     assert {k: getattr(uniforms, k) for k in glsl_features} == glsl_features

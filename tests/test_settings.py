@@ -49,8 +49,8 @@ def test_defines_follow_the_declarations_on_both_sides():
         assert defines[f"FEATURE_{name.upper()}"] == bit
         assert getattr(twin_uniforms, f"FEATURE_{name.upper()}") == bit
     for i, v in enumerate(VIEW_MODES):
-        assert defines[f"VIEW_{v.name.upper()}"] == i
-        assert getattr(twin_uniforms, f"VIEW_{v.name.upper()}") == i
+        assert defines[v.define] == i
+        assert getattr(twin_uniforms, v.define) == i
     assert sorted(feature_bits(Shading).values()) == [1 << i for i in range(len(Shading.TOGGLES))]
 
 

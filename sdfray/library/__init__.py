@@ -10,7 +10,8 @@ runtimes, the engine of ``Scene.distance`` / ``Scene.material_at``, and the no-G
     (generated)       evaluate.py     sceneSDF, sceneMaterial, surfaceOf
     march.glsl        march.py        cameraRay, march
     shading.glsl      shading.py      getNormal, softShadow, ambientOcclusion, ...
-    views.glsl        views.py        renderPixel, heatRamp, materialColor
+    montecarlo.glsl   montecarlo.py   referenceSums, visibleTo, sampleLight, ...
+    views.glsl        views.py        renderPixel, heatRamp, materialColor, errorRamp
     main_compute.glsl render_reference below: one renderPixel per pixel, RGBA8 output
 
 How close to GL (Mesa llvmpipe, measured): llvmpipe does not contract a*b+c into an FMA and
@@ -28,7 +29,17 @@ from collections.abc import Callable
 
 import numpy as np
 
-from . import evaluate, instances, march, operators, primitives, shading, uniforms, views
+from . import (
+    evaluate,
+    instances,
+    march,
+    montecarlo,
+    operators,
+    primitives,
+    shading,
+    uniforms,
+    views,
+)
 from .twins import twins_of
 
 F32 = np.float32
@@ -39,7 +50,7 @@ TILE_RAYS = 65536
 
 #: every twin by its GLSL name (functions defined in the twin modules)
 TWINS: dict[str, Callable] = twins_of(uniforms, primitives, operators, instances, evaluate, march,
-                                      shading, views)
+                                      shading, montecarlo, views)
 
 
 def quantize(color) -> np.ndarray:

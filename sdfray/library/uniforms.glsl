@@ -15,6 +15,7 @@ uniform int u_lightCount;
 uniform vec4 u_lightPos[MAX_LIGHTS];
 uniform vec3 u_lightColor[MAX_LIGHTS];   // colour * intensity
 uniform float u_lightK[MAX_LIGHTS];      // soft shadow k per light (else shading.shadow_k)
+uniform float u_lightRadius[MAX_LIGHTS]; // lights[i].radius: the Monte Carlo reference's light size
 
 // feature toggles (bitmask of FEATURE_* bits) and view mode (a VIEW_* value)
 uniform int u_features;

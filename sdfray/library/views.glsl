@@ -6,6 +6,9 @@
 //   ao        ambient occlusion factor (1 = open)   fog       fog amount 1-exp(-density*t)
 //   depth     t / u_depthMax (misses: 1)            steps     march iterations, log scale, heat ramp
 //   material  a distinct colour per material id (misses: black)
+//   shadow-error, ao-error   the approximation minus the Monte Carlo reference (montecarlo.glsl,
+//             u_refSamples samples per frame) as a blue-white-red map, saturating at
+//             +-u_errorRange, with a colour bar at the right edge (misses: black)
 // A view of a feature that is toggled off shows that feature's neutral value (0 or 1).
 // (VIEW_BEAUTY, VIEW_NORMALS, ...: generated from the view modes declared in Python)
 
@@ -22,6 +25,28 @@ vec3 materialColor(float id) {
     return mix(vec3(1.0), k, 0.7);
 }
 
+// Signed error as colour: blue where the approximation is darker than the reference (x < 0),
+// red where it is brighter, near-white where they agree; |x| >= 1 is full colour.
+vec3 errorRamp(float x) {
+    x = clamp(x, -1.0, 1.0);
+    vec3 c = x < 0.0 ? vec3(0.23, 0.30, 0.75) : vec3(0.71, 0.02, 0.15);
+    return mix(vec3(0.95), c, abs(x));
+}
+
+// The error views' colour bar: a strip along the right edge from -u_errorRange (bottom) to
+// +u_errorRange (top) over the middle 80% of the height, black at zero.
+bool inColorBar(vec2 fragCoord) {
+    float w = max(3.0, floor(u_resolution.y / 30.0));
+    return fragCoord.x > u_resolution.x - 2.0 * w && fragCoord.x < u_resolution.x - w
+        && fragCoord.y > 0.1 * u_resolution.y && fragCoord.y < 0.9 * u_resolution.y;
+}
+vec3 colorBar(vec2 fragCoord) {
+    float halfHeight = 0.4 * u_resolution.y;
+    float y = fragCoord.y - 0.5 * u_resolution.y;
+    if (abs(y) <= 0.5) return vec3(0.0);
+    return errorRamp(y / halfHeight);
+}
+
 // March steps on a log scale: 1 step -> 0, u_maxSteps -> 1, so the few steps of a ray that
 // hits head-on and the many of one that grazes a silhouette are both visible.
 float stepsScale(float steps) {
@@ -29,6 +54,8 @@ float stepsScale(float steps) {
 }
 
 vec3 renderPixel(vec2 fragCoord) {
+    bool errorView = u_view == VIEW_SHADOW_ERROR || u_view == VIEW_AO_ERROR;
+    if (errorView && inColorBar(fragCoord)) return colorBar(fragCoord);
     vec3 ro = u_camPos;
     vec3 rd = cameraRay(fragCoord);
     vec2 hit = march(ro, rd);
@@ -54,6 +81,12 @@ vec3 renderPixel(vec2 fragCoord) {
     if (u_view == VIEW_SPECULAR) return clamp(L.specular, 0.0, 1.0);
     if (u_view == VIEW_SHADOW) return vec3(L.shadow);
     if (u_view == VIEW_AO) return vec3(L.ao);
+    if (errorView) {
+        bool ao = u_view == VIEW_AO_ERROR;
+        vec3 ref = referenceSums(p, n, fragCoord, 0, u_refSamples, ao ? REF_AO : REF_SHADOW);
+        float approx = ao ? L.ao : L.shadow;
+        return errorRamp((approx - (ao ? ref.y : ref.x) / ref.z) / u_errorRange);
+    }
     vec3 color = fogOn ? applyFog(L.color, u_fogColor, t, u_fogDensity) : L.color;
     return gammaCorrect(color);
 }

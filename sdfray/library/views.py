@@ -12,12 +12,14 @@ import numpy as np
 
 from ..scene.settings import VIEWS
 from .march import cameraRay, march
+from .montecarlo import REF_AO, REF_SHADOW, referenceSums
 from .operators import fract
 from .primitives import _f, _vec, clamp, mix
 from .shading import applyFog, fogAmount, gammaCorrect, getNormal, shadeSurface
 from .uniforms import (
     FEATURE_FOG,
     VIEW_AO,
+    VIEW_AO_ERROR,
     VIEW_BEAUTY,
     VIEW_DEPTH,
     VIEW_DIFFUSE,
@@ -25,6 +27,7 @@ from .uniforms import (
     VIEW_MATERIAL,
     VIEW_NORMALS,
     VIEW_SHADOW,
+    VIEW_SHADOW_ERROR,
     VIEW_SPECULAR,
     VIEW_STEPS,
     Globals,
@@ -57,6 +60,33 @@ def materialColor(id) -> np.ndarray:
     return mix(_f([1.0, 1.0, 1.0]), k, 0.7)
 
 
+def errorRamp(x) -> np.ndarray:
+    """Signed error as colour: blue where the approximation is darker than the reference
+    (x < 0), red where it is brighter, near-white where they agree; |x| >= 1 is full colour."""
+    x = clamp(x, -1.0, 1.0)
+    c = np.where((x < 0.0)[..., None], _f([0.23, 0.30, 0.75]), _f([0.71, 0.02, 0.15]))
+    return mix(_f([0.95, 0.95, 0.95]), c, np.abs(x)[..., None])
+
+
+def inColorBar(g: Globals, fragCoord) -> np.ndarray:
+    """The error views' colour bar: a strip along the right edge over the middle 80% of the
+    height."""
+    fragCoord = _f(fragCoord)
+    x, y = fragCoord[..., 0], fragCoord[..., 1]
+    w = max(F32(3.0), np.floor(g.u_resolution[1] / F32(30.0)))
+    res = g.u_resolution
+    return ((x > res[0] - 2.0 * w) & (x < res[0] - w)
+            & (y > F32(0.1) * res[1]) & (y < F32(0.9) * res[1]))
+
+
+def colorBar(g: Globals, fragCoord) -> np.ndarray:
+    """-u_errorRange (bottom) to +u_errorRange (top), black at zero."""
+    fragCoord = _f(fragCoord)
+    halfHeight = F32(0.4) * g.u_resolution[1]
+    y = fragCoord[..., 1] - F32(0.5) * g.u_resolution[1]
+    return np.where((np.abs(y) <= 0.5)[..., None], F32(0.0), errorRamp(y / halfHeight))
+
+
 def stepsScale(g: Globals, steps) -> np.ndarray:
     """March steps on a log scale: 1 step -> 0, u_maxSteps -> 1, so the few steps of a ray that
     hits head-on and the many of one that grazes a silhouette are both visible."""
@@ -72,6 +102,19 @@ def _gray(x) -> np.ndarray:
 def renderPixel(g: Globals, fragCoord) -> np.ndarray:
     """The colour of each pixel, (N, 3) float32 before quantization."""
     fragCoord = _f(fragCoord)
+    errorView = g.u_view in (VIEW_SHADOW_ERROR, VIEW_AO_ERROR)
+    if errorView:  # if (errorView && inColorBar(fragCoord)) return colorBar(fragCoord);
+        bar = inColorBar(g, fragCoord)
+        out = _pixel(g, fragCoord[~bar])
+        full = np.empty((fragCoord.shape[0], 3), F32)
+        full[bar] = colorBar(g, fragCoord[bar])
+        full[~bar] = out
+        return full
+    return _pixel(g, fragCoord)
+
+
+def _pixel(g: Globals, fragCoord) -> np.ndarray:
+    """renderPixel after the colour bar: the march and the view's value."""
     ro = g.u_camPos
     rd = cameraRay(g, fragCoord)
     hit = march(g, ro, rd)
@@ -124,6 +167,11 @@ def renderPixel(g: Globals, fragCoord) -> np.ndarray:
         out[i] = _gray(L.shadow)
     elif g.u_view == VIEW_AO:
         out[i] = _gray(L.ao)
+    elif g.u_view in (VIEW_SHADOW_ERROR, VIEW_AO_ERROR):
+        ao = g.u_view == VIEW_AO_ERROR
+        ref = referenceSums(g, p, n, fragCoord[i], 0, g.u_refSamples, REF_AO if ao else REF_SHADOW)
+        approx = L.ao if ao else L.shadow
+        out[i] = errorRamp((approx - (ref[:, 1] if ao else ref[:, 0]) / ref[:, 2]) / g.u_errorRange)
     else:
         color = applyFog(L.color, g.u_fogColor, t, g.u_fogDensity) if fogOn else L.color
         out[i] = gammaCorrect(g, color)

@@ -1,4 +1,7 @@
-"""Lights: up to four, point or directional, each with its own colour, intensity and shadow k."""
+"""Lights: up to four, point or directional, each with its own colour, intensity, shadow k and
+size (``radius``: 0 is the chapter's point light; the Monte Carlo reference, sdfray/render/
+reference.py, treats a larger one as a sphere of light and measures the approximations
+against it)."""
 
 from __future__ import annotations
 
@@ -7,6 +10,7 @@ from dataclasses import dataclass
 from .color import parse_color
 from .errors import SceneError
 from .params import check_number, check_vector, value_of
+from .settings import setting
 
 
 def _vec(v, where):
@@ -23,6 +27,11 @@ def _validate_emission(light, where: str) -> None:
         light.shadow_k = float(
             value_of(check_number(light.shadow_k, f"{where}.shadow_k", positive=True))
         )
+    light.radius = float(value_of(check_number(light.radius, f"{where}.radius",
+                                               nonnegative=True)))
+    if light.kind == "directional" and light.radius >= 1.5:
+        raise SceneError(f"is an angle in radians and must be below 1.5, got {light.radius}",
+                         f"{where}.radius")
 
 
 @dataclass
@@ -31,6 +40,9 @@ class PointLight:
     color: tuple = (1.0, 1.0, 1.0)
     intensity: float = 1.0
     shadow_k: float | None = None  # soft shadow k; None = shading.shadow_k
+    radius: float = setting(0.0, "u_lightRadius", "radius", section="lights", hi=2.0,
+                            help="a sphere of light this large (0: a point); only the Monte "
+                                 "Carlo reference and the error views see it")
 
     kind = "point"
 
@@ -45,6 +57,10 @@ class DirectionalLight:
     color: tuple = (1.0, 1.0, 1.0)
     intensity: float = 1.0
     shadow_k: float | None = None
+    radius: float = setting(0.0, "u_lightRadius", "angular radius", section="lights", hi=0.5,
+                            help="the light's disc seen from the scene, in radians (the sun: "
+                                 "0.0047; 0: a point); only the Monte Carlo reference and the "
+                                 "error views see it")
 
     kind = "directional"
 

@@ -37,6 +37,7 @@ _MARCH = dict(group="Sphere tracing", positive=True)
 _SHADOW = dict(group="Shadow march", positive=True)
 _AO = dict(group="Ambient occlusion")
 _OUTPUT = dict(group="Output", positive=True)
+_REFERENCE = dict(group="Monte Carlo reference", positive=True)
 
 
 @dataclass
@@ -111,6 +112,27 @@ class Shading:
                            help="2.2; 1.0 = linear output", **_OUTPUT)
     depth_max: float = setting(20.0, "u_depthMax", "depth white at", lo=1.0, hi=200.0, log=True,
                                help="the distance the depth view shows as white", **_OUTPUT)
+    # the Monte Carlo reference (sdfray reference) and the error views that compare with it
+    reference_samples: int = setting(16, "u_refSamples", "samples per frame", lo=1, hi=256,
+                                     help="reference samples per pixel and light in the error "
+                                          "views (sdfray reference --samples: many more)",
+                                     **_REFERENCE)
+    reference_ao_distance: float = setting(0.5, "u_refAoDistance", "AO distance", lo=0.05,
+                                           hi=5.0, log=True,
+                                           help="the reference AO: the cosine-weighted share of "
+                                                "the hemisphere with no surface this near (the "
+                                                "chapter's AO samples reach 0.49)",
+                                           **_REFERENCE)
+    reference_steps: int = setting(1024, "u_refSteps", "steps", lo=16, hi=4096,
+                                   help="sphere-tracing steps of a reference ray; one still "
+                                        "grazing a surface after them counts as blocked",
+                                   **_REFERENCE)
+    reference_seed: int = setting(0, "u_refSeed", "seed", lo=0, hi=1000, step=1,
+                                  help="the reference's random numbers: same seed, same samples",
+                                  group="Monte Carlo reference")
+    error_range: float = setting(0.5, "u_errorRange", "error at full colour", lo=0.01, hi=1.0,
+                                 log=True, help="the shadow-error and ao-error views saturate "
+                                                "at this signed difference", **_REFERENCE)
 
     def validate(self, where="shading"):
         for f in dataclasses.fields(self):

@@ -52,6 +52,12 @@ class View:
     name: str
     label: str
 
+    @property
+    def define(self) -> str:
+        """Its GLSL ``#define`` (and the twin's constant): ``VIEW_SHADOW_ERROR`` for
+        ``shadow-error``."""
+        return f"VIEW_{self.name.upper().replace('-', '_')}"
+
 
 VIEW_MODES = (
     View("beauty", "beauty"),
@@ -64,6 +70,8 @@ VIEW_MODES = (
     View("depth", "depth"),
     View("steps", "march steps"),
     View("material", "material id"),
+    View("shadow-error", "shadow error vs Monte Carlo"),
+    View("ao-error", "AO error vs Monte Carlo"),
 )
 VIEWS = tuple(v.name for v in VIEW_MODES)
 

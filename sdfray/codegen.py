@@ -58,6 +58,10 @@ def glsl_value(v) -> str:
     return glsl_float(v)
 
 
+#: the GLSL type of the steps whose type is the same in every algebra
+_TYPED = {"point": "vec3", "point2": "vec2", "pair2": "vec2", "dist2": "float"}
+
+
 def _statements(step: Step, algebra: Algebra) -> list[str]:
     """The GLSL statement(s) of one step of a Program."""
     T, out = algebra.type, step.out
@@ -67,8 +71,8 @@ def _statements(step: Step, algebra: Algebra) -> list[str]:
         if T == "vec2":
             return [f"vec2 {out} = vec2({call}, {glsl_float(step.material)});"]
         return [f"{T} {out} = surfaceOf({call}, {step.material});"]
-    if step.kind == "point":
-        return [f"vec3 {out} = {call};"]
+    if step.kind in _TYPED:
+        return [f"{_TYPED[step.kind]} {out} = {call};"]
     if step.kind == "instances" and T != "vec2":
         return [f"vec2 {out}v = {call};", f"{T} {out} = surfaceOf({out}v.x, int({out}v.y));"]
     if step.kind == "bound":  # structs and vectors are values: copy, then replace the distance
@@ -224,8 +228,8 @@ def compile_sdf(sdf: SDF) -> CompiledScene:
 
 # ---- composing whole shaders from the library files --------------------------------------
 
-LIBRARY = ("conventions", "settings", "uniforms", "primitives", "operators", "instances",
-           "{scene}", "march", "shading", "montecarlo", "views")
+LIBRARY = ("conventions", "settings", "uniforms", "primitives", "operators", "shapes2d",
+           "instances", "{scene}", "march", "shading", "montecarlo", "views")
 ENTRIES = {"compute": ("430", "main_compute"), "fragment": ("430", "main_fragment"),
            "webgl": ("300 es", "main_fragment"), "points": ("430", "main_points"),
            "reference": ("430", "main_reference")}

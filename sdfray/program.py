@@ -23,6 +23,7 @@ from .bvh import BVH, build_bvh
 from .scene.material import DEFAULT_MATERIAL, Material
 from .scene.params import Param
 from .scene.sdf import SDF, Scaled, deep_recursion
+from .scene.shapes2d import lower_sweep
 
 
 @dataclass(frozen=True)
@@ -58,6 +59,9 @@ class Step:
 
     kind: "leaf"     a primitive's distance, tagged with `material` as a value of the algebra
           "point"    the mapped point (vec3) a domain operator's child is evaluated at
+          "point2", "pair2", "dist2"  a 2D profile's point (vec2), a polygon's running
+                     (squared distance, sign) (vec2) and a 2D distance (float); see
+                     sdfray.scene.shapes2d
           "combine"  a hard boolean of two values
           "smooth"   a smooth boolean of two values; its last argument is k
           "bound"    a copy of the value args[0] whose distance is replaced by
@@ -223,7 +227,8 @@ def _lower(sdf: SDF) -> Program:
         used_materials=frozenset(s.material for s in steps if s.kind == "leaf")
         | lowering.instance_materials,
         params=tuple(sdf.params()),
-        primitives=sum(1 for s in steps if s.kind == "leaf"),
+        # the cost of a scene: its leaves and its 2D profiles' steps (a polygon's edges)
+        primitives=sum(1 for s in steps if s.kind in ("leaf", "dist2", "pair2")),
         instances=tuple(lowering.instance_sets),
     )
 
@@ -282,6 +287,8 @@ class _Lowering:
             return self.domain(node, p, mat_id)
         if spec.kind == "instances":
             return self.instances(node, p, mat_id)
+        if spec.kind == "sweep":  # a solid of 2D profiles: their steps, then its leaf
+            return lower_sweep(self, node, p, mat_id)
         raise TypeError(f"cannot lower a {spec.kind!r} node ({node.op})")
 
     def union_of(self, shapes: list[SDF], p: Slot, mat_id: int) -> Slot:

@@ -377,6 +377,7 @@ def test_compose_orders_the_library_and_sets_the_version():
         "uniforms",
         "primitives",
         "operators",
+        "shapes2d",
         "instances",
         "scene",
         "march",

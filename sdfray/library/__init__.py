@@ -37,6 +37,7 @@ from . import (
     operators,
     primitives,
     shading,
+    shapes2d,
     uniforms,
     views,
 )
@@ -49,8 +50,8 @@ TILE_RAYS = 65536
 
 
 #: every twin by its GLSL name (functions defined in the twin modules)
-TWINS: dict[str, Callable] = twins_of(uniforms, primitives, operators, instances, evaluate, march,
-                                      shading, montecarlo, views)
+TWINS: dict[str, Callable] = twins_of(uniforms, primitives, operators, shapes2d, instances,
+                                      evaluate, march, shading, montecarlo, views)
 
 
 def quantize(color) -> np.ndarray:

@@ -22,7 +22,7 @@ from .. import codegen
 from ..program import Algebra, Function, Slot, Step
 from ..scene.params import Param
 from ..scene.sdf import Scaled
-from . import operators, primitives
+from . import operators, primitives, shapes2d
 from .instances import nearestInstance
 from .operators import Surface
 from .primitives import _f, _vec
@@ -32,7 +32,7 @@ from .uniforms import Globals
 F32 = np.float32
 
 #: GLSL name -> twin, for every function the generated scene code can call
-SCENE_TWINS: dict[str, Callable] = twins_of(primitives, operators)
+SCENE_TWINS: dict[str, Callable] = twins_of(primitives, operators, shapes2d)
 
 
 def surfaceOf(g: Globals, d, id) -> Surface:

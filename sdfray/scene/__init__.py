@@ -3,7 +3,7 @@
 Every operation registered in OPS (each primitive, boolean and transform, by the decorator of its
 factory) is exported here under its own name, so a new primitive needs no line in this file."""
 
-from . import instances, operators, primitives, transforms  # noqa: F401 - registers their ops
+from . import instances, operators, primitives, shapes2d, transforms  # noqa: F401 - registers
 from .camera import Camera
 from .errors import SceneError
 from .instances import spheres
@@ -17,6 +17,9 @@ from .settings import MAX_LIGHTS, VIEWS
 #: the factories of the registered operations, by name: sphere, union, translate, orient, ...
 OPERATIONS = {name: spec.factory for name, spec in OPS.items() if spec.kind != "material"}
 globals().update(OPERATIONS)
+# the 2D shapes (circle, rectangle, polygon, ...): their own registry, shapes2d.OPS2
+OPERATIONS_2D = shapes2d.FACTORIES
+globals().update(OPERATIONS_2D)
 
 __all__ = [
     "Camera",
@@ -36,4 +39,5 @@ __all__ = [
     "SDF",
     "spheres",
     *OPERATIONS,
+    *OPERATIONS_2D,
 ]

@@ -71,6 +71,7 @@ class SDF:
     """A node of the scene tree: an operation name, its validated arguments, its children."""
 
     __slots__ = ("op", "args", "children")
+    dim = 3  # 2: a flat shape of shapes2d.py, which no 3D operation accepts
 
     def __init__(self, op: str, args: dict, children: tuple[SDF, ...] = ()):
         self.op = op
@@ -167,6 +168,9 @@ def _combine(name, a, b):
 
 
 def require_sdf(x, where: str) -> SDF:
+    if isinstance(x, SDF) and x.dim == 2:
+        raise SceneError(f"{x.op} is a 2D shape: make it a solid first with "
+                         ".extrude(height) or .revolve(offset)", where)
     if not isinstance(x, SDF):
         raise SceneError(f"expected an SDF shape, got {type(x).__name__}", where)
     return x
@@ -250,6 +254,9 @@ def combine(glsl: str, smooth_glsl: str):
     def deco(fn):
         @functools.wraps(fn)
         def factory(a, *others, k=0.0):
+            if isinstance(a, SDF) and a.dim == 2:  # sr.union(circle, square): the 2D boolean
+                from .shapes2d import OPS2
+                return OPS2[fn.__name__].factory(a, *others, k=k)
             args = fn(k)
             node = require_sdf(a, fn.__name__)
             if not others:
@@ -307,6 +314,8 @@ def bounding_radius(node: SDF) -> float:
         return (min(kids) if node.op == "intersection" else kids[0]) + grow
     if spec.kind == "domain" and spec.radius is not None and kids[0] < math.inf:
         return spec.radius(node.args, kids[0])
+    if spec.kind == "sweep" and max(kids) < math.inf:  # a solid of 2D profiles
+        return spec.radius(node.args, kids)
     return math.inf
 
 

@@ -4,6 +4,7 @@ prints one line and exits with status 2, never a traceback."""
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 import time
 import traceback
@@ -413,6 +414,215 @@ def run_export(args):
         info(f"wrote {out}")
 
 
+# ---- mesh -------------------------------------------------------------------------------
+
+def configure_mesh(p):
+    from .mesh import FORMATS
+    from .mesh.sample import MAX_RESOLUTION, MIN_RESOLUTION
+
+    add_scene_arguments(p)
+    for action in p._actions:   # shading toggles mean nothing to a mesh; --backend narrows
+        if action.dest.startswith("toggle_"):
+            action.help = argparse.SUPPRESS
+        if "--backend" in action.option_strings:
+            action.choices, action.default = ("auto", "gl", "numpy"), "auto"
+            action.help = ("where the distance field is sampled: gl (GPU compute shader), "
+                           "numpy (no GL), auto (gl when a GL 4.3 context can be made)")
+    p.add_argument("-o", "--output", default=None,
+                   help=f"mesh file, in the format of its extension ({' '.join(FORMATS)}; "
+                        ".stl is binary; .ply, .glb, .obj keep per-vertex colours), replaced "
+                        "if it exists (default: mesh.stl, or the next free mesh-1.stl, ...)")
+    size = p.add_mutually_exclusive_group()
+    size.add_argument("--resolution", type=int, default=None, metavar="N",
+                      help=f"voxels along the longest side of the shape's box "
+                           f"({MIN_RESOLUTION}..{MAX_RESOLUTION}; default 256)")
+    size.add_argument("--voxel", type=float, default=None, metavar="SIZE",
+                      help="voxel edge in scene units (instead of --resolution)")
+    p.add_argument("--bounds", default=None, metavar="x0,y0,z0,x1,y1,z1",
+                   help="mesh inside this box (default: the shape's own box, from its tree); "
+                        "needed for unbounded shapes (planes, infinite repeats): the cut is "
+                        "capped, so the mesh stays closed")
+    # `--bounds -1,-1,-1,1,1,1`: a value that starts with a minus is a value, not a flag
+    p._negative_number_matcher = re.compile(r"^-[\d.][\d.,eE+-]*$")
+    p.add_argument("--sharp", action="store_true",
+                   help="dual contouring: keeps edges and corners sharp (default: marching "
+                        "cubes, smooth)")
+    p.add_argument("--faces", type=int, default=None, metavar="N",
+                   help="simplify to about N triangles (quadric decimation)")
+    p.add_argument("--ground", action="store_true",
+                   help="keep the planes of the scene's top-level union (by default a render "
+                        "scene's ground plane is left out); needs --bounds")
+    p.add_argument("--no-colors", dest="colors", action="store_false",
+                   help="no per-vertex colours from the materials")
+    p.epilog = ("Prints one line: triangles, watertight (every edge shared by two triangles, "
+                "one winding), max |sdf| at the vertices (in voxels), time.")
+
+
+def run_mesh(args):
+    from .mesh import check_mesh_path, report_of, to_mesh, write_mesh
+    from .progress import fraction_callback, progress_bar
+
+    args.output = default_output(args.output, "mesh.stl")
+    out = Path(args.output)
+    check_mesh_path(out)
+    if out.is_dir():
+        raise SceneError("is a folder; give a file name like part.stl", str(out))
+    if not out.parent.is_dir():
+        raise SceneError(f"folder {str(out.parent)!r} does not exist", str(out))
+    scene = scene_from_args(args)
+    with progress_bar("meshing", 1000, enabled=not quiet()) as bar:
+        mesh = to_mesh(scene, resolution=args.resolution, voxel=args.voxel, bounds=args.bounds,
+                       sharp=args.sharp, faces=args.faces, ground=args.ground,
+                       colors=args.colors, backend=args.backend,
+                       progress=fraction_callback(bar))
+    report = report_of(mesh)
+    for note in report.notes:
+        print(f"sdfray: note: {note}", file=sys.stderr)
+    detail(f"sampled {report.bricks} of {report.bricks_total} bricks, {report.samples:,} "
+           f"distance evaluations on {report.device}")
+    write_mesh(mesh, out)
+    info(f"wrote {out} ({report.summary()})")
+
+
+def configure_animate(p):
+    add_scene_arguments(p)
+    p.add_argument("-o", "--output", default="out.mp4",
+                   help="the film, by its extension: .mp4 (H.264, yuv420p: even sizes), .webm "
+                        "(VP9), .gif (one palette, looping), or a PNG sequence like "
+                        "frames/%%05d.png (default: out.mp4)")
+    p.add_argument("--duration", type=float, default=None, metavar="SECONDS",
+                   help="length in seconds (default: the scene's own: its longest keyframe "
+                        "track or orbit period)")
+    p.add_argument("--fps", type=float, default=30.0, help="frames per second (default: 30)")
+    p.add_argument("--size", type=parse_size, default=(640, 360), metavar="WxH",
+                   help="frame size in pixels (default: 640x360)")
+    p.add_argument("--frames", default=None, metavar="A:B",
+                   help="render only frames A to B-1 (frame n shows t = n / fps; either end "
+                        "may be left out: 30: or :60)")
+    p.add_argument("--view", default="beauty", choices=VIEWS, help="what each frame shows")
+    p.add_argument("--frame-dir", default=None, metavar="DIR",
+                   help="where the frames are kept (default: OUTPUT.frames beside the output; "
+                        "a PNG sequence is its own). Running the same command again renders "
+                        "only the frames missing there or changed by an edit of the scene")
+    p.add_argument("--preset", default="medium",
+                   help="libx264 preset for .mp4 (ultrafast ... veryslow; default: medium)")
+    p.add_argument("--crf", type=int, default=None,
+                   help="quality of .mp4/.webm (lower is better; default: 18 for H.264, 30 "
+                        "for VP9)")
+    p.add_argument("--ray", nargs="?", const="local", default=None, metavar="ADDRESS",
+                   help="render the frames on Ray workers, each with its own GL context: "
+                        "without ADDRESS a local Ray starts here; with one (ray://host:10001 "
+                        "or auto) the frames go to that cluster. Same frames, byte for byte")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="Ray workers (default: one per GPU with --gpus, else per 2 CPUs)")
+    p.add_argument("--gpus", type=float, default=0, metavar="G",
+                   help="GPUs each Ray worker asks for (1: one worker per GPU, each on its "
+                        "own EGL device, by index; default: 0, CPU rendering)")
+    p.epilog = ("A value of the scene may move with time: sr.Keyframes({0: 0, 2: 1}, "
+                "ease='smooth'), sr.orbit(...), sr.turntable(...), or any function of t. "
+                "Ctrl-C stops and writes a film of the frames done; run the command again to "
+                "go on (README 'Animation').")
+
+
+def run_animate(args):
+    from .animate import Interrupted, animate, describe, parse_frames
+
+    scene = scene_from_args(args)
+    frames = parse_frames(args.frames) if args.frames else None
+    if args.workers is not None and not 1 <= args.workers <= 4096:
+        raise SceneError(f"must be 1..4096, got {args.workers}", "--workers")
+    if args.ray is None and (args.workers is not None or args.gpus):
+        raise SceneError("--workers and --gpus are for Ray: add --ray")
+    describe_backend(args.backend)
+    try:
+        result = animate(scene, args.output, duration=args.duration, fps=args.fps,
+                         size=args.size, frames=frames, frame_dir=args.frame_dir,
+                         view=args.view, backend=args.backend, ray=args.ray,
+                         workers=args.workers, gpus=args.gpus, preset=args.preset,
+                         crf=args.crf, progress=not quiet(),
+                         paths=[str(Path(args.scene).parent)] if args.scene else [],
+                         log=None if quiet() else lambda line: print(f"sdfray: {line}",
+                                                                     file=sys.stderr))
+    except Interrupted as e:
+        r = e.result
+        if r.output is not None:
+            print(f"sdfray: interrupted: {describe(r)[len('wrote '):]} written; run the same "
+                  "command again to go on", file=sys.stderr)
+        raise
+    info(describe(result))
+
+
+# ---- reference -----------------------------------------------------------------------------
+
+def parse_reference_layers(text: str) -> tuple[str, ...]:
+    from .render.montecarlo import LAYERS
+
+    names = tuple(dict.fromkeys(a.strip() for a in text.split(",") if a.strip()))
+    for a in names or ("",):
+        if a not in LAYERS:
+            raise argparse.ArgumentTypeError(f"unknown layer {a!r} (choose from "
+                                             f"{', '.join(LAYERS)})")
+    return names
+
+
+def configure_reference(p):
+    add_scene_arguments(p)
+    for action in p._actions:   # a compute shader or its NumPy twin; no fragment path
+        if "--backend" in action.option_strings:
+            action.choices = ("gl", "numpy", "auto")
+            action.help = ("gl: OpenGL compute shader (GL 4.3); numpy: its NumPy twin (small "
+                           "images); auto: gl when a context can be made, else numpy")
+    p.add_argument("-o", "--output", default=None,
+                   help="file to write: .png (.jpg .webp .tif .bmp) one layer as a picture, "
+                        ".npy one layer as float32 (height, width), .npz every layer and "
+                        "'hit' (default: reference.png, or the next free reference-1.png, ...)")
+    p.add_argument("--samples", type=int, default=4096, metavar="N",
+                   help="samples per pixel, per light and for the AO (default: 4096; the error "
+                        "falls as 1/sqrt(N))")
+    p.add_argument("--size", type=parse_size, default=(640, 360), metavar="WxH",
+                   help="image size in pixels (default: 640x360)")
+    p.add_argument("--aovs", type=parse_reference_layers, default=("shadow",),
+                   metavar="shadow,ao,...",
+                   help="what to compute: shadow (visible fraction of the lights, each a sphere "
+                        "of lights[i].radius), ao (cosine-weighted open fraction of the "
+                        "hemisphere within shading.reference_ao_distance), shadow-error, "
+                        "ao-error (the scene's approximation minus the reference; as a picture, "
+                        "the error view's map); default: shadow")
+    p.add_argument("--batch", type=int, default=None, metavar="N",
+                   help="samples per dispatch (default: by image size; the result does not "
+                        "depend on it)")
+    p.epilog = ("Ground truth for the soft shadow and the AO: every sample is a ray marched "
+                "exactly (sphere tracing to the hit epsilon). The same seed "
+                "(shading.reference_seed) gives the same picture on gl and numpy.")
+
+
+def run_reference(args):
+    from .progress import fraction_callback, progress_bar
+    from .render.montecarlo import check_reference_path, save_reference
+
+    scene = scene_from_args(args)
+    if not 1 <= args.samples <= 10**7:
+        raise SceneError(f"must be 1..10000000, got {args.samples}", "--samples")
+    if args.batch is not None and not 1 <= args.batch <= 4096:
+        raise SceneError(f"must be 1..4096, got {args.batch}", "--batch")
+    args.output = default_output(args.output, "reference.png")
+    check_output(args.output)   # the folder exists; then the layers fit the format
+    check_reference_path(args.output, args.aovs)
+    w, h = args.size
+    describe_backend(args.backend)
+    t0 = time.perf_counter()
+    label = f"reference {w}x{h}, {args.samples} samples"
+    with progress_bar(label, args.samples, unit="sample", enabled=not quiet()) as bar:
+        try:
+            save_reference(args.output, scene, w, h, samples=args.samples, layers=args.aovs,
+                           backend=args.backend, batch=args.batch,
+                           progress=fraction_callback(bar))
+        except OSError as e:   # permissions, a full disk: the old file is kept (atomic write)
+            raise SceneError(f"cannot write: {e.strerror or e}", args.output) from None
+    info(f"wrote {args.output} ({w}x{h}, {', '.join(args.aovs)}, {args.samples} samples, "
+         f"{time.perf_counter() - t0:.2f} s)")
+
+
 def configure_bench(p):
     p.add_argument("--full", action="store_true",
                    help="the long form: 640x360, 1280x720 and 1920x1080, 5 frames per cell "
@@ -440,7 +650,7 @@ def configure_completion(p):
 
 
 # arguments that name files: the shell completes them with file names
-_FILE_ARGUMENTS = ("scene", "output", "params", "html", "shadertoy", "glsl")
+_FILE_ARGUMENTS = ("scene", "output", "params", "html", "shadertoy", "glsl", "frame_dir")
 
 
 def run_completion(args):
@@ -460,12 +670,19 @@ COMMANDS = {
                "render a scene to an image file (.png, .jpg, .exr, ...)"),
     "view": (configure_view, run_view, "live viewer in the browser, with a slider for every knob"),
     "export": (configure_export, run_export, "write an HTML viewer, Shadertoy or GLSL shader"),
+    "animate": (configure_animate, run_animate,
+                "render an animated scene to .mp4, .webm, .gif or PNG frames (resumable)"),
     "info": (configure_info, run_info, "GL renderer and version, compute support, packages"),
+    "mesh": (configure_mesh, run_mesh,
+             "export the scene's surface as a closed mesh (.stl .obj .ply .glb .3mf)"),
     "bench": (configure_bench, run_bench, "quick table of render times on this machine"),
     "sheet": (configure_sheet, run_sheet,
               "contact sheet: every view and each feature toggled, labelled, in one PNG"),
     "sweep": (configure_sweep, run_sweep,
               "a labelled strip of renders over the values of one setting"),
+    "reference": (configure_reference, run_reference,
+                  "Monte Carlo ground truth of the shadows and AO, and the error of the "
+                  "approximations"),
     "completion": (configure_completion, run_completion,
                    "print a shell completion script (bash or zsh)"),
 }

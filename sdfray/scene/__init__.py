@@ -4,6 +4,7 @@ Every operation registered in OPS (each primitive, boolean and transform, by the
 factory) is exported here under its own name, so a new primitive needs no line in this file."""
 
 from . import instances, operators, primitives, shapes2d, transforms  # noqa: F401 - registers
+from .animation import Keyframes, camera_path, orbit, turntable
 from .camera import Camera
 from .errors import SceneError
 from .instances import spheres
@@ -23,6 +24,10 @@ globals().update(OPERATIONS_2D)
 
 __all__ = [
     "Camera",
+    "Keyframes",
+    "camera_path",
+    "orbit",
+    "turntable",
     "SceneError",
     "MAX_LIGHTS",
     "DirectionalLight",

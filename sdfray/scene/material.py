@@ -16,6 +16,15 @@ class Material:
     specular: float = 0.5  # strength of the highlight
 
     def __post_init__(self):
+        from .animation import as_animation, evaluate
+
+        # animated fields: kept in `animations` (not a field: equality and JSON see the values
+        # at t = 0), uploaded anew every frame (scene/animation.py)
+        moving = tuple((name, a) for name in ("color", "shininess", "specular")
+                       if (a := as_animation(getattr(self, name))) is not None)
+        object.__setattr__(self, "animations", moving)
+        for name, a in moving:
+            object.__setattr__(self, name, evaluate(a, 0.0, f"material.{name}"))
         object.__setattr__(self, "color", parse_color(value_of(self.color), "material.color"))
         object.__setattr__(
             self,

@@ -118,8 +118,10 @@ def _walk(scene, parts: list, path: str):
 
 
 def _field_names(obj) -> list[str]:
-    # a Scene's param_values are reached as params.NAME; its shape tree is no setting
-    return [f.name for f in dataclasses.fields(obj) if f.name not in ("param_values", "sdf")]
+    # a Scene's param_values are reached as params.NAME; its shape tree is no setting, nor is
+    # its table of animations
+    return [f.name for f in dataclasses.fields(obj)
+            if f.name not in ("param_values", "sdf", "animations")]
 
 
 def _known(obj) -> str:

@@ -37,6 +37,8 @@ _MARCH = dict(group="Sphere tracing", positive=True)
 _SHADOW = dict(group="Shadow march", positive=True)
 _AO = dict(group="Ambient occlusion")
 _OUTPUT = dict(group="Output", positive=True)
+#: shading.tone_map values, in order
+TONE_MAPS = ("none", "reinhard", "aces")
 _REFERENCE = dict(group="Monte Carlo reference", positive=True)
 
 
@@ -60,6 +62,26 @@ class Shading:
                       on="with AO", off="no AO")
     fog: bool = toggle(True, "fog", "mix toward the fog colour by 1 - exp(-density * distance)",
                        on="with fog", off="no fog")
+    # techniques beside the chapter's (Shading.chapter() turns them all off)
+    improved_shadows: bool = toggle(True, "improved soft shadow",
+                                    "uses the previous step's distance to place the closest "
+                                    "approach between samples (off: the chapter's k*h/t)",
+                                    on="improved shadow", off="chapter shadow")
+    tetra_normals: bool = toggle(True, "tetrahedral normals",
+                                 "4 taps on a tetrahedron (off: the chapter's 6 central "
+                                 "differences)", on="tetra normals", off="central normals")
+    cone_ao: bool = toggle(True, "cone AO",
+                           "visible fraction along several cones around the normal (off: the "
+                           "chapter's 5 samples along the normal)", on="cone AO",
+                           off="chapter AO")
+    srgb: bool = toggle(True, "sRGB output",
+                        "the exact sRGB curve, the inverse of how '#rrggbb' colours are read "
+                        "(off: pow(c, 1/gamma), the chapter's)", on="sRGB output",
+                        off="pow(1/gamma) output")
+    aa_edges: bool = toggle(True, "AA edges only",
+                            "supersample only pixels whose samples differ in depth, plane or "
+                            "material (off: every pixel)", on="AA edges only",
+                            off="AA every pixel")
     # sphere tracing
     max_steps: int = setting(256, "u_maxSteps", "steps", lo=8, hi=1024,
                              help="sphere-tracing iteration cap", **_MARCH)
@@ -67,6 +89,9 @@ class Shading:
                               help="rays stop (miss) beyond this distance", **_MARCH)
     hit_eps: float = setting(0.001, "u_hitEps", "hit epsilon", lo=1e-5, hi=0.05, log=True,
                              help="|d| below this is a hit", **_MARCH)
+    march_relax: float = setting(1.0, "u_marchRelax", "over-relaxation", lo=1.0, hi=1.9,
+                                 help="step omega*h, back to h where the spheres stop "
+                                      "overlapping (1: plain sphere tracing)", **_MARCH)
     # normals: central differences
     normal_eps: float = setting(0.001, "u_normalEps", "epsilon", lo=1e-5, hi=0.05, log=True,
                                 group="Normals", positive=True,
@@ -97,6 +122,10 @@ class Shading:
     shadow_hit_eps: float = setting(0.001, "u_shadowHitEps", "hit epsilon", lo=1e-5, hi=0.05,
                                     log=True, help="h below this stops the shadow ray",
                                     **_SHADOW)
+    shadow_step_growth: float = setting(0.1, "u_shadowStepGrowth", "max step growth", lo=0.0,
+                                        hi=0.5, help="the max step grows to this fraction of "
+                                                     "t, so the ray reaches max t (chapter: 0)",
+                                        group="Shadow march")
     # ambient occlusion: h = start + step*i, weight *= decay, 1 - strength*occ
     ao_samples: int = setting(5, "u_aoSamples", "samples", lo=1, hi=16, help="chapter: 5", **_AO)
     ao_start: float = setting(0.01, "u_aoStart", "start", lo=0.0, hi=0.2,
@@ -107,9 +136,21 @@ class Shading:
                               help="weight *= decay (chapter: 0.95)", **_AO)
     ao_strength: float = setting(3.0, "u_aoStrength", "strength", section="ao", hi=10.0,
                                  nice_max=True, help="ao = 1 - strength * occ")
+    ao_radius: float = setting(0.5, "u_aoRadius", "cone reach", lo=0.05, hi=2.0, log=True,
+                               positive=True, help="cone AO: how far the cones look",
+                               group="Ambient occlusion")
+    ao_directions: int = setting(5, "u_aoDirections", "cones", lo=1, hi=16,
+                                 help="cone AO: the normal, then a ring 45 degrees off it",
+                                 group="Ambient occlusion", positive=True)
     # output
     gamma: float = setting(2.2, "u_gamma", "gamma", lo=1.0, hi=3.0,
-                           help="2.2; 1.0 = linear output", **_OUTPUT)
+                           help="pow(c, 1/gamma) when sRGB output is off (the chapter's); "
+                                "1.0 = linear output", **_OUTPUT)
+    tone_map: int = setting(0, "u_toneMap", "tone mapping", lo=0, hi=2, group="Output",
+                            help="0 none (clip at 1), 1 Reinhard c/(1+c), 2 ACES (Narkowicz's "
+                                 "fit)")
+    aa: int = setting(1, "u_aa", "anti-aliasing", lo=1, hi=4, group="Output", positive=True,
+                      help="n x n samples per pixel (rotated grid); 1 = one ray per pixel")
     depth_max: float = setting(20.0, "u_depthMax", "depth white at", lo=1.0, hi=200.0, log=True,
                                help="the distance the depth view shows as white", **_OUTPUT)
     # the Monte Carlo reference (sdfray reference) and the error views that compare with it
@@ -151,6 +192,21 @@ class Shading:
                 if v > 100000:
                     raise SceneError(f"must be at most 100000, got {v}", w)
             setattr(self, f.name, v if isinstance(f.default, int) else float(v))
+        for name, lo, hi in (("aa", 1, 8), ("tone_map", 0, len(TONE_MAPS) - 1)):
+            if not lo <= getattr(self, name) <= hi:
+                raise SceneError(f"must be {lo} to {hi}, got {getattr(self, name)}",
+                                 f"{where}.{name}")
+
+    @classmethod
+    def chapter(cls, **overrides) -> Shading:
+        """The chapter's code, literally: six-tap normals, the k*h/t soft shadow marched from
+        ro = p with t += clamp(h, 0.02, 0.1) for 64 steps, 5-sample AO, pow(1/2.2) output, one
+        ray per pixel. The library's defaults differ where a measurement showed the chapter's
+        choice speckles, cuts shadows short or aliases (README "Picture quality")."""
+        chapter = dict(improved_shadows=False, tetra_normals=False, cone_ao=False, srgb=False,
+                       march_relax=1.0, shadow_offset=0.0, shadow_step_growth=0.0, tone_map=0,
+                       aa=1)
+        return cls(**{**chapter, **overrides})
 
     @property
     def features(self) -> int:
@@ -177,6 +233,12 @@ class Scene:
                                                         "(None: the fog colour)")
     param_values: dict = field(default_factory=dict)   # overrides of Param values by name
     default_material: Material = DEFAULT_MATERIAL   # material 0: shapes that have none
+    time: float = setting(0.0, "u_time", "time (s)", section="time", lo=0.0, hi=10.0,
+                          nice_max=True, step=0.01,
+                          help="seconds: every animated value shows its value at this time "
+                               "(the GLSL library's u_time)")
+    # setting path -> Animation of each animated value (scene/animation.py); None: pinned
+    animations: dict = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self):
         self.validate()
@@ -189,6 +251,10 @@ class Scene:
         if not isinstance(self.default_material, Material):
             raise SceneError(f"expected a Material, got {self.default_material!r}",
                              "default_material")
+        self.time = float(value_of(check_number(self.time, "time")))
+        from .animation import collect
+
+        collect(self)   # animated values: into self.animations, their values at self.time
         self.camera.validate()
         self.fog.validate()
         self.shading.validate()
@@ -228,10 +294,40 @@ class Scene:
         are parsed. A value that fails validation raises SceneError and leaves the scene as
         it was."""
         trial = copy.copy(self)   # try it on a copy first: validate() may reject it
-        for name in ("camera", "lights", "fog", "shading", "param_values"):
-            setattr(trial, name, copy.deepcopy(getattr(self, name)))
+        for name in ("camera", "lights", "fog", "shading", "param_values", "animations"):
+            setattr(trial, name, copy.copy(getattr(self, name)) if name == "animations"
+                    else copy.deepcopy(getattr(self, name)))
+        pin = path.replace("default_material.", "materials[0].")
+        for sc in (trial, self):
+            if pin in sc.animations:   # a value set by hand stops moving
+                sc.animations[pin] = None
         set_path(trial, path, value)
         set_path(self, path, value)
+
+    def at(self, t: float) -> Scene:
+        """The scene at time t (seconds): every animated value evaluated at t, `time` = t.
+        The shape tree is shared (or differs only in material values), so it renders with the
+        same compiled program: only uniforms change. A failing animation raises SceneError
+        naming t and the setting."""
+        s = copy.copy(self)
+        for name in ("camera", "lights", "fog", "shading"):
+            setattr(s, name, copy.deepcopy(getattr(self, name)))
+        s.param_values = dict(self.param_values)
+        s.animations = dict(self.animations)
+        s.time = t
+        s.validate()
+        return s
+
+    def animate(self, output, duration: float | None = None, fps: float = 30.0,
+                size=(640, 360), **options):
+        """Render frames 0 .. duration * fps and write `output` by its extension: .mp4 (H.264),
+        .webm (VP9), .gif, or a PNG sequence ('frames/%05d.png'). Frames are kept in a frame
+        folder (resumable: frames already done are not rendered again). Options: frames=(a, b),
+        frame_dir, view, backend, ray (an address, or True for a local Ray), progress.
+        Returns the animate.Result (frames rendered, reused, written). README "Animation"."""
+        from ..animate import animate
+
+        return animate(self, output, duration=duration, fps=fps, size=size, **options)
 
     def materials(self) -> list[Material]:
         """The material table: id 0 is the default material, then each material of the tree
@@ -264,6 +360,25 @@ class Scene:
         save_render(path, self, width, height, view=view, backend=backend,
                     specialize=specialize, aovs=tuple(aovs))
 
+    # ---- meshes (sdfray/mesh) ------------------------------------------------------------------
+    def mesh(self, **kwargs):
+        """The scene's surface as a closed trimesh.Trimesh, its ground plane left out
+        (keywords: resolution=256 or voxel=, bounds=, sharp=, faces=, ground=, colors=,
+        backend=; see sdfray.mesh.to_mesh). Its quality report: mesh.metadata["sdfray"]."""
+        from ..mesh import to_mesh
+
+        return to_mesh(self, **kwargs)
+
+    def save_mesh(self, path, **kwargs):
+        """Mesh (keywords as mesh()) and write atomically in the format of the extension:
+        .stl (binary), .obj, .ply, .glb, .3mf, .off. Returns the mesh."""
+        from ..mesh import check_mesh_path, to_mesh, write_mesh
+
+        check_mesh_path(path)   # before the work, which may be long
+        mesh = to_mesh(self, **kwargs)
+        write_mesh(mesh, path)
+        return mesh
+
     # ---- queries (NumPy, no GL) --------------------------------------------------------------
     def distance(self, points):
         """Signed distances at points, an array of shape (..., 3): float32, shape (...)."""
@@ -281,6 +396,13 @@ class Scene:
         from ..render.image import png_bytes
 
         return png_bytes(self.render(640, 360))
+
+    def show(self, **kwargs):
+        """The live viewer in a notebook cell (`sdfray.notebook.Widget`: every slider, orbit,
+        view modes), displayed now and returned: ``w = scene.show(size=(640, 360))``."""
+        from ..notebook import show
+
+        return show(self, **kwargs)
 
     def to_json(self) -> str:
         from .serialize import scene_to_json

@@ -225,6 +225,7 @@ def _declared_controls(scene: Scene, compiled: CompiledScene, section: str) -> l
 #: the panel, top to bottom: (id, title, open, shown when empty, what builds its controls)
 SECTIONS = (
     ("view", "View", True, True, _view_controls),
+    ("time", "Time", False, True, _declared_controls),   # the page adds play, pause and loop
     ("features", "Features", True, True, _toggle_controls),
     ("params", "Parameters", True, False, _param_controls),
     ("lights", "Lights", True, True, _light_controls),

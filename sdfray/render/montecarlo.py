@@ -233,7 +233,7 @@ def save_reference(path, scene, width: int, height: int, *, samples: int = 4096,
     from .image import FLOAT_FORMATS, PILLOW_FORMATS, atomic_write_bytes, image_bytes
 
     layers = check_layers(layers)
-    ext = _check_reference_path(path, layers)
+    ext = check_reference_path(path, layers)
     result = monte_carlo(scene, width, height, samples=samples, layers=layers, backend=backend,
                          batch=batch, progress=progress)
     import io
@@ -251,7 +251,7 @@ def save_reference(path, scene, width: int, height: int, *, samples: int = 4096,
     atomic_write_bytes(path, data)
 
 
-def _check_reference_path(path, layers) -> str:
+def check_reference_path(path, layers) -> str:
     from pathlib import Path
 
     from .image import PILLOW_FORMATS

@@ -623,77 +623,6 @@ def run_reference(args):
          f"{time.perf_counter() - t0:.2f} s)")
 
 
-# ---- reference -----------------------------------------------------------------------------
-
-def parse_reference_layers(text: str) -> tuple[str, ...]:
-    from .render.montecarlo import LAYERS
-
-    names = tuple(dict.fromkeys(a.strip() for a in text.split(",") if a.strip()))
-    for a in names or ("",):
-        if a not in LAYERS:
-            raise argparse.ArgumentTypeError(f"unknown layer {a!r} (choose from "
-                                             f"{', '.join(LAYERS)})")
-    return names
-
-
-def configure_reference(p):
-    add_scene_arguments(p)
-    for action in p._actions:   # a compute shader or its NumPy twin; no fragment path
-        if "--backend" in action.option_strings:
-            action.choices = ("gl", "numpy", "auto")
-            action.help = ("gl: OpenGL compute shader (GL 4.3); numpy: its NumPy twin (small "
-                           "images); auto: gl when a context can be made, else numpy")
-    p.add_argument("-o", "--output", default=None,
-                   help="file to write: .png (.jpg .webp .tif .bmp) one layer as a picture, "
-                        ".npy one layer as float32 (height, width), .npz every layer and "
-                        "'hit' (default: reference.png, or the next free reference-1.png, ...)")
-    p.add_argument("--samples", type=int, default=4096, metavar="N",
-                   help="samples per pixel, per light and for the AO (default: 4096; the error "
-                        "falls as 1/sqrt(N))")
-    p.add_argument("--size", type=parse_size, default=(640, 360), metavar="WxH",
-                   help="image size in pixels (default: 640x360)")
-    p.add_argument("--aovs", type=parse_reference_layers, default=("shadow",),
-                   metavar="shadow,ao,...",
-                   help="what to compute: shadow (visible fraction of the lights, each a sphere "
-                        "of lights[i].radius), ao (cosine-weighted open fraction of the "
-                        "hemisphere within shading.reference_ao_distance), shadow-error, "
-                        "ao-error (the scene's approximation minus the reference; as a picture, "
-                        "the error view's map); default: shadow")
-    p.add_argument("--batch", type=int, default=None, metavar="N",
-                   help="samples per dispatch (default: by image size; the result does not "
-                        "depend on it)")
-    p.epilog = ("Ground truth for the soft shadow and the AO: every sample is a ray marched "
-                "exactly (sphere tracing to the hit epsilon). The same seed "
-                "(shading.reference_seed) gives the same picture on gl and numpy.")
-
-
-def run_reference(args):
-    from .progress import fraction_callback, progress_bar
-    from .render.montecarlo import check_reference_path, save_reference
-
-    scene = scene_from_args(args)
-    if not 1 <= args.samples <= 10**7:
-        raise SceneError(f"must be 1..10000000, got {args.samples}", "--samples")
-    if args.batch is not None and not 1 <= args.batch <= 4096:
-        raise SceneError(f"must be 1..4096, got {args.batch}", "--batch")
-    args.output = default_output(args.output, "reference.png")
-    check_output(args.output)   # the folder exists; then the layers fit the format
-    check_reference_path(args.output, args.aovs)
-    w, h = args.size
-    describe_backend(args.backend)
-    t0 = time.perf_counter()
-    label = f"reference {w}x{h}, {args.samples} samples"
-    with progress_bar(label, args.samples, unit="sample", enabled=not quiet()) as bar:
-        try:
-            save_reference(args.output, scene, w, h, samples=args.samples, layers=args.aovs,
-                           backend=args.backend, batch=args.batch,
-                           progress=fraction_callback(bar))
-        except OSError as e:   # permissions, a full disk: the old file is kept (atomic write)
-            raise SceneError(f"cannot write: {e.strerror or e}", args.output) from None
-    info(f"wrote {args.output} ({w}x{h}, {', '.join(args.aovs)}, {args.samples} samples, "
-         f"{time.perf_counter() - t0:.2f} s)")
-
-
 def configure_bench(p):
     p.add_argument("--full", action="store_true",
                    help="the long form: 640x360, 1280x720 and 1920x1080, 5 frames per cell "
@@ -751,9 +680,6 @@ COMMANDS = {
               "contact sheet: every view and each feature toggled, labelled, in one PNG"),
     "sweep": (configure_sweep, run_sweep,
               "a labelled strip of renders over the values of one setting"),
-    "reference": (configure_reference, run_reference,
-                  "Monte Carlo ground truth of the shadows and AO, and the error of the "
-                  "approximations"),
     "reference": (configure_reference, run_reference,
                   "Monte Carlo ground truth of the shadows and AO, and the error of the "
                   "approximations"),

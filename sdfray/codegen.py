@@ -232,7 +232,7 @@ LIBRARY = ("conventions", "settings", "uniforms", "primitives", "operators", "sh
            "instances", "{scene}", "march", "shading", "montecarlo", "views")
 ENTRIES = {"compute": ("430", "main_compute"), "fragment": ("430", "main_fragment"),
            "webgl": ("300 es", "main_fragment"), "points": ("430", "main_points"),
-           "reference": ("430", "main_reference")}
+           "bricks": ("430", "main_bricks"), "reference": ("430", "main_reference")}
 
 _env = jinja2.Environment(undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
                           autoescape=False)

@@ -15,14 +15,17 @@ MAX_GROUPS = 65535  # the smallest GL_MAX_COMPUTE_WORK_GROUP_COUNT a GL 4.3 driv
 CHUNK = LOCAL_SIZE * MAX_GROUPS
 
 
-def points_program(renderer: GLRenderer, compiled: codegen.CompiledScene):
+def points_program(renderer: GLRenderer, compiled: codegen.CompiledScene,
+                   entry: str = "points"):
+    """The compiled compute program of a point-query entry: "points" (main_points.glsl) or
+    "bricks" (main_bricks.glsl, the grid sampling of mesh export)."""
     if not renderer.has_compute:
         raise GLUnavailable(
             f"point queries need compute shaders (GL 4.3); this context is "
             f"{renderer.info['version']}"
         )
-    source = codegen.compose(compiled, "points")
-    key = codegen.source_hash(source + "points")
+    source = codegen.compose(compiled, entry)
+    key = codegen.source_hash(source + entry)
     prog = renderer.programs.get(key)
     if prog is None:
         try:

@@ -122,6 +122,12 @@ class SDF:
 
         return as_scene(self)._repr_png_()
 
+    def mesh(self, **kwargs):
+        """The shape's surface as a closed trimesh.Trimesh (keywords as Scene.mesh)."""
+        from ..mesh import to_mesh
+
+        return to_mesh(self, **kwargs)
+
     def walk(self):
         """Every node, parents before children (iterative: `a | b | c ...` trees are deep)."""
         stack = [self]

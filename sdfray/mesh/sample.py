@@ -1,0 +1,216 @@
+"""The distance field sampled on a regular grid, in bricks, only where the surface can be.
+
+The grid's corners are ``origin + voxel * (i, j, k)``. It is cut into bricks of BRICK cells a
+side; a brick is sampled at its (BRICK + 1)^3 corners (neighbours share their faces) only when
+the distance at its centre is within its half-diagonal: sceneSDF never overestimates the
+distance, so a brick whose centre is farther from the surface than any of its points is from
+the centre holds no surface. Work and memory follow the surface's area, not the volume: a
+2048^3 grid never exists as an array, only the bricks of one batch at a time.
+
+Two samplers do the same thing: on the GPU through the compute entry main_bricks.glsl (the
+GPU makes the points itself: only the brick list goes up, one float per sample comes back),
+and in NumPy through the scene's twin (library/evaluate.py), following main_bricks.glsl line
+by line for its float32 points.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..scene.errors import SceneError
+
+F32 = np.float32
+BRICK = 32                 # cells along a brick's edge
+PAD = 2                    # empty cells around the shape's box: the surface never meets the edge
+MIN_RESOLUTION, MAX_RESOLUTION = 8, 4096
+MAX_BATCH_SAMPLES = 1 << 24   # one GPU dispatch: 64 MB of float results (llvmpipe allows 128)
+NUMPY_BATCH = 1 << 18      # points per NumPy call: bounds the twin's temporary arrays
+
+
+@dataclass(frozen=True)
+class Grid:
+    """A grid of bricks over a box: corner (i, j, k) is at origin + voxel * (i, j, k)."""
+
+    origin: np.ndarray      # float64 (3,)
+    voxel: float
+    bricks: tuple           # bricks per axis
+    brick: int = BRICK
+
+    @property
+    def side(self) -> int:
+        """Samples along a brick's edge."""
+        return self.brick + 1
+
+    @property
+    def corners(self) -> tuple:
+        """Corners per axis of the whole grid."""
+        return tuple(b * self.brick + 1 for b in self.bricks)
+
+    @property
+    def brick_count(self) -> int:
+        return int(np.prod(self.bricks))
+
+    def brick_origins(self) -> np.ndarray:
+        """int32 (N, 3): the first corner of every brick, x slowest."""
+        ix = np.indices(self.bricks).reshape(3, -1).T
+        return (ix * self.brick).astype(np.int32)
+
+    def points(self, corner_index) -> np.ndarray:
+        """World positions of corner indices, as the GPU computes them (float32)."""
+        return F32(self.origin) + F32(self.voxel) * np.asarray(corner_index, F32)
+
+
+def plan_grid(box, resolution: int | None = None, voxel: float | None = None,
+              brick: int = BRICK) -> Grid:
+    """The grid over box = (lo, hi): `resolution` voxels along its longest side, or cubes of
+    `voxel`; PAD empty voxels around it."""
+    lo, hi = (np.asarray(b, np.float64) for b in box)
+    longest = float(np.max(hi - lo))
+    if not longest > 0 or not math.isfinite(longest):
+        raise SceneError(f"the shape's box is empty or not finite ({lo.tolist()} to "
+                         f"{hi.tolist()})", "bounds")
+    if voxel is not None and resolution is not None:
+        raise SceneError("give a resolution or a voxel size, not both", "mesh")
+    if voxel is not None:
+        if not (isinstance(voxel, (int, float)) and math.isfinite(voxel) and voxel > 0):
+            raise SceneError(f"must be a positive number, got {voxel!r}", "voxel")
+        n = math.ceil(longest / voxel - 1e-9)
+        if not MIN_RESOLUTION <= n <= MAX_RESOLUTION:
+            raise SceneError(f"gives {n} voxels along the longest side ({longest:g}); it must "
+                             f"be {MIN_RESOLUTION}..{MAX_RESOLUTION}", "voxel")
+    else:
+        resolution = 256 if resolution is None else resolution
+        if (not isinstance(resolution, (int, np.integer)) or isinstance(resolution, bool)
+                or not MIN_RESOLUTION <= resolution <= MAX_RESOLUTION):
+            raise SceneError(f"must be a whole number {MIN_RESOLUTION}..{MAX_RESOLUTION}, got "
+                             f"{resolution!r}", "resolution")
+        voxel = longest / int(resolution)
+    cells = np.ceil((hi - lo) / voxel - 1e-9).astype(int) + 2 * PAD
+    bricks = tuple(int(b) for b in np.ceil(cells / brick).astype(int))
+    # centre the shape in the grid (the bricks' round-up is shared on both sides)
+    spare = np.array(bricks) * brick - (hi - lo) / voxel
+    origin = lo - 0.5 * spare * voxel
+    return Grid(origin, float(voxel), bricks, brick)
+
+
+class Sampler:
+    """sceneSDF(p).x of one scene at points and at bricks of a grid, on the GPU or in NumPy.
+    backend: "gl" (compute shaders), "numpy", or "auto" (gl when a GL 4.3 context can be
+    made)."""
+
+    def __init__(self, scene, backend: str = "auto"):
+        from .. import codegen
+
+        if backend not in ("auto", "gl", "numpy"):
+            raise SceneError(f"unknown backend {backend!r} (choose from auto, gl, numpy)",
+                             "backend")
+        self.scene = scene
+        self.compiled = codegen.compile_sdf(scene.sdf)
+        self.renderer = None
+        self.evaluations = 0
+        if backend != "numpy":
+            from ..render.gl import GLRenderer, GLUnavailable
+
+            try:
+                renderer = GLRenderer.shared()
+                if not renderer.has_compute:
+                    raise GLUnavailable(f"mesh sampling on the GPU needs compute shaders (GL "
+                                        f"4.3); this context is {renderer.info['version']}")
+                self.renderer = renderer
+            except GLUnavailable:
+                if backend == "gl":
+                    raise
+        if self.renderer is None:
+            from ..library.evaluate import scene_globals
+
+            self.globals = scene_globals(scene, self.compiled)
+        self.backend = "numpy" if self.renderer is None else "gl"
+
+    @property
+    def device(self) -> str:
+        if self.renderer is None:
+            return "NumPy"
+        return self.renderer.info["renderer"]
+
+    def at(self, points) -> np.ndarray:
+        """(distance, material id) at points (N, 3): float32 (N, 2)."""
+        p = np.ascontiguousarray(points, F32).reshape(-1, 3)
+        self.evaluations += len(p)
+        if self.renderer is not None:
+            from ..render.points import gl_scene_sdf
+
+            return gl_scene_sdf(self.scene, p, renderer=self.renderer, compiled=self.compiled)
+        out = np.empty((len(p), 2), F32)
+        for i in range(0, len(p), NUMPY_BATCH):
+            out[i : i + NUMPY_BATCH] = self.globals.sceneSDF(p[i : i + NUMPY_BATCH])
+        return out
+
+    def bricks(self, grid: Grid, origins: np.ndarray) -> np.ndarray:
+        """Distances at every corner of the bricks whose first corners are `origins` (N, 3):
+        float32 (N, S, S, S) indexed [brick, x, y, z], S = grid.side."""
+        s = grid.side
+        n = len(origins)
+        self.evaluations += n * s**3
+        if self.renderer is not None:
+            return self._gl_bricks(grid, origins)
+        local = np.indices((s, s, s)).reshape(3, -1).T.astype(np.int32)
+        out = np.empty((n, s**3), F32)
+        per = max(1, NUMPY_BATCH // s**3)
+        for i in range(0, n, per):
+            idx = (origins[i : i + per, None, :] + local[None]).reshape(-1, 3)
+            p = grid.points(idx)   # u_gridOrigin + u_voxel * vec3(bricks[b].xyz + local)
+            out[i : i + per] = self.globals.sceneSDF(p)[:, 0].reshape(-1, s**3)
+        return out.reshape(n, s, s, s)
+
+    def _gl_bricks(self, grid: Grid, origins: np.ndarray) -> np.ndarray:
+        from .. import codegen
+        from ..render.points import LOCAL_SIZE, points_program
+
+        r = self.renderer
+        ctx = r.ctx
+        prog = points_program(r, self.compiled, "bricks")
+        r.set_uniforms(prog, codegen.scene_uniforms(self.scene, self.compiled, 1, 1))
+        r.bind_instances(self.compiled.program)
+        s = grid.side
+        per = s**3
+        prog["u_gridOrigin"].value = tuple(float(v) for v in grid.origin)
+        prog["u_voxel"].value = float(grid.voxel)
+        prog["u_brickSide"].value = s
+        n = len(origins)
+        out = np.empty((n, per), F32)
+        batch = max(1, min(65535, MAX_BATCH_SAMPLES // per))
+        groups_x = (per + LOCAL_SIZE - 1) // LOCAL_SIZE
+        for start in range(0, n, batch):
+            chunk = origins[start : start + batch]
+            m = len(chunk)
+            padded = np.zeros((m, 4), np.int32)   # std430 ivec4: 16-byte stride
+            padded[:, :3] = chunk
+            src = ctx.buffer(padded.tobytes())
+            dst = ctx.buffer(reserve=m * per * 4)
+            try:
+                src.bind_to_storage_buffer(0)
+                dst.bind_to_storage_buffer(1)
+                prog.run(groups_x, m)
+                ctx.memory_barrier()
+                dst.read_into(out[start : start + m])
+            finally:
+                src.release()
+                dst.release()
+        return out.reshape(n, s, s, s)
+
+
+def active_bricks(sampler: Sampler, grid: Grid) -> np.ndarray:
+    """First corners (N, 3) of the bricks that may hold the surface: |d(centre)| within the
+    brick's half-diagonal (plus a hair for float32 rounding)."""
+    origins = grid.brick_origins()
+    centres = grid.points(origins + grid.brick / 2.0)
+    d = np.empty(len(origins), F32)
+    step = 1 << 22
+    for i in range(0, len(origins), step):
+        d[i : i + step] = sampler.at(centres[i : i + step])[:, 0]
+    reach = grid.voxel * grid.brick * math.sqrt(3.0) / 2.0
+    keep = np.abs(d) <= reach * (1 + 1e-4) + grid.voxel * 1e-3
+    return origins[keep]

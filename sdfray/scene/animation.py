@@ -465,3 +465,77 @@ def duration(scene) -> float | None:
     has none, e.g. only Python functions)."""
     lengths = [a.duration for a in tracks(scene).values() if a.duration]
     return max(lengths) if lengths else None
+
+
+# ---- animations as GLSL (the Shadertoy export) --------------------------------------------------
+
+def bake(anim: Animation, length: float, rate: int = BAKE_RATE) -> Keyframes:
+    """A Python function sampled into linear keyframes, `rate` keys per second over `length`."""
+    n = max(1, math.ceil(length * rate))
+    return Keyframes({i / rate: evaluate(anim, i / rate, "bake") for i in range(n + 1)})
+
+
+def uniform_glsl(scene, uniforms: dict, length: float, t: str = "u_time"):
+    """({uniform: GLSL expression of t} for every uniform an animation moves, [(path, 'code' or
+    'baked')]). Keyframes and orbits are written as code; Python functions are baked into
+    keyframes over `length` seconds. Array uniforms are written whole (vec4[4](...))."""
+    from .scene import declared_settings
+    from .settings import glsl_type
+
+    moving = tracks(scene)
+    how: list[tuple[str, str]] = []
+
+    def expr(path, default):
+        a = moving.get(path)
+        if a is None:
+            return None if default is None else _glsl_const(default)
+        g = a.glsl(t)
+        if g is None:
+            g = bake(a, length).glsl(t)
+            how.append((path, "baked"))
+        else:
+            how.append((path, "code"))
+        return g
+
+    out: dict[str, str] = {}
+    elements: dict[str, dict[int, str]] = {}
+    for name, uname in (("position", "u_camPos"), ("target", "u_camTarget"),
+                        ("up", "u_camUp"), ("fov", "u_fov")):
+        if f"camera.{name}" in moving:
+            out[uname] = expr(f"camera.{name}", None)
+    for i, light in enumerate(scene.lights):
+        p = f"lights[{i}]"
+        where = "position" if light.kind == "point" else "direction"
+        if f"{p}.{where}" in moving:
+            w = "1.0" if light.kind == "point" else "0.0"
+            elements.setdefault("u_lightPos", {})[i] = f"vec4({expr(f'{p}.{where}', None)}, {w})"
+        if f"{p}.color" in moving or f"{p}.intensity" in moving:
+            elements.setdefault("u_lightColor", {})[i] = (
+                f"({expr(f'{p}.color', light.color)} * {expr(f'{p}.intensity', light.intensity)})")
+        k_path = f"{p}.shadow_k" if light.shadow_k is not None else "shading.shadow_k"
+        if k_path in moving:
+            elements.setdefault("u_lightK", {})[i] = expr(k_path, None)
+        if f"{p}.radius" in moving and "u_lightRadius" in uniforms:
+            elements.setdefault("u_lightRadius", {})[i] = expr(f"{p}.radius", None)
+    for path in moving:
+        if path.startswith("materials["):
+            index, name = path[len("materials["):].split("].")
+            uname = {"color": "u_matColor", "shininess": "u_matShininess",
+                     "specular": "u_matSpecular"}[name]
+            elements.setdefault(uname, {})[int(index)] = expr(path, None)
+        elif path.startswith("params."):
+            out[f"prm_{path[len('params.'):]}"] = expr(path, None)
+    for path, f, s, _ in declared_settings(scene):
+        if path in moving and s.uniform:
+            e = expr(path, None)
+            out[s.uniform] = f"int({e})" if glsl_type(f, s) == "int" else e
+    for uname, items in elements.items():
+        values = uniforms[uname]
+        kind = {2: "vec2", 3: "vec3", 4: "vec4"}.get(
+            len(values[0]) if isinstance(values[0], (tuple, list)) else 1, "float")
+        parts = [items.get(j, _glsl_const(tuple(v) if isinstance(v, (tuple, list)) else v))
+                 for j, v in enumerate(values)]
+        out[uname] = f"{kind}[{len(values)}]({', '.join(parts)})"
+    left = [p for p in moving if p not in {q for q, _ in how}]
+    how += [(p, "not exported (stays at its value at t = 0)") for p in left]
+    return out, how

@@ -1,0 +1,415 @@
+"""Time and animation: animated values in the scene model, Scene.at, the frame folder (resume,
+invalidation, determinism), the encoders (MP4 decoded against stills), the CLI's errors, the
+Shadertoy export of animations and no recompile per frame. Frames are tiny (64x36)."""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import sdfray as sr
+from sdfray import codegen
+from sdfray.animate import animate, frame_time
+from sdfray.animate.frames import LOG, FrameStore
+from sdfray.scene.animation import EASES, Keyframes, collect
+from tests._util import one_line_error, psnr, run_cli, save_failure
+
+SIZE = (64, 36)
+
+
+def moving_scene(fail_at=None):
+    """A sphere whose radius breathes (a Param), a light that orbits, shininess and fog that
+    change with time, a camera on a keyframed path."""
+    def fog(t):
+        if fail_at is not None and t >= fail_at:
+            raise ValueError("no fog after this")
+        return 0.02 + 0.05 * t
+
+    ball = sr.sphere(sr.Param("r", sr.Keyframes({0: 0.6, 1: 1.0}, ease="smooth"), 0.2, 2.0))
+    return sr.Scene(
+        ball.material(color="#cc8040", shininess=lambda t: 8 + 40 * t) | sr.plane(y=-1),
+        camera=sr.camera_path({0: ((0, 1, 6), (0, 0, 0)), 1: ((1, 1.5, 5.5), (0, 0.2, 0))}),
+        lights=[sr.PointLight(position=sr.orbit(radius=4, height=5, period=1))],
+        fog=sr.Fog(density=fog),
+    )
+
+
+# ---- the scene model ------------------------------------------------------------------------
+
+def test_keyframes_hold_before_and_after_and_ease_between():
+    k = Keyframes({0: 0.0, 2: 1.0, 3: 5.0}, ease="smooth")
+    assert k(-1) == 0.0 and k(0) == 0.0 and k(2) == 1.0 and k(3) == 5.0 and k(10) == 5.0
+    assert k(1) == pytest.approx(0.5)            # smoothstep is symmetric about the middle
+    assert k(0.5) == pytest.approx(0.15625)      # 3x^2 - 2x^3 at x = 1/4
+    assert k.duration == 3.0
+    for ease, f in EASES.items():
+        kf = Keyframes({1: 10.0, 3: 20.0}, ease=ease)
+        assert kf(2.0) == pytest.approx(10.0 + 10.0 * f(0.5)), ease
+    v = Keyframes({0: (0, 0, 0), 1: (2, 4, 6)})
+    assert v(0.25) == pytest.approx((0.5, 1.0, 1.5))
+    assert Keyframes({0: "#000000", 1: "#ffffff"})(1) == pytest.approx((1.0, 1.0, 1.0))
+    assert Keyframes({0: 0.0, 1: 1.0}, loop=True)(1.25) == pytest.approx(0.25)
+
+
+def test_bad_keyframes_say_what_is_wrong():
+    with pytest.raises(sr.SceneError, match="unknown ease 'wobble'"):
+        Keyframes({0: 1.0}, ease="wobble")
+    with pytest.raises(sr.SceneError, match="same kind of value"):
+        Keyframes({0: 1.0, 1: (1, 2, 3)})
+    with pytest.raises(sr.SceneError, match="at least one key"):
+        Keyframes({})
+
+
+def test_orbit_turntable_and_camera_path():
+    o = sr.orbit(center=(1, 0, 0), radius=2, height=3, period=4)
+    assert o(0) == pytest.approx((1, 3, 2)) and o(1) == pytest.approx((3, 3, 0), abs=1e-12)
+    assert o(4) == pytest.approx(o(0))
+    cam = sr.turntable(sr.Camera(position=(3, 2, 4), target=(0, 1, 0)), period=10)
+    s = sr.Scene(sr.sphere(1), camera=cam)
+    assert s.camera.position == pytest.approx((3, 2, 4))    # it starts where the camera stood
+    assert s.at(5).camera.position == pytest.approx((-3, 2, -4))   # half a turn later
+    assert s.at(5).camera.target == (0, 1, 0)
+    path = sr.Scene(sr.sphere(1), camera=sr.camera_path(
+        {0: ((0, 1, 6), (0, 0, 0)), 2: ((6, 1, 0), (0, 1, 0))}, ease="linear"))
+    assert path.at(1).camera.position == pytest.approx((3, 1, 3))
+    assert path.at(1).camera.target == pytest.approx((0, 0.5, 0))
+
+
+def test_every_kind_of_value_can_move_and_at_leaves_the_scene_as_it_was():
+    s = moving_scene()
+    assert set(s.animations) == {"camera.position", "camera.target", "lights[0].position",
+                                 "fog.density", "params.r", "materials[1].shininess"}
+    a = s.at(0.5)
+    assert a.time == 0.5 and s.time == 0.0
+    assert a.lights[0].position == pytest.approx((0.0, 5.0, -4.0), abs=1e-9)   # half a turn
+    assert a.fog.density == pytest.approx(0.045) and s.fog.density == pytest.approx(0.02)
+    assert a.param_values["r"] == pytest.approx(0.8) and s.param_values["r"] == 0.6
+    assert a.materials()[1].shininess == pytest.approx(28.0)
+    assert s.materials()[1].shininess == pytest.approx(8.0)
+    assert sr.Scene(sr.sphere(1), ambient=lambda t: (t, t, t)).at(0.25).ambient == (0.25,) * 3
+    # a vector with one moving component; shading settings move too
+    s2 = sr.Scene(sr.sphere(1), lights=[sr.PointLight(position=(lambda t: t, 5, 2))],
+                  shading=sr.Shading(ao_strength=sr.Keyframes({0: 1, 1: 3})))
+    assert s2.at(0.5).lights[0].position == (0.5, 5.0, 2.0)
+    assert s2.at(0.5).shading.ao_strength == 2.0
+
+
+def test_a_background_that_follows_the_fog_colour_moves_with_it():
+    s = sr.Scene(sr.sphere(1), fog=sr.Fog(0.1, color=sr.Keyframes({0: (0, 0, 0), 1: (1, 1, 1)})))
+    assert s.at(1).background == (1.0, 1.0, 1.0)
+
+
+def test_set_pins_an_animated_value():
+    s = moving_scene()
+    s.set("fog.density", 0.2)
+    s.set("params.r", 0.5)
+    assert s.at(1).fog.density == 0.2 and s.at(1).param_values["r"] == 0.5
+    assert s.at(0.25).lights[0].position != s.at(0).lights[0].position   # still moving
+
+
+def test_a_value_that_fails_at_some_time_names_the_time_and_the_setting():
+    s = moving_scene(fail_at=1.3)
+    s.at(1.2)
+    with pytest.raises(sr.SceneError) as e:
+        s.at(1.3)
+    msg = str(e.value)
+    assert "fog.density" in msg and "t=1.3 s" in msg and "ValueError: no fog after this" in msg
+    assert "test_animate.py:" in msg   # the line of the user's function
+
+
+def test_a_function_inside_the_shape_tree_must_be_a_param():
+    with pytest.raises(sr.SceneError):
+        sr.sphere(lambda t: 1.0)
+
+
+def test_time_is_a_declared_setting_and_its_uniform():
+    s = moving_scene()
+    compiled = codegen.compile_sdf(s.sdf)
+    assert codegen.scene_uniforms(s.at(0.75), compiled, 4, 4)["u_time"] == 0.75
+    assert "uniform float u_time;  // time:" in codegen.library_source("settings")
+    s.set("time", 0.5)
+    assert s.lights[0].position == pytest.approx(s.at(0.5).lights[0].position)
+    with pytest.raises(sr.SceneError, match="time"):
+        collect(sr.Scene(sr.sphere(1), time=lambda t: t))
+
+
+# ---- rendering: one program, uniforms per frame ------------------------------------------------
+
+def test_frames_upload_uniforms_and_never_recompile(gl, tmp_path):
+    s = moving_scene()
+    animate(s, tmp_path / "warm" / "%05d.png", duration=0.1, fps=10, size=SIZE)
+    before = gl.compile_count
+    r = animate(s, tmp_path / "f" / "%05d.png", duration=1, fps=8, size=SIZE)
+    assert r.rendered == 8
+    assert gl.compile_count == before   # eight frames, every value moving: no compile
+    frames = [np.asarray(FrameStore(tmp_path / "f").read(n)) for n in range(8)]
+    assert all(not np.array_equal(a, b) for a, b in zip(frames, frames[1:]))
+
+
+def test_a_frame_equals_the_still_at_its_time(gl, tmp_path):
+    s = moving_scene()
+    animate(s, tmp_path / "f" / "%05d.png", duration=1, fps=4, size=SIZE)
+    store = FrameStore(tmp_path / "f")
+    for n in range(4):
+        still = s.at(frame_time(n, 4)).render(*SIZE)
+        assert np.array_equal(store.read(n), still), n
+
+
+def _decode(path):
+    import av
+
+    with av.open(str(path)) as c:
+        return [f.to_ndarray(format="rgb24") for f in c.decode(video=0)]
+
+
+def _through_yuv420p(image):
+    """What the still becomes in a yuv420p film without any compression loss."""
+    import av
+
+    frame = av.VideoFrame.from_ndarray(np.ascontiguousarray(image), format="rgb24")
+    return frame.reformat(format="yuv420p").reformat(format="rgb24").to_ndarray()
+
+
+def test_mp4_frames_match_stills_at_their_time(gl, tmp_path):
+    s = moving_scene()
+    out = tmp_path / "film.mp4"
+    r = animate(s, out, duration=1, fps=6, size=SIZE)
+    assert r.output == out and r.written == 6
+    decoded = _decode(out)
+    assert len(decoded) == 6
+    for n, frame in enumerate(decoded):
+        still = _through_yuv420p(s.at(frame_time(n, 6)).render(*SIZE))
+        value = psnr(frame, still)
+        if value < 40:
+            save_failure(f"animate-mp4-{n}", film=frame, still=still)
+        assert value >= 40, (n, value)
+
+
+def test_webm_gif_and_png_sequence(gl, tmp_path):
+    from PIL import Image
+
+    s = moving_scene()
+    animate(s, tmp_path / "a.webm", duration=0.5, fps=8, size=SIZE)
+    assert len(_decode(tmp_path / "a.webm")) == 4
+    animate(s, tmp_path / "a.gif", duration=0.5, fps=8, size=SIZE)
+    with Image.open(tmp_path / "a.gif") as im:
+        assert im.n_frames == 4 and im.info["loop"] == 0 and im.info["duration"] in (120, 130)  # centiseconds
+    r = animate(s, tmp_path / "seq" / "f%03d.png", duration=0.5, fps=8, size=SIZE)
+    assert sorted(p.name for p in (tmp_path / "seq").glob("f*.png")) == \
+        ["f000.png", "f001.png", "f002.png", "f003.png"]
+    assert r.output == tmp_path / "seq"
+
+
+# ---- resumable and deterministic ----------------------------------------------------------------
+
+def test_rerun_reuses_frames_and_a_changed_key_renders_only_what_it_changes(gl, tmp_path):
+    def scene(last):
+        return sr.Scene(sr.sphere(1) | sr.plane(y=-1), lights=[sr.PointLight(
+            intensity=sr.Keyframes({0: 1.0, 1: 1.0, 2: last}))])
+
+    out = tmp_path / "f" / "%05d.png"
+    assert animate(scene(0.5), out, duration=2, fps=4, size=SIZE).rendered == 8
+    again = animate(scene(0.5), out, duration=2, fps=4, size=SIZE)
+    assert (again.rendered, again.reused) == (0, 8)
+    changed = animate(scene(0.2), out, duration=2, fps=4, size=SIZE)
+    assert (changed.rendered, changed.reused) == (3, 5)   # t = 1.25, 1.5, 1.75 changed
+    bigger = animate(scene(0.2), out, duration=2, fps=4, size=(32, 18))
+    assert bigger.rendered == 8   # another size: every frame
+
+
+def test_the_same_frame_is_the_same_bytes(gl, tmp_path):
+    s = moving_scene()
+    for name in ("a", "b"):
+        animate(s, tmp_path / name / "%05d.png", duration=0.5, fps=6, size=SIZE)
+    for n in range(3):
+        assert (tmp_path / "a" / f"{n:05d}.png").read_bytes() == \
+            (tmp_path / "b" / f"{n:05d}.png").read_bytes()
+
+
+SLOW_SCENE = """\
+import time
+import sdfray as sr
+
+def fog(t):
+    time.sleep(0.08)   # a slow frame, so that a kill can land halfway
+    return 0.02 + 0.05 * t
+
+scene = sr.Scene(sr.sphere(1) | sr.plane(y=-1), fog=sr.Fog(density=fog),
+                 lights=[sr.PointLight(position=sr.orbit(radius=4, height=5, period=1))])
+"""
+
+
+def _sdfray(*argv, **kw):
+    return subprocess.Popen([sys.executable, "-m", "sdfray", *argv], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, **kw)
+
+
+def _wait_for_frames(log: Path, count: int, proc, timeout=120.0) -> None:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if log.exists() and len(log.read_text().splitlines()) >= count:
+            return
+        assert proc.poll() is None, proc.communicate()
+        time.sleep(0.02)
+    pytest.fail("the frames did not come")
+
+
+def test_killed_halfway_then_rerun_renders_only_the_missing_frames(tmp_path):
+    scene = tmp_path / "slow.py"
+    scene.write_text(SLOW_SCENE)
+    args = [str(scene), "--duration", "1", "--fps", "12", "--size", "64x36"]
+    film = tmp_path / "a.mp4"
+    proc = _sdfray("animate", *args, "-o", str(film))
+    _wait_for_frames(tmp_path / "a.mp4.frames" / LOG, 5, proc)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    done = len((tmp_path / "a.mp4.frames" / LOG).read_text().splitlines())
+    assert 5 <= done < 12 and not film.exists()
+    resumed = _sdfray("animate", *args, "-o", str(film))
+    out, err = resumed.communicate(timeout=300)
+    assert resumed.returncode == 0, err
+    assert f"{12 - done} rendered" in out and f"{done} from" in out
+    whole = _sdfray("animate", *args, "-o", str(tmp_path / "b.mp4"))
+    out, err = whole.communicate(timeout=300)
+    assert whole.returncode == 0 and "12 rendered" in out, err
+    for n in range(12):
+        assert (tmp_path / "a.mp4.frames" / f"{n:05d}.png").read_bytes() == \
+            (tmp_path / "b.mp4.frames" / f"{n:05d}.png").read_bytes(), n
+    assert film.read_bytes() == (tmp_path / "b.mp4").read_bytes()
+
+
+def test_ctrl_c_leaves_a_playable_film_of_the_frames_done(tmp_path):
+    scene = tmp_path / "slow.py"
+    scene.write_text(SLOW_SCENE)
+    film = tmp_path / "a.mp4"
+    proc = _sdfray("animate", str(scene), "--duration", "2", "--fps", "12", "--size", "64x36",
+                   "-o", str(film))
+    _wait_for_frames(tmp_path / "a.mp4.frames" / LOG, 4, proc)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "interrupted" in err and "Traceback" not in err
+    frames = _decode(film)
+    assert 4 <= len(frames) < 24
+    assert len(frames) == len((tmp_path / "a.mp4.frames" / LOG).read_text().splitlines())
+
+
+# ---- the command line ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize("argv, words", [
+    (["--size", "65x36", "-o", "x.mp4"], ["--size", "even", "66x36"]),
+    (["--size", "64x36", "-o", "x.avi"], ["x.avi", "unknown video format '.avi'"]),
+    (["--size", "64x36", "--duration", "-1", "-o", "x.mp4"], ["--duration", "positive"]),
+    (["--size", "64x36", "--fps", "0", "-o", "x.mp4"], ["--fps"]),
+    (["--size", "64x36", "--frames", "5:2", "-o", "x.mp4"], ["--frames", "A < B"]),
+    (["--size", "64x36", "--workers", "2", "-o", "x.mp4"], ["--ray"]),
+])
+def test_bad_requests_get_one_line_and_status_2(tmp_path, capsys, monkeypatch, argv, words):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run_cli(["animate", "--duration", "1", *argv], capsys)
+    line = one_line_error(err)
+    assert code == 2
+    for w in words:
+        assert w in line, line
+    assert not list(tmp_path.glob("x.*")) and not list(tmp_path.glob("*.frames"))
+
+
+def test_a_function_failing_at_1_3_s_names_the_frame_and_keeps_the_frames_done(
+        tmp_path, capsys, monkeypatch):
+    scene = tmp_path / "scene.py"
+    scene.write_text(textwrap.dedent("""\
+        import sdfray as sr
+
+        def density(t):
+            if t >= 1.3:
+                raise ValueError("the fog ran out")
+            return 0.05
+
+        scene = sr.Scene(sr.sphere(1) | sr.plane(y=-1), fog=sr.Fog(density=density))
+        """))
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "film.mp4").write_bytes(b"an older film")
+    code, _, err = run_cli(["animate", str(scene), "--duration", "2", "--fps", "30", "--size",
+                            "64x36", "-o", "film.mp4"], capsys)
+    line = one_line_error(err)
+    assert code == 2
+    assert line.startswith("sdfray: frame 39 (t=1.3 s): ")
+    assert "scene.py:5: fog.density" in line and "ValueError: the fog ran out" in line
+    kept = sorted((tmp_path / "film.mp4.frames").glob("*.png"))
+    assert len(kept) == 39 and kept[-1].name == "00038.png"
+    assert (tmp_path / "film.mp4").read_bytes() == b"an older film"   # not replaced
+
+
+def test_cli_animate_writes_and_says_so(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    scene = tmp_path / "s.py"
+    scene.write_text("import sdfray as sr\nscene = sr.Scene(sr.sphere(1) | sr.plane(y=-1), "
+                     "camera=sr.turntable(period=2))\n")
+    code, out, err = run_cli(["animate", str(scene), "-o", "t.gif", "--fps", "5", "--size",
+                              "64x36", "--frames", "2:6"], capsys)
+    assert code == 0, err
+    assert out.startswith("wrote t.gif (4 frames, 4 rendered")
+    assert sorted(p.name for p in (tmp_path / "t.gif.frames").glob("*.png")) == \
+        [f"{n:05d}.png" for n in range(2, 6)]
+
+
+# ---- exports -----------------------------------------------------------------------------------
+
+def test_keyframe_and_orbit_glsl_equal_python(gl):
+    """The GLSL expressions the Shadertoy export writes, evaluated by the GPU."""
+    anims = [Keyframes({0: 0.0, 2: 1.0, 3: -4.0}, ease=e) for e in EASES] + [
+        Keyframes({0.5: (0, 1, 2), 1.5: (2, 0, 1)}, ease="smooth"),
+        sr.orbit(center=(1, 0, -1), radius=3, height=2, period=5, start=30),
+        Keyframes({0: 0.0, 1: 1.0}, loop=True)]
+    times = [-0.5, 0.0, 0.3, 0.5, 1.0, 1.7, 2.0, 2.5, 3.0, 4.2]
+    lines = "\n".join(f"    out_v[{i}] = vec4({a.glsl('t')}{', 0.0' * (3 if isinstance(a(0), float) else 1)});"
+                      for i, a in enumerate(anims))
+    src = textwrap.dedent(f"""\
+        #version 430
+        layout(local_size_x = 1) in;
+        layout(std430, binding = 0) buffer Out {{ vec4 out_v[]; }};
+        uniform float t;
+        void main() {{
+        {lines}
+        }}
+        """)
+    prog = gl.ctx.compute_shader(src)
+    buf = gl.ctx.buffer(reserve=16 * len(anims))
+    buf.bind_to_storage_buffer(0)
+    for t in times:
+        prog["t"].value = t
+        prog.run(1)
+        got = np.frombuffer(buf.read(), np.float32).reshape(-1, 4)
+        for i, a in enumerate(anims):
+            want = np.atleast_1d(np.asarray(a(t), np.float64))
+            assert got[i, : len(want)] == pytest.approx(want, abs=2e-5), (i, t)
+    buf.release()
+
+
+def test_shadertoy_export_runs_animations_on_itime(tmp_path):
+    from sdfray.export import shadertoy_source
+    from tests._util import glslang_check
+
+    s = moving_scene()
+    st = shadertoy_source(s)
+    assert "u_time = mod(iTime, 1.0);" in st   # the scene's length: 1 s, looping
+    assert "smoothstep(" in st          # the Param's keyframes, as code
+    assert "sin(0.0 + 6.28318531 * u_time)" in st   # the light's orbit, as code
+    assert "baked" in st                # the Python functions, baked into keyframes
+    path = tmp_path / "st.frag"
+    # (the precision of isampler2D: the library's instance search declares one)
+    path.write_text("#version 300 es\nprecision highp float;\nprecision highp int;\n"
+                    "precision highp isampler2D;\n"
+                    "uniform vec3 iResolution; uniform float iTime; uniform vec4 iMouse;\n"
+                    "out vec4 outColor;\n" + st +
+                    "void main() { mainImage(outColor, gl_FragCoord.xy); }\n")
+    glslang_check(path)

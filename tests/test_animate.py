@@ -4,8 +4,6 @@ Shadertoy export of animations and no recompile per frame. Frames are tiny (64x3
 
 from __future__ import annotations
 
-import math
-import os
 import signal
 import subprocess
 import sys
@@ -202,7 +200,8 @@ def test_webm_gif_and_png_sequence(gl, tmp_path):
     assert len(_decode(tmp_path / "a.webm")) == 4
     animate(s, tmp_path / "a.gif", duration=0.5, fps=8, size=SIZE)
     with Image.open(tmp_path / "a.gif") as im:
-        assert im.n_frames == 4 and im.info["loop"] == 0 and im.info["duration"] in (120, 130)  # centiseconds
+        assert im.n_frames == 4 and im.info["loop"] == 0
+        assert im.info["duration"] in (120, 130)   # 125 ms, stored in centiseconds
     r = animate(s, tmp_path / "seq" / "f%03d.png", duration=0.5, fps=8, size=SIZE)
     assert sorted(p.name for p in (tmp_path / "seq").glob("f*.png")) == \
         ["f000.png", "f001.png", "f002.png", "f003.png"]
@@ -371,7 +370,8 @@ def test_keyframe_and_orbit_glsl_equal_python(gl):
         sr.orbit(center=(1, 0, -1), radius=3, height=2, period=5, start=30),
         Keyframes({0: 0.0, 1: 1.0}, loop=True)]
     times = [-0.5, 0.0, 0.3, 0.5, 1.0, 1.7, 2.0, 2.5, 3.0, 4.2]
-    lines = "\n".join(f"    out_v[{i}] = vec4({a.glsl('t')}{', 0.0' * (3 if isinstance(a(0), float) else 1)});"
+    pad = [", 0.0" * (3 if isinstance(a(0), float) else 1) for a in anims]
+    lines = "\n".join(f"    out_v[{i}] = vec4({a.glsl('t')}{pad[i]});"
                       for i, a in enumerate(anims))
     src = textwrap.dedent(f"""\
         #version 430

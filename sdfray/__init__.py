@@ -10,3 +10,12 @@ from .scene import __all__ as _scene_all
 
 __version__ = "0.1.0"
 __all__ = list(_scene_all) + ["__version__"]
+
+
+def __getattr__(name):
+    # sr.Widget (the notebook viewer) imports anywidget and ipywidgets only when asked for
+    if name == "Widget":
+        from .notebook import Widget
+
+        return Widget
+    raise AttributeError(f"module 'sdfray' has no attribute {name!r}")

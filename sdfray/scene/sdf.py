@@ -128,6 +128,13 @@ class SDF:
 
         return to_mesh(self, **kwargs)
 
+    def show(self, **kwargs):
+        """The live viewer in a notebook cell, with the default camera and light (see
+        `Scene.show`)."""
+        from ..notebook import show
+
+        return show(self, **kwargs)
+
     def walk(self):
         """Every node, parents before children (iterative: `a | b | c ...` trees are deep)."""
         stack = [self]

@@ -30,9 +30,15 @@ const S = {
 let P = null;           // {prog, uniforms}
 let ws = null;
 const embedded = document.getElementById('sdfray-embed');
+// Inside a notebook widget (sdfray/viewer/static/widget.js) the host page drives the scene
+// through `window.sdfray` (receive, setCamera, onChange); with renderer "server" this page
+// draws no GL: the host shows the kernel's frames over the canvas.
+const hostEl = document.getElementById('sdfray-host');
+const host = hostEl ? JSON.parse(hostEl.textContent) : null;
+const serverRendered = !!host && host.renderer === 'server';
 
 const canvas = $('#canvas');
-const gl = canvas.getContext('webgl2', {
+const gl = serverRendered ? null : canvas.getContext('webgl2', {
   alpha: false, antialias: false, depth: false, stencil: false, premultipliedAlpha: false,
   preserveDrawingBuffer: false, powerPreference: 'high-performance',
 });
@@ -107,6 +113,7 @@ function withSourceLines(logText, src) {
 }
 
 function buildProgram(src) {
+  api.compiles += 1;
   const vs = compileShader(gl.VERTEX_SHADER, VERTEX);
   const fs = compileShader(gl.FRAGMENT_SHADER, src);
   const prog = gl.createProgram();
@@ -235,6 +242,7 @@ function nextScale() {
 
 function requestRender() {
   F.dirty = true;
+  if (api.onChange) api.onChange();
   scheduleFrame();
 }
 
@@ -312,17 +320,19 @@ function showFrameTimes() {
 
 // ---- scenes and state -------------------------------------------------------------------
 function loadScene(payload) {
-  let program;
+  let program = null;   // the same shader (only values changed) keeps its program
   try {
-    program = buildProgram(payload.shader);
+    if (gl) program = P && S.payload && S.payload.hash === payload.hash ? P : buildProgram(payload.shader);
   } catch (err) {
     showOverlay('Shader error', `The generated WebGL2 shader failed to compile (a bug in sdfray):\n${err.message}`);
     return;
   }
-  if (P) gl.deleteProgram(P.prog);
+  if (P && P !== program) {
+    gl.deleteProgram(P.prog);
+    F.times.clear();   // a new shader: its frame times are still to be measured
+    F.last = null;
+  }
   P = program;
-  F.times.clear();   // a new shader: its frame times are still to be measured
-  F.last = null;
   const controls = new Map();
   for (const s of payload.controls.sections) for (const c of s.controls) controls.set(c.path, c);
   const defaults = {};
@@ -337,7 +347,7 @@ function loadScene(payload) {
   if (!old || !same(S.cameraDefault, camDefault)) S.camera = clone(camDefault);
   Object.assign(S, { payload, controls, defaults, values, cameraDefault: camDefault });
   $('#scene-name').textContent = payload.name;
-  if (!embedded) setStatus(payload.watching ? 'live · reloads when the file is saved' : 'live · built-in scene', 'live');
+  if (!embedded && !host) setStatus(payload.watching ? 'live · reloads when the file is saved' : 'live · built-in scene', 'live');
   document.title = `${payload.name} · sdfray view`;
   const keys = (controls.get('view')?.keys || []).filter(Boolean);
   if (keys.length) $('#hint-views').textContent = `${keys[0]}–${keys[keys.length - 1]} view modes`;
@@ -694,7 +704,7 @@ function saveMessage() {
 function save() {
   if (!S.payload) return;
   const msg = saveMessage();
-  if (embedded) {          // no server: download the same file
+  if (embedded || host) {          // no server: download the same file
     const doc = { schema: 'sdfray.view', version: 1, scene: S.payload.name, view: msg.view, camera: msg.camera, values: msg.values };
     const blob = new Blob([JSON.stringify(doc, null, 2) + '\n'], { type: 'application/json' });
     const a = el('a', { href: URL.createObjectURL(blob), download: `${S.payload.name.replace(/\.[^.]*$/, '')}.view.json` });
@@ -749,6 +759,7 @@ const api = {
   // the last finished frame {scale, width, height, pixels, ms}; idle: nothing more to draw
   get lastFrame() { return F.last && { ...F.last }; },
   get idle() { return !F.inFlight && !F.scheduled && !nextScale(); },
+  get interacting() { return interacting(); },   // a drag, a slider held, a wheel turning
   onFrame: null,   // called with each finished frame's {scale, width, height, pixels, ms}
   get framesStarted() { return F.started; },
   get maxFramesInFlight() { return F.maxInFlight; },
@@ -758,6 +769,15 @@ const api = {
   state: () => ({ values: clone(S.values), camera: clone(S.camera), scale: S.scale, view: S.values.view }),
   saveMessage,
   setValue: (path, v) => setValue(path, v, 'api'),
+  compiles: 0,      // shaders built (a scene whose shader is unchanged keeps its program)
+  host,             // the notebook widget's options, else null
+  receive: (m) => onMessage(m),   // a server message ({type: 'scene', ...}) from the host
+  onChange: null,   // called on every change of the state (a drag, a slider, setValue, ...)
+  setCamera(cam) {  // any of position, target, up, fov
+    S.camera = { ...S.camera, ...clone(cam) };
+    requestRender();
+    writeHashSoon();
+  },
   // back to the scene file's values and camera (tests; the hash follows)
   reset() {
     S.values = clone(S.defaults);
@@ -791,12 +811,14 @@ window.sdfray = api;
 // ---- start ------------------------------------------------------------------------------
 readHashBasics();
 new ResizeObserver(() => requestRender()).observe($('#stage'));
-if (!gl) {
+if (!gl && !serverRendered) {
   showOverlay('No WebGL2', 'This browser gave no WebGL2 context, which the viewer needs.');
   setStatus('no WebGL2', 'bad');
 } else if (embedded) {
   setStatus('exported · no server', 'live');
   onMessage(JSON.parse(embedded.textContent));
+} else if (host) {
+  setStatus(host.status || 'notebook', 'live');
 } else {
   connect();
 }

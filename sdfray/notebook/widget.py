@@ -1,0 +1,317 @@
+"""The notebook widget: `sdfray view`'s page, live in a notebook cell (an anywidget).
+
+The browser side is `sdfray/viewer/static/widget.js`. It runs the viewer's own files (index.html,
+style.css, viewer.js: the same GLSL library, panel and orbit as `sdfray view`) in an iframe of
+their own, so the viewer's page-wide style and its one-page state stay theirs, and bridges the
+viewer's state to this model:
+
+- ``_payload``: the scene as the viewer's server sends it (shader, controls, uniforms, camera);
+  a new one is a new scene (the page rebuilds its shader only when the shader changed);
+- ``_values`` and ``_camera``: the panel's values ({setting path: value}, the view mode as
+  "view") and the camera, both ways: a slider moved in the page lands here, `set` here moves
+  the slider (a uniform: no recompile);
+- custom messages: ``render`` (the page asks the kernel for a frame: server-rendered mode),
+  ``frame`` (the kernel's answer, JPEG or PNG bytes), ``capture``/``captured`` (`screenshot`),
+  ``ready`` (a view of the widget started, with the renderer it chose).
+"""
+
+from __future__ import annotations
+
+import copy
+import io
+import itertools
+import sys
+import time
+from pathlib import Path
+
+import anywidget
+import numpy as np
+import traitlets
+
+from .. import codegen
+from ..scene.errors import SceneError
+from ..scene.scene import Scene, as_scene
+from ..scene.settings import VIEWS
+from ..viewer.controls import build_controls, control_values
+from ..viewer.payload import scene_payload, static_text
+from ..viewfile import apply_values, camera_dict
+
+STATIC = Path(__file__).resolve().parent.parent / "viewer" / "static"
+HOST_PLACEHOLDER = "__SDFRAY_HOST__"   # widget.js puts the page's options here
+RENDERERS = ("auto", "webgl", "server")
+PREVIEW_QUALITY = 85   # JPEG quality of the kernel's frames while the picture is dragged
+
+
+# In a cell the iframe is as wide as the picture and the panel: keep the panel beside the
+# picture however narrow that is (style.css stacks them in a narrow window).
+CELL_LAYOUT = (
+    "@media (max-width: 720px) { body { grid-template-columns: 1fr var(--panel-width); "
+    "grid-template-rows: 1fr; } body.no-panel { grid-template-columns: 1fr; } "
+    "#panel { border-left: 1px solid var(--line); border-top: 0; } }"
+)
+
+
+def viewer_page() -> str:
+    """index.html with style.css and viewer.js inlined and a slot for the host's options
+    (`<script id="sdfray-host">`): the page widget.js loads into its iframe."""
+    html, css, js = (static_text(n) for n in ("index.html", "style.css", "viewer.js"))
+    if "</style" in css.lower() or "</script" in js.lower():
+        raise codegen.ShaderComposeError("Cannot inline the viewer: a closing tag in its files")
+    link = '<link rel="stylesheet" href="/static/style.css">'
+    script = '<script type="module" src="/static/viewer.js"></script>'
+    if link not in html or script not in html:
+        raise codegen.ShaderComposeError("Cannot inline the viewer: index.html changed shape")
+    html = html.replace(link, f"<style>\n{css}</style>\n<style>{CELL_LAYOUT}</style>")
+    return html.replace(
+        script,
+        f'<script type="application/json" id="sdfray-host">{HOST_PLACEHOLDER}</script>\n'
+        f'<script type="module">\n{js}</script>',
+    )
+
+
+def _size(size) -> list[int]:
+    try:
+        w, h = (int(v) for v in size)
+    except (TypeError, ValueError):
+        raise SceneError(f"must be (width, height), got {size!r}", "size") from None
+    if not (1 <= w <= 8192 and 1 <= h <= 8192):
+        raise SceneError(f"must be from 1 to 8192 pixels each, got {w}x{h}", "size")
+    return [w, h]
+
+
+class Widget(anywidget.AnyWidget):
+    """A live view of a Scene (or bare shape) in a notebook: every slider and toggle of
+    `sdfray view`, orbit, view modes. ``Widget(scene, size=(640, 360), renderer="auto")``.
+
+    renderer: "webgl" draws in the browser (WebGL2), "server" renders each frame on the
+    kernel's machine (the headless GL renderer) and streams it as JPEG/PNG, "auto" (the
+    default) picks "webgl" where the browser has WebGL2, else "server"."""
+
+    _esm = STATIC / "widget.js"
+    _page = traitlets.Unicode("").tag(sync=True)
+    _payload = traitlets.Dict().tag(sync=True)
+    _values = traitlets.Dict().tag(sync=True)
+    _camera = traitlets.Dict().tag(sync=True)
+    size = traitlets.List([640, 360]).tag(sync=True)
+    renderer = traitlets.Unicode("auto").tag(sync=True)
+    panel = traitlets.Bool(True).tag(sync=True)
+    #: the renderer the last view started with ("webgl" or "server"; "" before one started)
+    active_renderer = traitlets.Unicode("").tag(sync=True)
+
+    def __init__(self, scene, *, size=(640, 360), renderer: str = "auto", panel: bool = True,
+                 name: str = "scene"):
+        if renderer not in RENDERERS:
+            raise SceneError(f"unknown renderer {renderer!r} (choose from "
+                             f"{', '.join(RENDERERS)})", "renderer")
+        super().__init__(size=_size(size), renderer=renderer, panel=bool(panel),
+                         _page=viewer_page())
+        self._name = name
+        self._version = 0
+        self._callbacks = []
+        self._replies: dict[int, tuple[dict, list]] = {}
+        self._ids = itertools.count(1)
+        self._views = 0
+        self._shown_in = None   # the execution count of the cell whose `show` displayed it
+        self.on_msg(self._on_custom)
+        self.scene = scene
+
+    # ---- the scene --------------------------------------------------------------------------
+    @property
+    def scene(self) -> Scene:
+        """A copy of the scene as the widget shows it now (the panel's values applied)."""
+        return copy.deepcopy(self._scene)
+
+    @scene.setter
+    def scene(self, scene) -> None:
+        """Show another scene in the same widget: a changed shape tree recompiles the page's
+        shader; a scene that differs only in values keeps it (uniforms)."""
+        scene = copy.deepcopy(as_scene(scene))
+        compiled = codegen.compile_sdf(scene.sdf)
+        self._version += 1
+        payload = scene_payload(scene, self._name, self._version, compiled)
+        values = dict(control_values(payload["controls"]))
+        values["view"] = self._values.get("view", "beauty")
+        self._scene, self._compiled = scene, compiled
+        with self.hold_sync():
+            self._payload = payload
+            self._values = values
+            self._camera = payload["camera"]
+
+    def set(self, path: str, value) -> None:
+        """Set one value by its setting path, as ``Scene.set`` and ``--set`` do
+        (``lights[0].position``, ``shading.shadow_k``, ``materials[1].color``,
+        ``camera.position``, ``params.radius``) or the view mode (``"view"``). The picture
+        changes through uniforms, no recompile. A refused value raises SceneError."""
+        if path == "view":
+            if value not in VIEWS:
+                raise SceneError(f"unknown view {value!r} (choose from {', '.join(VIEWS)})",
+                                 "view")
+            self._values = {**self._values, "view": value}
+            return
+        self._scene.set(path, tuple(value) if isinstance(value, list) else value)
+        if path.startswith("camera."):
+            self._camera = camera_dict(self._scene.camera)
+            return
+        values = control_values(build_controls(self._scene, self._compiled))
+        self._values = {**values, "view": self._values.get("view", "beauty")}
+
+    @property
+    def settings(self) -> dict:
+        """What the panel shows now: {setting path: value, ..., "view": mode,
+        "camera": {position, target, up, fov}} (slider moves in the page included)."""
+        return {**copy.deepcopy(self._values), "camera": copy.deepcopy(self._camera)}
+
+    def on_change(self, callback) -> None:
+        """Call ``callback(settings)`` after each change of the values or the camera, from the
+        page (a slider, a drag) or from Python."""
+        self._callbacks.append(callback)
+
+    @traitlets.observe("_values", "_camera")
+    def _state_changed(self, change) -> None:
+        if change["name"] == "_values":
+            old, new = change["old"], change["new"]
+            diff = {p: v for p, v in new.items()
+                    if p != "view" and p in old and old.get(p) != v}
+            try:
+                apply_values(self._scene, diff)
+            except SceneError as e:   # the page clamps its values; say so if one slips by
+                print(f"sdfray widget: {e}", file=sys.stderr)
+        elif change["new"].get("position"):
+            try:
+                self._scene.set("camera.position", tuple(change["new"]["position"]))
+                self._scene.set("camera.target", tuple(change["new"]["target"]))
+                self._scene.set("camera.fov", change["new"]["fov"])
+            except SceneError as e:
+                print(f"sdfray widget: {e}", file=sys.stderr)
+        for cb in list(self._callbacks):
+            cb(self.settings)
+
+    # ---- messages from the page -----------------------------------------------------------
+    def _on_custom(self, _widget, content, buffers) -> None:
+        kind = content.get("type")
+        if kind == "ready":
+            self._views += 1
+            self.active_renderer = content.get("renderer", "")
+        elif kind == "render":
+            self._render_frame(content)
+        elif kind == "captured":
+            self._replies[content["id"]] = (content, buffers)
+
+    def _render_frame(self, req: dict) -> None:
+        """Server-rendered mode: one frame of the page's state, as JPEG (a preview while the
+        picture is dragged, at half size) or PNG (the sharp frame)."""
+        from PIL import Image
+
+        t0 = time.perf_counter()
+        scene = copy.deepcopy(self._scene)
+        values = req.get("values", {})
+        view = values.get("view", "beauty")
+        current = self._values
+        try:
+            apply_values(scene, {p: v for p, v in values.items()
+                                 if p != "view" and current.get(p) != v})
+            cam = req.get("camera") or {}
+            for key in ("position", "target", "up"):
+                if key in cam:
+                    scene.set(f"camera.{key}", tuple(cam[key]))
+            if "fov" in cam:
+                scene.set("camera.fov", cam["fov"])
+        except SceneError as e:
+            self.send({"type": "frame_error", "view": req.get("view"), "message": str(e)})
+            return
+        w, h = self.size
+        final = bool(req.get("final", True))
+        if not final:
+            w, h = max(1, w // 2), max(1, h // 2)
+        img = scene.render(w, h, view=view)
+        buf = io.BytesIO()
+        fmt = "png" if final else "jpeg"
+        if final:
+            Image.fromarray(img).save(buf, "PNG", compress_level=1)
+        else:
+            Image.fromarray(img).save(buf, "JPEG", quality=PREVIEW_QUALITY)
+        ms = (time.perf_counter() - t0) * 1000.0
+        self.send({"type": "frame", "view": req.get("view"), "id": req.get("id"), "format": fmt,
+                   "width": w, "height": h, "final": final, "ms": ms}, [buf.getvalue()])
+
+    # ---- the browser's frame ----------------------------------------------------------------
+    def screenshot(self, timeout: float = 60.0) -> np.ndarray:
+        """The frame the browser shows now, as uint8 (height, width, 3), row 0 at the top:
+        the page draws the current state at full size and sends its pixels back. Needs the
+        widget shown in a notebook frontend (the kernel waits for the answer, handling the
+        frontend's messages meanwhile)."""
+        rid = next(self._ids)
+        self.send({"type": "capture", "id": rid})
+        content, buffers = self._wait(lambda: self._replies.pop(rid, None), timeout,
+                                      "a screenshot")
+        if content.get("error"):
+            raise RuntimeError(f"sdfray widget: the page could not capture: {content['error']}")
+        data = bytes(buffers[0])
+        if content["format"] == "rgb":
+            return np.frombuffer(data, np.uint8).reshape(content["height"], content["width"], 3)
+        from PIL import Image
+
+        return np.asarray(Image.open(io.BytesIO(data)).convert("RGB"))
+
+    def _wait(self, answer, timeout: float, what: str):
+        """Handle the frontend's messages until answer() gives something (a cell that waits
+        for the page would otherwise block the very messages it waits for)."""
+        try:
+            from IPython import get_ipython
+            from jupyter_ui_poll import ui_events
+        except ImportError:   # pragma: no cover - both come with the notebook extra
+            get_ipython = None
+        shell = get_ipython() if get_ipython else None
+        if shell is None or not hasattr(shell, "kernel"):
+            raise RuntimeError(f"sdfray widget: {what} needs the widget shown in a notebook "
+                               "(no Jupyter kernel here)")
+        deadline = time.monotonic() + timeout
+        with ui_events() as poll:
+            while True:
+                got = answer()
+                if got is not None:
+                    return got
+                if time.monotonic() > deadline:
+                    shown = "" if self._views else " (no view of it has started: display it)"
+                    raise TimeoutError(f"sdfray widget: no answer from the page for {what} "
+                                       f"within {timeout:g} s{shown}")
+                poll(10)
+                time.sleep(0.01)
+
+    def _ipython_display_(self) -> None:
+        """Display the widget, except once right after `show` displayed it in this cell (a
+        cell ending in ``scene.show()`` would otherwise show it twice)."""
+        from IPython import get_ipython
+        from IPython.display import display
+
+        count = getattr(get_ipython(), "execution_count", None)
+        if self._shown_in is not None and self._shown_in == count:
+            self._shown_in = None
+            return
+        bundle = self._repr_mimebundle_()
+        data, meta = bundle if isinstance(bundle, tuple) else (bundle, {})
+        display(data, metadata=meta, raw=True)
+
+    def __repr__(self) -> str:
+        w, h = self.size
+        return f"<sdfray.Widget {self._name} {w}x{h} renderer={self.renderer}>"
+
+
+def show(scene, **kwargs) -> Widget:
+    """A Widget of the scene (or bare shape), displayed now when a notebook runs this;
+    returns it, so ``w = scene.show()`` keeps a handle (``w.set``, ``w.settings``)."""
+    w = Widget(scene, **kwargs)
+    try:
+        from IPython import get_ipython
+    except ImportError:   # pragma: no cover - IPython comes with ipywidgets
+        return w
+    shell = get_ipython()
+    if shell is not None and hasattr(shell, "kernel"):
+        from IPython.display import display
+
+        display(w)
+        w._shown_in = shell.execution_count
+    return w
+
+
+__all__ = ["Widget", "show", "viewer_page"]

@@ -413,3 +413,58 @@ def test_shadertoy_export_runs_animations_on_itime(tmp_path):
                     "out vec4 outColor;\n" + st +
                     "void main() { mainImage(outColor, gl_FragCoord.xy); }\n")
     glslang_check(path)
+
+
+# ---- the viewer ----------------------------------------------------------------------------------
+
+VIEWER_SCENE = """\
+import sdfray as sr
+
+def fog(t):
+    return 0.02 + 0.1 * t
+
+scene = sr.Scene(
+    sr.sphere(sr.Param("r", sr.Keyframes({0: 0.6, 1: 1.0}, ease="smooth"), 0.2, 2.0))
+    .material(color="#cc8040") | sr.plane(y=-1),
+    lights=[sr.PointLight(position=sr.orbit(radius=4, height=5, period=2))],
+    fog=sr.Fog(density=fog),
+)
+"""
+
+
+def test_viewer_plays_keyframes_and_orbits_in_the_page_and_functions_from_the_server(
+        browser, tmp_path):
+    from sdfray.loader import load_scene
+    from sdfray.viewer.server import Viewer, start_in_thread
+
+    path = tmp_path / "moving.py"
+    path.write_text(VIEWER_SCENE)
+    running = start_in_thread(Viewer(str(path)))
+    context = browser.new_context(viewport={"width": 1000, "height": 700})
+    try:
+        page = context.new_page()
+        errors = []
+        page.on("pageerror", lambda e: errors.append(str(e)))
+        page.goto(running.url + "#size=160x90")
+        page.wait_for_function("() => window.sdfray && window.sdfray.frames > 0", timeout=60_000)
+        assert page.locator("details[data-section=time]").get_attribute("open") is not None
+        page.evaluate("window.sdfray.setValue('time', 0.75)")
+        # the fog is a Python function: its value comes back from the server
+        page.wait_for_function(
+            "() => Math.abs(window.sdfray.uniforms().u_fogDensity - 0.095) < 1e-6",
+            timeout=30_000)
+        u = page.evaluate("window.sdfray.uniforms()")
+        want = load_scene(str(path)).at(0.75)
+        assert u["u_time"] == pytest.approx(0.75)
+        assert u["u_lightPos"][0][:3] == pytest.approx(list(want.lights[0].position), abs=1e-6)
+        assert u["prm_r"] == pytest.approx(want.param_values["r"], abs=1e-9)
+        # play: the clock runs and the frames follow it
+        page.click("#time-play")
+        page.wait_for_function("() => window.sdfray.state().values.time > 0.9 || "
+                               "window.sdfray.state().values.time < 0.7", timeout=30_000)
+        assert page.locator("#time-play").text_content() == "pause"
+        page.click("#time-play")
+        assert not errors, errors
+    finally:
+        context.close()
+        running.stop()

@@ -539,3 +539,26 @@ def uniform_glsl(scene, uniforms: dict, length: float, t: str = "u_time"):
     left = [p for p in moving if p not in {q for q, _ in how}]
     how += [(p, "not exported (stays at its value at t = 0)") for p in left]
     return out, how
+
+
+# ---- animations in the viewer -------------------------------------------------------------------
+
+def viewer_tracks(scene) -> dict:
+    """What the viewer page needs to play the scene: {"duration": seconds or None, "tracks":
+    [{"path", "anim"}]}. `anim` is the description viewer.js evaluates (keyframes, orbits and
+    vectors of them); None for a Python function, whose values the page asks of the server
+    ({"type": "time", "t": ...} -> `values_at`)."""
+    return {"duration": duration(scene),
+            "tracks": [{"path": p, "anim": a.js()} for p, a in tracks(scene).items()]}
+
+
+def values_at(scene, t: float, only_streamed: bool = True) -> dict:
+    """{path: value at t} of the scene's animated values (only those the page cannot compute
+    itself, by default), as JSON-ready lists and numbers."""
+    out = {}
+    for path, anim in tracks(scene).items():
+        if only_streamed and anim.js() is not None:
+            continue
+        v = evaluate(anim, t, path)
+        out[path] = list(v) if isinstance(v, tuple) else v
+    return out

@@ -7,6 +7,7 @@ from __future__ import annotations
 from importlib import resources
 
 from .. import codegen
+from ..scene.animation import viewer_tracks
 from ..scene.scene import Scene
 from ..scene.settings import VIEWS
 from ..viewfile import camera_dict
@@ -36,4 +37,5 @@ def scene_payload(
         "uniforms": codegen.scene_uniforms(scene, compiled, 1, 1),
         "camera": camera_dict(scene.camera),
         "views": list(VIEWS),
+        "animation": viewer_tracks(scene),   # played by the page's time controls
     }

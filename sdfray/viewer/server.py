@@ -4,7 +4,9 @@
 - GET /static/NAME  the page's own files, from a fixed list (anything else, traversal included: 404)
 - GET /api/scene    the current scene payload (shader, controls, uniforms) as JSON
 - WS  /ws           pushes {"type": "scene"} on connect and on every reload, {"type": "error"}
-                    when the scene file is broken; takes {"type": "save"} and {"type": "ping"}.
+                    when the scene file is broken; takes {"type": "save"}, {"type": "ping"}
+                    and {"type": "time", "t": seconds} (answered with {"type": "animated",
+                    "values": {path: value}}: the scene's Python functions of t at t).
 
 watchfiles watches the scene file and the local modules it imported; a change reloads the scene
 in a worker thread (the loader's SceneError carries file:line), and the new payload goes to every
@@ -119,6 +121,17 @@ class Viewer:
             payload["watching"] = self.scene_path is not None
             self.scene, self.payload, self.error = scene, payload, None
             return True
+
+    def values_at(self, t: float) -> dict:
+        """The reply to {"type": "time"}: the streamed animated values at t."""
+        from ..scene.animation import values_at
+
+        scene = self.scene
+        try:
+            values = {} if scene is None else values_at(scene, t)
+        except SceneError as e:
+            return {"type": "animated", "t": t, "values": {}, "error": str(e)}
+        return {"type": "animated", "t": t, "values": values}
 
     def _track_modules(self, new: set[str]) -> None:
         """Remember modules the scene imported from its own folder; watch their files."""
@@ -266,6 +279,10 @@ def parse_message(text) -> dict:
     kind = msg["type"]
     if kind == "ping":
         return msg
+    if kind == "time":   # the values of the scene's Python functions of t, at t
+        if set(msg) - {"type", "t"} or not _is_number(msg.get("t")):
+            raise BadMessage('"time" takes one number "t" (seconds)')
+        return msg
     if kind != "save":
         raise BadMessage(f"unknown message type {kind[:40]!r}")
     allowed = {"type", "values", "camera", "view"}
@@ -390,6 +407,8 @@ class _Handlers:
             return {"type": "rejected", "message": str(e)}
         if msg["type"] == "ping":
             return {"type": "pong"}
+        if msg["type"] == "time":
+            return await asyncio.to_thread(self.viewer.values_at, float(msg["t"]))
         try:
             out = await asyncio.to_thread(
                 self.viewer.save, msg["values"], msg["camera"], msg["view"]

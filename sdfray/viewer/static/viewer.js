@@ -351,7 +351,9 @@ function loadScene(payload) {
   document.title = `${payload.name} · sdfray view`;
   const keys = (controls.get('view')?.keys || []).filter(Boolean);
   if (keys.length) $('#hint-views').textContent = `${keys[0]}–${keys[keys.length - 1]} view modes`;
+  prepareTime(payload, controls);
   buildPanel(payload.controls);
+  buildTransport();
   if (!S.hashApplied) { applyHash(); S.hashApplied = true; }
   hideOverlay();
   api.version = payload.version;
@@ -362,6 +364,7 @@ function setValue(path, v, source) {
   if (!S.controls.has(path)) throw new Error(`no control ${path}`);
   S.values[path] = v;
   syncControl(path, source);
+  if (path === 'time') applyTime(v);   // every animated value follows the clock
   requestRender();
   writeHashSoon();
 }
@@ -717,12 +720,142 @@ function save() {
   ws.send(JSON.stringify(msg));
 }
 
+// ---- time: play, pause, scrub and loop ---------------------------------------------------
+// The payload's animation lists each animated setting path with the description of its
+// animation (sdfray/scene/animation.py: keyframes, orbits, vectors of them), evaluated here
+// with the same formulas; a Python function of t has none, and its values come from the
+// server ({"type": "time"} -> {"type": "animated"}). The "time" control is the scrubber.
+const EASES = {
+  linear: (x) => x,
+  smooth: (x) => x * x * (3 - 2 * x),
+  ease_in: (x) => x * x,
+  ease_out: (x) => x * (2 - x),
+  step: (x) => (x >= 1 ? 1 : 0),
+};
+const T = { playing: false, loop: true, start: 0, from: 0, asked: null, waiting: false, next: null };
+
+function evalAnim(a, t) {
+  switch (a.kind) {
+    case 'keyframes': {
+      const d = a.times[a.times.length - 1];
+      if (a.loop && d > 0) t = ((t % d) + d) % d;   // floored, as Python's %
+      const vec = Array.isArray(a.values[0]);
+      const at = (i) => (vec ? a.values[i] : [a.values[i]]);
+      const acc = [...at(0)];
+      for (let i = 0; i + 1 < a.times.length; i++) {
+        const x = EASES[a.ease](clamp((t - a.times[i]) / (a.times[i + 1] - a.times[i]), 0, 1));
+        const va = at(i), vb = at(i + 1);
+        for (let k = 0; k < acc.length; k++) acc[k] += (vb[k] - va[k]) * x;
+      }
+      return vec ? acc : acc[0];
+    }
+    case 'orbit': {
+      const ang = a.start + a.rate * t;
+      return [a.center[0] + a.radius * Math.sin(ang), a.center[1] + a.height,
+        a.center[2] + a.radius * Math.cos(ang)];
+    }
+    case 'vector': return a.items.map((x) => (typeof x === 'number' ? x : evalAnim(x, t)));
+    default: throw new Error(`unknown animation ${a.kind}`);
+  }
+}
+
+function putAnimated(path, v) {
+  if (path.startsWith('camera.')) { S.camera[path.slice('camera.'.length)] = v; return; }
+  if (!S.controls.has(path)) return;
+  S.values[path] = v;
+  syncControl(path, 'time');
+}
+
+function applyTime(t) {
+  const A = S.payload && S.payload.animation;
+  if (!A) return;
+  for (const tr of A.tracks) if (tr.anim) putAnimated(tr.path, evalAnim(tr.anim, t));
+  if (A.tracks.some((tr) => !tr.anim)) askValues(t);
+}
+
+function askValues(t) {   // one request in flight; the newest time waits for its answer
+  if (!ws || ws.readyState !== WebSocket.OPEN) return;
+  if (T.waiting) { T.next = t; return; }
+  T.waiting = true;
+  T.asked = t;
+  ws.send(JSON.stringify({ type: 'time', t }));
+}
+
+function onAnimated(m) {
+  T.waiting = false;
+  if (m.error) setStatus(m.error, 'bad');
+  for (const [path, v] of Object.entries(m.values || {})) putAnimated(path, v);
+  requestRender();
+  if (T.next !== null) { const t = T.next; T.next = null; askValues(t); }
+}
+
+function timeLength() {
+  const A = S.payload && S.payload.animation;
+  return (A && A.duration) || S.controls.get('time')?.max || 10;
+}
+
+function tick(now) {
+  if (!T.playing) return;
+  let t = T.from + (now - T.start) / 1000;
+  const d = timeLength();
+  if (t >= d) {
+    if (T.loop) t %= d;
+    else { t = d; T.playing = false; syncTransport(); }
+  }
+  setValue('time', t, 'play');
+  if (T.playing) requestAnimationFrame(tick);
+}
+
+function play(on) {
+  T.playing = on;
+  if (on) {
+    T.from = S.values.time >= timeLength() ? 0 : S.values.time;
+    T.start = performance.now();
+    requestAnimationFrame(tick);
+  }
+  syncTransport();
+}
+
+function syncTransport() {
+  const b = $('#time-play');
+  if (b) b.textContent = T.playing ? 'pause' : 'play';
+}
+
+// before the panel is built: the scrubber spans the animation's length
+function prepareTime(payload, controls) {
+  const c = controls.get('time');
+  const d = payload.animation && payload.animation.duration;
+  if (c && d) { c.min = 0; c.max = d; }
+}
+
+// after: play/pause and loop in the Time section, open when the scene moves
+function buildTransport() {
+  const body = document.querySelector('.section-time');
+  const A = S.payload.animation;
+  if (!body || !A) return;
+  const moving = A.tracks.length > 0;
+  if (moving) body.closest('details').open = true;
+  const playBtn = el('button', { id: 'time-play', type: 'button', text: 'play' });
+  playBtn.addEventListener('click', () => play(!T.playing));
+  const loop = el('input', { id: 'time-loop', type: 'checkbox' });
+  loop.checked = T.loop;
+  loop.addEventListener('change', () => { T.loop = loop.checked; });
+  const streamed = A.tracks.filter((tr) => !tr.anim).map((tr) => tr.path);
+  const note = streamed.length ? `${streamed.join(', ')}: Python functions of t${embedded ? ' (need sdfray view: they stay still here)' : ', from the server'}` : '';
+  body.append(el('div', { class: 'row transport' }, playBtn,
+    el('label', { text: ' loop ' }, loop),
+    el('span', { class: 'hint', text: moving ? `${A.tracks.length} animated` : 'nothing animated' })));
+  if (note) body.append(el('div', { class: 'hint', text: note }));
+  syncTransport();
+}
+
 // ---- the server connection ----------------------------------------------------------------
 function onMessage(m) {
   switch (m.type) {
     case 'scene': loadScene(m); break;
     case 'error': showOverlay('Scene error', m.message); break;
     case 'ok': if (S.error) hideOverlay(); break;
+    case 'animated': onAnimated(m); break;
     case 'saved': api.saved += 1; setSaveStatus(`saved ${m.name}`, 'ok'); break;
     case 'save_failed': case 'rejected': setSaveStatus(m.message, 'bad'); break;
     default: break;

@@ -269,6 +269,169 @@ def surf_pyramid(rng, h):
     return np.where((rng.uniform(size=n) < 0.3)[:, None], base, side)
 
 
+def surf_vertical_capsule(rng, h, r):
+    c = max(h - r, 0.0)
+    return _surface_convex_offset(rng, lambda y: np.column_stack(
+        [np.zeros(len(y)), np.clip(y[:, 1], -c, c), np.zeros(len(y))]), r)
+
+
+def surf_rounded_cylinder(rng, r, h, rb):
+    ri, hi = r - rb, h - rb
+
+    def closest(y):
+        rho = np.hypot(y[:, 0], y[:, 2])
+        scale = np.minimum(rho, ri) / np.maximum(rho, 1e-12)
+        return np.column_stack([y[:, 0] * scale, np.clip(y[:, 1], -hi, hi), y[:, 2] * scale])
+
+    return _surface_convex_offset(rng, closest, rb)
+
+
+def _frame_to(axis):
+    """A rotation matrix taking +y onto the unit vector `axis`."""
+    axis = unit(axis)
+    v = np.cross([0.0, 1.0, 0.0], axis)
+    c = float(axis[1])
+    if np.linalg.norm(v) < 1e-9:
+        return np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
+    k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    return np.eye(3) + k + k @ k / (1.0 + c)
+
+
+def surf_capped_cone_ab(rng, a, b, ra, rb):
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    length_ = np.linalg.norm(b - a)
+    local = _surface_of_revolution(rng, length_ / 2.0, ra, rb)
+    return local @ _frame_to(b - a).T + (a + b) / 2.0
+
+
+def surf_cut_sphere(rng, r, h):
+    n = N_SURF
+    ball = r * _rand_unit(rng, n)
+    ball = ball[ball[:, 1] > h]
+    w = math.sqrt(r * r - h * h)
+    x, z = _disk(rng, n // 3, w)
+    return np.concatenate([ball, np.column_stack([x, np.full(len(x), h), z])])
+
+
+def surf_plate(rng, verts, t):
+    """Points on the two faces of a flat convex plate (vertices in order), t off its plane."""
+    verts = np.asarray(verts, float)
+    n = unit(np.cross(verts[1] - verts[0], verts[2] - verts[0]))
+    fan = [(verts[0], verts[i], verts[i + 1]) for i in range(1, len(verts) - 1)]
+    k = rng.integers(0, len(fan), N_SURF)
+    w = rng.dirichlet(np.ones(3), N_SURF)
+    tri = np.array(fan)[k]  # (N, 3 vertices, 3)
+    points = np.einsum("nv,nvc->nc", w, tri)
+    return points + t * rng.choice([-1.0, 1.0], (N_SURF, 1)) * n
+
+
+def surf_triangle(rng, a, b, c, t):
+    return surf_plate(rng, [a, b, c], t)
+
+
+def surf_quad(rng, a, b, c, d, t):
+    return surf_plate(rng, [a, b, c, d], t)
+
+
+def surf_tetrahedron(rng, r):
+    v = 3.0 * r * unit(np.array([[-1, -1, -1], [-1, 1, 1], [1, -1, 1], [1, 1, -1]], float))
+    faces = np.array([[v[j] for j in range(4) if j != i] for i in range(4)])
+    k = rng.integers(0, 4, N_SURF)
+    w = rng.dirichlet(np.ones(3), N_SURF)
+    return np.einsum("nv,nvc->nc", w, faces[k])
+
+
+@st.composite
+def _vertical_capsule(draw):
+    r = draw(pos(0.05, 1.0))
+    return (r + draw(pos(0.0, 1.5)), r)
+
+
+@st.composite
+def _rounded_cylinder(draw):
+    r, h = draw(pos(0.1, 2.0)), draw(pos(0.1, 2.0))
+    return (r, h, draw(pos(0.0, 1.0)) * min(r, h))
+
+
+@st.composite
+def _capped_cone_ab(draw):
+    a = draw(vec3_any)
+    b = draw(vec3_any.filter(lambda v: math.dist(v, a) > 0.1))
+    return (a, b, draw(pos(0.0, 1.0)), draw(pos(0.0, 1.0)))
+
+
+@st.composite
+def _round_cone(draw):
+    h = draw(pos(0.2, 2.0))
+    r1 = draw(pos(0.0, 1.0))
+    r2 = draw(pos(max(0.0, r1 - 0.95 * h), r1 + 0.95 * h))
+    return (r1, r2, h)
+
+
+@st.composite
+def _solid_angle(draw):
+    a = draw(pos(0.05, math.pi))
+    return ((math.sin(a), math.cos(a)), draw(pos(0.1, 2.0)))
+
+
+@st.composite
+def _rhombus(draw):
+    la, lb = draw(pos(0.2, 2.0)), draw(pos(0.2, 2.0))
+    return (la, lb, draw(pos(0.05, 1.0)), draw(pos(0.0, 0.9)) * min(la, lb))
+
+
+@st.composite
+def _cut_sphere(draw):
+    r = draw(pos(0.2, 2.0))
+    return (r, draw(pos(-0.95, 0.95)) * r)
+
+
+@st.composite
+def _cut_hollow_sphere(draw):
+    r = draw(pos(0.2, 2.0))
+    return (r, draw(pos(-0.95, 0.95)) * r, draw(pos(0.01, 0.3)) * r)
+
+
+@st.composite
+def _death_star(draw):
+    ra, rb = draw(pos(0.3, 1.5)), draw(pos(0.2, 1.5))
+    lo, hi = abs(ra - rb) + 0.05, ra + rb - 0.05
+    return (ra, rb, draw(pos(lo, max(lo, hi))))
+
+
+@st.composite
+def _horseshoe(draw):
+    a = draw(pos(0.2, 2.6))
+    r = draw(pos(0.3, 1.5))
+    # the legs must not reach the y axis: r sin(a) + le cos(a) >= 0
+    most = 1.5 if math.cos(a) >= 0 else min(1.5, 0.8 * r * math.sin(a) / -math.cos(a))
+    return ((math.sin(a), math.cos(a)), r, draw(pos(0.0, 1.0)) * most,
+            (draw(pos(0.05, 0.9)) * r, draw(pos(0.05, 0.5))))
+
+
+def _area(a, b, c):
+    return 0.5 * float(np.linalg.norm(np.cross(np.subtract(b, a), np.subtract(c, a))))
+
+
+@st.composite
+def _triangle(draw):
+    a, b = draw(vec3_any), draw(vec3_any)
+    c = draw(vec3_any.filter(lambda c: _area(a, b, c) > 0.05))
+    return (a, b, c, draw(pos(0.005, 0.2)))
+
+
+@st.composite
+def _quad(draw):
+    """A convex quad: four points on a circle at increasing angles, turned and moved."""
+    gaps = [draw(pos(0.3, 1.0)) for _ in range(4)]
+    angles = np.cumsum(gaps) / sum(gaps) * 2.0 * math.pi
+    r = draw(pos(0.3, 1.5))
+    flat = np.column_stack([r * np.cos(angles), np.zeros(4), r * np.sin(angles)])
+    frame = _frame_to(draw(unit3))
+    pts = flat @ frame.T + np.array(draw(vec3_any)) * 0.5
+    return (*(tuple(map(float, v)) for v in pts), draw(pos(0.005, 0.2)))
+
+
 # --------------------------------------------------------------------------------------------
 # The records, in the order of primitives.glsl
 # --------------------------------------------------------------------------------------------
@@ -519,6 +682,227 @@ RECORDS = (
             ((0.5, 0, 0.5), 0.0),  # base corner
         ),
         surface=surf_pyramid,
+    ),
+    Primitive(
+        "vertical_capsule",
+        "sdVerticalCapsule",
+        shapes=(sr.vertical_capsule(P("vh", 1.4, 1.0, 2.0), 0.3),),
+        sample=(0.8, 0.3),
+        other=(0.3, 0.3),  # height = 2 radius: a ball
+        strategy=_vertical_capsule(),
+        glsl_args="1.0, 0.25",
+        values=at((1.0, 0.25), ((0, 2, 0), 1.0), ((1, 0, 0), 0.75), ((0, 0, 0), -0.25),
+                  ((0, -1.75, 0), 0.75)),
+        surface=surf_vertical_capsule,
+    ),
+    Primitive(
+        "rounded_cylinder",
+        "sdRoundedCylinder",
+        shapes=(sr.rounded_cylinder(0.5, 1.2, P("rim", 0.1, 0.0, 0.25)),),
+        sample=(0.8, 0.6, 0.2),
+        other=(0.4, 1.0, 0.4),  # rounding = radius: round caps
+        strategy=_rounded_cylinder(),
+        glsl_args="1.0, 0.5, 0.1",
+        values=at(
+            (1.0, 0.5, 0.1),
+            ((0, 2, 0), 1.5),
+            ((3, 0, 0), 2.0),
+            ((0, 0, 0), -0.5),
+            ((1.5, 1.2, 0), 0.9),  # off the rim: 3-4-5 from the rounding's centre line
+        ),
+        surface=surf_rounded_cylinder,
+    ),
+    Primitive(
+        "capped_cone",
+        "sdCappedConeAB",
+        shapes=(sr.capped_cone((0, 0, 0), (0.5, 1.0, 0.2), 0.4, 0.1),),
+        sample=((-0.5, -0.3, 0.2), (0.6, 0.5, -0.1), 0.4, 0.1),
+        other=((0.0, 0.0, 0.0), (0.0, 0.0, 1.2), 0.0, 0.5),
+        strategy=_capped_cone_ab(),
+        glsl_args="vec3(0.0, -1.0, 0.0), vec3(0.0, 1.0, 0.0), 0.5, 0.25",
+        values=at(((0, -1, 0), (0, 1, 0), 1.0, 0.5), ((0, 3, 0), 2.0), ((0, -2, 0), 1.0),
+                  ((3.5, 5, 0), 5.0))  # off the top rim: 3-4-5
+        + at(((-1, 0, 0), (1, 0, 0), 0.5, 0.5), ((0, 2, 0), 1.5), ((3, 0, 0), 2.0),
+             ((0, 0, 0), -0.5)),  # a cylinder along x
+        surface=surf_capped_cone_ab,
+    ),
+    Primitive(
+        "round_cone",
+        "sdRoundCone",
+        shapes=(sr.round_cone(0.5, 0.2, 1.0),),
+        sample=(0.5, 0.2, 1.0),
+        other=(0.2, 0.6, 0.8),
+        strategy=_round_cone(),
+        glsl_args="0.5, 0.25, 1.0",
+        values=at((0.5, 0.5, 1.0), ((2, 0, 0), 1.5), ((0, 2, 0), 1.0), ((0, 0, 0), -0.5))
+        + at((0.5, 0.2, 1.0), ((0, -1.5, 0), 0.5), ((0, 2, 0), 1.3)),
+    ),
+    Primitive(
+        "solid_angle",
+        "sdSolidAngle",
+        shapes=(sr.solid_angle(70, 1.0),),
+        sample=((math.sin(0.5), math.cos(0.5)), 1.0),
+        other=((math.sin(2.0), math.cos(2.0)), 0.7),
+        strategy=_solid_angle(),
+        glsl_args="vec2(0.5, 0.8660254), 1.0",
+        values=at(
+            ((0.5, math.sqrt(0.75)), 1.0),  # half angle 30 degrees
+            ((0, 2, 0), 1.0),
+            ((0, 0.5, 0), -0.25),  # nearest the side: 0.5 sin 30
+            ((0, -1, 0), 1.0),  # the apex
+            ((1, 0, 0), math.sqrt(0.75)),
+        ),
+    ),
+    Primitive(
+        "rhombus",
+        "sdRhombus",
+        shapes=(sr.rhombus((1.2, 0.2, 0.8), 0.05),),
+        sample=(0.6, 0.4, 0.15, 0.05),
+        other=(1.0, 0.3, 0.5, 0.2),
+        strategy=_rhombus(),
+        glsl_args="0.5, 0.3, 0.1, 0.02",
+        values=at(
+            (1.0, 1.0, 0.5, 0.0),  # a square turned 45 degrees, half diagonal 1
+            ((0, 2, 0), 1.5),
+            ((0, 0, 0), -0.5),
+            ((2, 0, 0), 1.0),
+            ((1, 0, 1), math.sqrt(0.5)),
+        )
+        + at((1.0, 1.0, 0.5, 0.2), ((2, 0, 0), 1.0), ((0, 2, 0), 1.5)),
+    ),
+    Primitive(
+        "cut_sphere",
+        "sdCutSphere",
+        shapes=(sr.cut_sphere(1.0, P("cut", 0.2, -0.5, 0.5)),),
+        sample=(1.0, 0.3),
+        other=(0.8, -0.5),
+        strategy=_cut_sphere(),
+        glsl_args="1.0, 0.25",
+        values=at(
+            (1.0, 0.0),  # a dome
+            ((0, 2, 0), 1.0),
+            ((0, -1, 0), 1.0),
+            ((0, 0.1, 0), -0.1),
+            ((2, -1, 0), math.sqrt(2.0)),  # nearest the rim
+            ((0.5, 0.3, 0), -0.3),
+        ),
+        surface=surf_cut_sphere,
+    ),
+    Primitive(
+        "cut_hollow_sphere",
+        "sdCutHollowSphere",
+        shapes=(sr.cut_hollow_sphere(1.0, 0.4, 0.06),),
+        sample=(1.0, 0.5, 0.05),
+        other=(0.7, -0.3, 0.1),
+        strategy=_cut_hollow_sphere(),
+        glsl_args="1.0, 0.5, 0.05",
+        values=at(
+            (1.0, 0.0, 0.1),  # the lower half of a sphere
+            ((0, -2, 0), 0.9),
+            ((0, 0, 0), 0.9),
+            ((0, 1, 0), math.sqrt(2.0) - 0.1),  # nearest the rim
+            ((1, 0, 0), -0.1),
+        ),
+    ),
+    Primitive(
+        "death_star",
+        "sdDeathStar",
+        shapes=(sr.death_star(1.0, 0.6, 1.1),),
+        sample=(1.0, 0.6, 1.2),
+        other=(0.8, 0.9, 0.6),
+        strategy=_death_star(),
+        glsl_args="1.0, 0.6, 1.2",
+        values=at(
+            (1.0, 0.5, 1.0),
+            ((-2, 0, 0), 1.0),
+            ((0, 0, 0), -0.5),
+            ((1, 0, 0), 0.5),  # the bite's centre
+            ((0, 2, 0), 1.0),
+        ),
+    ),
+    Primitive(
+        "horseshoe",
+        "sdHorseshoe",
+        shapes=(sr.horseshoe(240, 0.5, 0.3, (0.12, 0.1)),),
+        sample=((math.sin(2.1), math.cos(2.1)), 0.6, 0.3, (0.1, 0.15)),
+        other=((math.sin(1.0), math.cos(1.0)), 1.0, 0.0, (0.2, 0.1)),
+        strategy=_horseshoe(),
+        glsl_args="vec2(0.8660254, -0.5), 0.5, 0.2, vec2(0.1, 0.1)",
+        values=at(
+            ((1.0, 0.0), 1.0, 1.0, (0.1, 0.1)),  # a half circle with legs straight down
+            ((0, 1, 0), -0.1),
+            ((0, 2, 0), 0.9),
+            ((1, -0.5, 0), -0.1),
+            ((1, -3, 0), 2.0),
+            ((0, 0, 0), 0.9),
+        ),
+    ),
+    Primitive(
+        "triangle",
+        "sdTriangle",
+        shapes=(sr.triangle((-0.6, -0.4, 0.1), (0.7, -0.3, -0.2), (0.0, 0.6, 0.2), 0.03),),
+        sample=((-0.5, -0.3, 0.1), (0.7, -0.2, -0.3), (0.1, 0.6, 0.2), 0.02),
+        other=((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 1.0), 0.1),
+        strategy=_triangle(),
+        glsl_args="vec3(-1.0, 0.0, 0.0), vec3(1.0, 0.0, 0.0), vec3(0.0, 1.0, 0.0), 0.01",
+        values=at(
+            ((0, 0, 0), (1, 0, 0), (0, 1, 0), 0.0),
+            ((0.2, 0.2, 0.5), 0.5),
+            ((2, 0, 0), 1.0),
+            ((-1, -1, 0), math.sqrt(2.0)),
+            ((1, 1, 0), math.sqrt(0.5)),
+        )
+        + at(((0, 0, 0), (1, 0, 0), (0, 1, 0), 0.1), ((0.2, 0.2, 0.5), 0.4)),
+        surface=surf_triangle,
+    ),
+    Primitive(
+        "quad",
+        "sdQuad",
+        shapes=(sr.quad((-0.5, -0.5, 0), (0.5, -0.4, 0), (0.4, 0.5, 0), (-0.6, 0.4, 0), 0.03),),
+        sample=((-0.5, -0.4, 0.1), (0.6, -0.3, 0.1), (0.5, 0.5, 0.1), (-0.4, 0.4, 0.1), 0.03),
+        other=((0.0, 0.0, 0.0), (1.0, 0.0, 1.0), (1.0, 1.0, 1.0), (0.0, 1.0, 0.0), 0.1),
+        strategy=_quad(),
+        glsl_args="vec3(-1.0, -1.0, 0.0), vec3(1.0, -1.0, 0.0), vec3(1.0, 1.0, 0.0), "
+                  "vec3(-1.0, 1.0, 0.0), 0.01",
+        values=at(
+            ((0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), 0.1),  # the unit square
+            ((0.5, 0.5, 1), 0.9),
+            ((2, 0.5, 0), 0.9),
+            ((2, 2, 0), math.sqrt(2.0) - 0.1),
+        ),
+        surface=surf_quad,
+    ),
+    Primitive(
+        "tetrahedron",
+        "sdTetrahedron",
+        shapes=(sr.tetrahedron(P("tet", 1.0, 0.5, 1.5)),),
+        sample=(0.5,),
+        other=(1.2,),
+        strategy=st.tuples(pos(0.1, 2.0)),
+        glsl_args="0.5",
+        values=at((0.5,), ((0, 0, 0), -0.5), ((1, 1, 1), S3 - 0.5)),  # toward a face's centre
+        surface=surf_tetrahedron,
+    ),
+    Primitive(
+        "dodecahedron",
+        "sdDodecahedron",
+        shapes=(sr.dodecahedron(0.9),),
+        sample=(0.7,),
+        other=(1.3,),
+        strategy=st.tuples(pos(0.1, 2.0)),
+        glsl_args="0.5",
+        values=at((1.0,), ((0, 0, 0), -1.0),
+                  (tuple(3.0 * unit((0.0, (1 + 5**0.5) / 2, 1.0))), 2.0)),  # a face's centre
+    ),
+    Primitive(
+        "icosahedron",
+        "sdIcosahedron",
+        shapes=(sr.icosahedron(0.9),),
+        sample=(0.7,),
+        other=(1.3,),
+        strategy=st.tuples(pos(0.1, 2.0)),
+        glsl_args="0.5",
+        values=at((1.0,), ((0, 0, 0), -1.0), ((S3, S3, S3), 2.0)),  # toward a face's centre
     ),
 )
 

@@ -249,3 +249,177 @@ def sdPyramid(p, h):
     )
     d = np.sqrt((d2 + q[..., 2] * q[..., 2]) / m2) * np.sign(np.maximum(q[..., 2], -p[..., 1]))
     return np.where(below, base, np.maximum(d, -p[..., 1]))
+
+
+def sdVerticalCapsule(p, h, r):
+    """Capsule along y: h = half of its full height, r = radius. Exact."""
+    p, h, r = _f(p), F32(h), F32(r)
+    c = np.maximum(h - r, F32(0.0))
+    y = p[..., 1] - clamp(p[..., 1], -c, c)
+    return length(_vec(p[..., 0], y, p[..., 2])) - r
+
+
+def sdRoundedCylinder(p, r, h, rb):
+    """Cylinder with rounded rims, axis y: radius r, half height h, rounding rb. Exact."""
+    p, r, h, rb = _f(p), F32(r), F32(h), F32(rb)
+    d = _vec(length(p[..., [0, 2]]) - r + rb, np.abs(p[..., 1]) - h + rb)
+    return np.minimum(np.maximum(d[..., 0], d[..., 1]), 0.0) + length(np.maximum(d, 0.0)) - rb
+
+
+def sdCappedConeAB(p, a, b, ra, rb):
+    """Cone frustum from a (radius ra) to b (radius rb). Exact."""
+    p, a, b, ra, rb = _f(p), _f(a), _f(b), F32(ra), F32(rb)
+    ba = b - a
+    pa = p - a
+    l = length(ba)
+    t = dot(pa, ba) / dot(ba, ba)
+    x = length(pa - ba * t[..., None])
+    return sdCappedCone(_vec(x, (t - 0.5) * l, np.zeros_like(x)), F32(0.5) * l, ra, rb)
+
+
+def sdRoundCone(p, r1, r2, h):
+    """Round cone, axis y: balls r1 at y = -h/2 and r2 at y = +h/2 and the tangent cone."""
+    p, r1, r2, h = _f(p), F32(r1), F32(r2), F32(h)
+    q = _vec(length(p[..., [0, 2]]), p[..., 1] + F32(0.5) * h)
+    b = (r1 - r2) / h
+    a = np.sqrt(F32(1.0) - b * b)
+    k = dot(q, _f([-b, a]))
+    # the GLSL early returns, selected per point
+    low = length(q) - r1
+    high = length(q - _f([0.0, h])) - r2
+    side = dot(q, _f([a, b])) - r1
+    return np.where(k < 0.0, low, np.where(k > a * h, high, side))
+
+
+def sdSolidAngle(p, sc, ra):
+    """Ball of radius ra within the cone of half angle (sin, cos) = sc about +y. Exact."""
+    p, sc, ra = _f(p), _f(sc), F32(ra)
+    q = _vec(length(p[..., [0, 2]]), p[..., 1])
+    l = length(q) - ra
+    m = length(q - sc * clamp(dot(q, sc), 0.0, ra)[..., None])
+    return np.maximum(l, m * np.sign(sc[1] * q[..., 0] - sc[0] * q[..., 1]))
+
+
+def sdRhombus(p, la, lb, h, ra):
+    """Rhombus slab: half diagonals la (x), lb (z), half height h (y), rounding ra. Exact."""
+    p, la, lb, h, ra = _f(p), F32(la), F32(lb), F32(h), F32(ra)
+    p = np.abs(p)
+    a = _f([la - ra, 0.0])
+    e = _f([ra - la, lb - ra])
+    w = p[..., [0, 2]] - a
+    s = np.sign(p[..., 0] * e[1] + p[..., 2] * a[0] - a[0] * e[1])
+    d = length(w - e * clamp(dot(w, e) / dot(e, e), 0.0, 1.0)[..., None]) * s - ra
+    q = _vec(d, p[..., 1] - h)
+    return np.minimum(np.maximum(q[..., 0], q[..., 1]), 0.0) + length(np.maximum(q, 0.0))
+
+
+def sdCutSphere(p, r, h):
+    """The part of a ball of radius r above the plane y = h. Exact."""
+    p, r, h = _f(p), F32(r), F32(h)
+    w = np.sqrt(r * r - h * h)
+    q = _vec(length(p[..., [0, 2]]), p[..., 1])
+    arc = np.where(w * q[..., 1] - h * q[..., 0] >= 0.0, np.abs(length(q) - r),
+                   length(q - _f([w, h])))
+    disc = length(_vec(np.maximum(q[..., 0] - w, 0.0), q[..., 1] - h))
+    d = np.minimum(arc, disc)
+    return np.where((length(q) < r) & (q[..., 1] > h), -d, d)
+
+
+def sdCutHollowSphere(p, r, h, t):
+    """Bowl: the sphere of radius r below y = h as a skin t thick on each side. Exact."""
+    p, r, h, t = _f(p), F32(r), F32(h), F32(t)
+    w = np.sqrt(r * r - h * h)
+    q = _vec(length(p[..., [0, 2]]), p[..., 1])
+    return np.where(h * q[..., 0] < w * q[..., 1], length(q - _f([w, h])),
+                    np.abs(length(q) - r)) - t
+
+
+def sdDeathStar(p3, ra, rb, d):
+    """Ball ra minus ball rb centred at (d, 0, 0). Exact."""
+    p3, ra, rb, d = _f(p3), F32(ra), F32(rb), F32(d)
+    a = (ra * ra - rb * rb + d * d) / (F32(2.0) * d)
+    b = np.sqrt(np.maximum(ra * ra - a * a, F32(0.0)))
+    p = _vec(p3[..., 0], length(p3[..., [1, 2]]))
+    rim = p[..., 0] * b - p[..., 1] * a > d * np.maximum(b - p[..., 1], 0.0)
+    return np.where(rim, length(p - _f([a, b])),
+                    np.maximum(length(p) - ra, rb - length(p - _f([d, 0.0]))))
+
+
+def sdHorseshoe(p, sc, r, le, w):
+    """Horseshoe in the xy plane, open at -y: arc r, half opening sc, legs le, section w."""
+    p, sc, r, le, w = _f(p), _f(sc), F32(r), F32(le), _f(w)
+    px, py = np.abs(p[..., 0]), p[..., 1]
+    t = _f([sc[1], -sc[0]])
+    along = px * t[0] + py * t[1]
+    s = np.where(along > 0.0, px * sc[0] + py * sc[1] - r, length(_vec(px, py)) - r)
+    q = _vec(along - le, np.abs(s) - w[0], np.abs(p[..., 2]) - w[1])
+    return np.minimum(np.maximum(q[..., 0], np.maximum(q[..., 1], q[..., 2])), 0.0) \
+        + length(np.maximum(q, 0.0))  # fmt: skip
+
+
+def segmentDistance2(p, a, b):
+    """Squared distance from p to the segment a-b."""
+    p, a, b = _f(p), _f(a), _f(b)
+    ba = b - a
+    pa = p - a
+    q = pa - ba * clamp(dot(pa, ba) / dot(ba, ba), 0.0, 1.0)[..., None]
+    return dot(q, q)
+
+
+def _cross(a, b):
+    """GLSL cross() of two vec3 parameters (one vector each)."""
+    return _f([a[1] * b[2] - b[1] * a[2], a[2] * b[0] - b[2] * a[0], a[0] * b[1] - b[0] * a[1]])
+
+
+def sdTriangle(p, a, b, c, t):
+    """Triangle a, b, c as a plate t thick on each side. Exact."""
+    p, a, b, c, t = _f(p), _f(a), _f(b), _f(c), F32(t)
+    n = _cross(b - a, c - a)
+    over = (dot(_cross(b - a, n), p - a) <= 0.0) & (dot(_cross(c - b, n), p - b) <= 0.0) \
+        & (dot(_cross(a - c, n), p - c) <= 0.0)  # fmt: skip
+    s = dot(n, p - a)
+    d2 = np.where(over, s * s / dot(n, n),
+                  np.minimum(np.minimum(segmentDistance2(p, a, b), segmentDistance2(p, b, c)),
+                             segmentDistance2(p, c, a)))  # fmt: skip
+    return np.sqrt(d2) - t
+
+
+def sdQuad(p, a, b, c, d, t):
+    """Planar convex quad a, b, c, d as a plate t thick on each side. Exact."""
+    p, a, b, c, d, t = _f(p), _f(a), _f(b), _f(c), _f(d), F32(t)
+    n = _cross(b - a, d - a)
+    over = (dot(_cross(b - a, n), p - a) <= 0.0) & (dot(_cross(c - b, n), p - b) <= 0.0) \
+        & (dot(_cross(d - c, n), p - c) <= 0.0) & (dot(_cross(a - d, n), p - d) <= 0.0)
+    s = dot(n, p - a)
+    d2 = np.where(over, s * s / dot(n, n),
+                  np.minimum(np.minimum(segmentDistance2(p, a, b), segmentDistance2(p, b, c)),
+                             np.minimum(segmentDistance2(p, c, d),
+                                        segmentDistance2(p, d, a))))  # fmt: skip
+    return np.sqrt(d2) - t
+
+
+def sdTetrahedron(p, r):
+    """Regular tetrahedron, r = centre to each face. Exact inside, a bound outside."""
+    p, r = _f(p), F32(r)
+    x, y, z = p[..., 0], p[..., 1], p[..., 2]
+    return np.maximum(np.maximum(x + y + z, x - y - z), np.maximum(y - x - z, z - x - y)) \
+        * F32(0.57735027) - r  # fmt: skip
+
+
+def sdDodecahedron(p, r):
+    """Regular dodecahedron, r = centre to each face. Exact inside, a bound outside."""
+    p, r = _f(p), F32(r)
+    n = _f([0.85065081, 0.52573111])
+    p = np.abs(p)
+    return np.maximum(np.maximum(dot(p, _f([0.0, n[0], n[1]])), dot(p, _f([n[1], 0.0, n[0]]))),
+                      dot(p, _f([n[0], n[1], 0.0]))) - r
+
+
+def sdIcosahedron(p, r):
+    """Regular icosahedron, r = centre to each face. Exact inside, a bound outside."""
+    p, r = _f(p), F32(r)
+    n = _f([1.61803399, 0.61803399])
+    p = np.abs(p)
+    m = np.maximum(np.maximum(p[..., 0] + p[..., 1] + p[..., 2], dot(p, _f([0.0, n[0], n[1]]))),
+                   np.maximum(dot(p, _f([n[1], 0.0, n[0]])), dot(p, _f([n[0], n[1], 0.0]))))
+    return m * F32(0.57735027) - r

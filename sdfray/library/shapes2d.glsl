@@ -138,28 +138,36 @@ float sdExtrude(vec3 p, float d, float h)
     return min(max(w.x, w.y), 0.0) + length(max(w, 0.0));
 }
 
-// A twisted extrusion: d = the profile's distance at opTwistXY(p, k). The twist stretches space
-// by at most 1 + |k| r at radius r from the z axis; dividing by the stretch at the farthest
-// radius within reach keeps a lower bound (as opTwistBound does about y).
-float sdTwistedExtrude(vec3 p, float d, float h, float k)
+// The distance to the cylinder about z of radius r that holds a profile, extruded: a lower
+// bound of the solid's distance that is close far away (r = 1e30: none known).
+float outerCylinder(vec3 p, float r, float h)
+{
+    return sdExtrude(p, length(p.xy) - r, h);
+}
+
+// A twisted extrusion: d = the profile's distance at opTwistXY(p, k), r = a radius holding the
+// profile. The twist stretches space by at most 1 + |k| s at radius s from the z axis; dividing
+// by the stretch at the farthest radius within reach keeps a lower bound (as opTwistBound does
+// about y), and so does the cylinder holding the solid: the larger of the two is used.
+float sdTwistedExtrude(vec3 p, float d, float h, float k, float r)
 {
     float e = sdExtrude(p, d, h);
-    return e / (1.0 + abs(k) * (length(p.xy) + abs(e)));
+    return max(e / (1.0 + abs(k) * (length(p.xy) + abs(e))), outerCylinder(p, r, h));
 }
 
 // The shape at z = -h whose distance is a, morphing into the one at z = +h whose distance is b
 // (h = half height); ease = 0: linear, 1: smoothstep. The blend's slope along z is at most
 // g = slope * |b - a| / (2h) (slope 1 linear, 1.5 smoothstep), and |b - a| grows by at most 2
 // per unit moved; the extrusion then stretches space by at most 1 + g, so dividing by that
-// bound within reach keeps a lower bound.
-float sdExtrudeTo(vec3 p, float a, float b, float h, float ease)
+// bound within reach keeps a lower bound, as does the cylinder of radius r holding both profiles.
+float sdExtrudeTo(vec3 p, float a, float b, float h, float ease, float r)
 {
     float t = clamp(0.5 + 0.5 * p.z / h, 0.0, 1.0);
     float f = mix(t, t * t * (3.0 - 2.0 * t), ease);
     float e = sdExtrude(p, mix(a, b, f), h);
     float slope = (1.0 + 0.5 * ease) / (2.0 * h);
     float g = slope * (abs(b - a) + 2.0 * abs(e));
-    return e / (1.0 + g);
+    return max(e / (1.0 + g), outerCylinder(p, r, h));
 }
 
 // A solid of revolution: d = the profile's distance at opRevolve(p, offset). Exact where the

@@ -174,14 +174,21 @@ def sdExtrude(p, d, h):
     return np.minimum(np.maximum(_x(w), _y(w)), 0.0) + length(np.maximum(w, 0.0))
 
 
-def sdTwistedExtrude(p, d, h, k):
+def outerCylinder(p, r, h):
+    """The extruded cylinder of radius r about z holding a profile: a lower bound."""
+    p = _f(p)
+    return sdExtrude(p, length(_vec(p[..., 0], p[..., 1])) - F32(r), h)
+
+
+def sdTwistedExtrude(p, d, h, k, r):
     """A twisted extrusion; d = the profile's distance at opTwistXY(p, k). A bound."""
     p, k = _f(p), F32(k)
     e = sdExtrude(p, d, h)
-    return e / (1.0 + np.abs(k) * (length(_vec(p[..., 0], p[..., 1])) + np.abs(e)))
+    return np.maximum(e / (1.0 + np.abs(k) * (length(_vec(p[..., 0], p[..., 1])) + np.abs(e))),
+                      outerCylinder(p, r, h))
 
 
-def sdExtrudeTo(p, a, b, h, ease):
+def sdExtrudeTo(p, a, b, h, ease, r):
     """Profile a at z = -h morphing into b at z = +h; ease 0 linear, 1 smoothstep. A bound."""
     p, a, b, h, ease = _f(p), _f(a), _f(b), F32(h), F32(ease)
     t = clamp(0.5 + 0.5 * p[..., 2] / h, 0.0, 1.0)
@@ -189,7 +196,7 @@ def sdExtrudeTo(p, a, b, h, ease):
     e = sdExtrude(p, mix(a, b, f), h)
     slope = (F32(1.0) + F32(0.5) * ease) / (F32(2.0) * h)
     g = slope * (np.abs(b - a) + 2.0 * np.abs(e))
-    return e / (1.0 + g)
+    return np.maximum(e / (1.0 + g), outerCylinder(p, r, h))
 
 
 def sdRevolved(p, d):

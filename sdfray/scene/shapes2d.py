@@ -356,6 +356,14 @@ def revolve(profile, offset=0.0):
     return {"offset": check_number(offset, "revolve.offset")}, (profile,)
 
 
+def _holding_radius(profiles) -> float:
+    """A radius about the origin holding the profiles (1e30 when one is unbounded)."""
+    from .sdf import bounding_radius
+
+    r = max(bounding_radius(c) for c in profiles)
+    return r if r < 1e30 else 1e30
+
+
 def lower_sweep(lowering, node: SDF, p, mat_id: int):
     """The steps of a solid made of profiles: map p into the profile's plane, lower each
     profile there, then the leaf that reads their distances."""
@@ -369,14 +377,15 @@ def lower_sweep(lowering, node: SDF, p, mat_id: int):
         d0 = lower2d(lowering, node.children[0], q)
         d1 = lower2d(lowering, node.children[1], q)
         return lowering.step("leaf", "sdExtrudeTo",
-                             [p, d0, d1, scaled(a["height"], 0.5), _EASES[a["ease"]]], "d",
-                             mat_id)
+                             [p, d0, d1, scaled(a["height"], 0.5), _EASES[a["ease"]],
+                              _holding_radius(node.children)], "d", mat_id)
     half = scaled(a["height"], 0.5)
     if isinstance(a["twist"], Param) or a["twist"] != 0.0:
         k = _twist_k(a)
         q = lowering.step("point2", "opTwistXY", [p, k], "p")
         d = lower2d(lowering, node.children[0], q)
-        return lowering.step("leaf", "sdTwistedExtrude", [p, d, half, k], "d", mat_id)
+        return lowering.step("leaf", "sdTwistedExtrude",
+                             [p, d, half, k, _holding_radius(node.children)], "d", mat_id)
     q = lowering.step("point2", "opSliceXY", [p], "p")
     d = lower2d(lowering, node.children[0], q)
     return lowering.step("leaf", "sdExtrude", [p, d, half], "d", mat_id)

@@ -209,3 +209,77 @@ def test_cli_unbounded_needs_bounds(tmp_path, capsys):
     assert code == 0, err
     mesh = trimesh.load(out)
     assert mesh.is_watertight   # the spheres cut by the box are capped
+
+
+# ---- the viewer's "mesh" button ----------------------------------------------------------
+
+VIEWER_SCENE = """\
+import sdfray as sr
+ball = sr.sphere(sr.Param("radius", 0.8, 0.3, 1.2)).translate(y=1.0).material(color="#d9772b")
+scene = sr.Scene(ball | sr.plane(y=0), camera=sr.Camera(position=(0, 3, 7), target=(0, 0.6, 0)))
+"""
+
+
+@pytest.fixture
+def served(tmp_path):
+    from sdfray.viewer.server import Viewer, start_in_thread
+
+    scene = tmp_path / "ball.py"
+    scene.write_text(VIEWER_SCENE)
+    running = start_in_thread(Viewer(str(scene)))
+    yield running
+    running.stop()
+
+
+def _post(running, body, origin=None):
+    import http.client
+    import json
+
+    conn = http.client.HTTPConnection("127.0.0.1", running.port, timeout=120)
+    headers = {"Content-Type": "application/json"}
+    if origin:
+        headers["Origin"] = origin
+    conn.request("POST", "/api/mesh", json.dumps(body), headers)
+    r = conn.getresponse()
+    out = r.status, {k.lower(): v for k, v in r.getheaders()}, r.read()
+    conn.close()
+    return out
+
+
+def test_viewer_serves_the_mesh_with_the_pages_values(served, tmp_path):
+    state = {"values": {"params.radius": 0.5}, "camera": {}, "view": "beauty"}
+    status, headers, body = _post(served, {**state, "format": "ply", "resolution": 48})
+    assert status == 200, body[:200]
+    assert headers["content-disposition"] == 'attachment; filename="ball.ply"'
+    assert "watertight" in headers["x-sdfray-mesh"]
+    path = tmp_path / "got.ply"
+    path.write_bytes(body)
+    mesh = trimesh.load(path)
+    assert mesh.is_watertight   # the ground plane left out, the radius the page's
+    assert mesh.volume == pytest.approx(4 / 3 * math.pi * 0.5**3, rel=0.01)
+    for bad, message in [({**state, "format": "xyz"}, "unknown mesh format"),
+                         ({**state, "resolution": 5000}, "resolution must be"),
+                         ({**state, "values": {"params.nope": 1}}, "nope")]:
+        status, _, body = _post(served, bad)
+        assert status in (400, 422) and message in body.decode(), body
+    status, _, _ = _post(served, state, origin="http://evil.example")
+    assert status == 403
+
+
+def test_viewer_mesh_button_downloads(browser, served, tmp_path):
+    page = browser.new_page()
+    try:
+        page.goto(served.url)
+        page.wait_for_function("() => window.sdfray && window.sdfray.frames > 0", timeout=60_000)
+        assert page.locator("#download-mesh").is_visible()
+        with page.expect_download(timeout=120_000) as info:
+            page.click("#download-mesh")
+        download = info.value
+        assert download.suggested_filename == "ball.stl"
+        path = tmp_path / "ball.stl"
+        download.save_as(path)
+        assert trimesh.load(path).is_watertight
+        page.wait_for_function("() => window.sdfray.meshes === 1")
+        assert "downloaded ball.stl" in page.locator("#save-status").inner_text()
+    finally:
+        page.close()

@@ -135,7 +135,7 @@ def _workers(requested) -> int:
 def to_mesh(thing, *, resolution: int | None = None, voxel: float | None = None,
             bounds=None, sharp: bool = False, faces: int | None = None, ground: bool = False,
             colors: bool = True, backend: str = "auto", workers: int | None = None,
-            progress=None):
+            progress=None, renderer=None):
     """The surface of a Scene or shape as a closed trimesh.Trimesh in scene units.
 
     resolution: voxels along the longest side of the box (default 256; 8..4096), or voxel: the
@@ -144,7 +144,8 @@ def to_mesh(thing, *, resolution: int | None = None, voxel: float | None = None,
     (default: marching cubes, smooth). faces: simplify to about this many triangles.
     ground: keep the planes of the top-level union (by default a render scene's ground plane
     is left out). colors: per-vertex colours from the materials. backend: "auto", "gl" or
-    "numpy". workers: processes for marching cubes (default: one per core). progress(f).
+    "numpy"; renderer: a GLRenderer other than the shared one. workers: processes for
+    marching cubes (default: one per core). progress(fraction).
     The quality report (MeshReport) is in mesh.metadata["sdfray"], as a dict."""
     import trimesh
 
@@ -157,7 +158,7 @@ def to_mesh(thing, *, resolution: int | None = None, voxel: float | None = None,
         raise SceneError(f"must be a whole number of at least 4, got {faces!r}", "faces")
     target, box, notes = meshable(scene, bounds, ground)
     grid = plan_grid(box, resolution, voxel)
-    sampler = Sampler(target, backend)
+    sampler = Sampler(target, backend, renderer)
     active = active_bricks(sampler, grid)
     if sharp:
         extractor = DualContouring(grid, _field(sampler, grid), _gradient(sampler, grid))

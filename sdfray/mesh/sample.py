@@ -99,9 +99,10 @@ def plan_grid(box, resolution: int | None = None, voxel: float | None = None,
 class Sampler:
     """sceneSDF(p).x of one scene at points and at bricks of a grid, on the GPU or in NumPy.
     backend: "gl" (compute shaders), "numpy", or "auto" (gl when a GL 4.3 context can be
-    made)."""
+    made). renderer: a GLRenderer to use instead of the process's shared one (a server's
+    worker thread has its own: a GL context is current on one thread)."""
 
-    def __init__(self, scene, backend: str = "auto"):
+    def __init__(self, scene, backend: str = "auto", renderer=None):
         from .. import codegen
 
         if backend not in ("auto", "gl", "numpy"):
@@ -115,7 +116,7 @@ class Sampler:
             from ..render.gl import GLRenderer, GLUnavailable
 
             try:
-                renderer = GLRenderer.shared()
+                renderer = renderer or GLRenderer.shared()
                 if not renderer.has_compute:
                     raise GLUnavailable(f"mesh sampling on the GPU needs compute shaders (GL "
                                         f"4.3); this context is {renderer.info['version']}")

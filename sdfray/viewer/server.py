@@ -354,6 +354,7 @@ class _Handlers:
     def __init__(self, viewer: Viewer, watch: bool):
         self.viewer = viewer
         self.watch = watch
+        self.meshes = None   # sdfray.mesh.worker.MeshWorker, made on the first mesh asked for
 
     async def index(self, request):
         return _page_file("index.html")
@@ -370,6 +371,52 @@ class _Handlers:
                 {"type": "error", "message": self.viewer.error}, status_code=503, headers=HEADERS
             )
         return JSONResponse(self.viewer.payload, headers=HEADERS)
+
+    async def api_mesh(self, request):
+        """POST {values, camera, view, format, resolution}: the shape with the page's values,
+        as a closed mesh file to download (the page's "mesh" button)."""
+        from ..mesh import FORMATS
+        from ..mesh.worker import MAX_VIEWER_RESOLUTION, MeshWorker
+
+        def refuse(message, status=400):
+            return JSONResponse({"type": "mesh_failed", "message": message},
+                                status_code=status, headers=HEADERS)
+
+        origin = request.headers.get("origin")
+        if origin and urlsplit(origin).netloc.lower() != request.headers.get("host", "").lower():
+            return refuse("origin not allowed", 403)
+        body = await request.body()
+        try:
+            msg = json.loads(body) if len(body) <= MAX_MESSAGE else None
+            ext = "." + str(msg.pop("format", "stl")).lower()
+            resolution = msg.pop("resolution", 256)
+            msg = parse_message(json.dumps({"type": "save", **msg}))
+        except (BadMessage, ValueError, TypeError, AttributeError, RecursionError) as e:
+            return refuse(str(e) if isinstance(e, BadMessage) else
+                          f"expected a JSON object of at most {MAX_MESSAGE} bytes")
+        if ext not in FORMATS:
+            return refuse(f"unknown mesh format {ext!r} (use {', '.join(FORMATS)})")
+        if (not isinstance(resolution, int) or isinstance(resolution, bool)
+                or not 8 <= resolution <= MAX_VIEWER_RESOLUTION):
+            return refuse(f"resolution must be a whole number 8..{MAX_VIEWER_RESOLUTION}")
+        if self.viewer.scene is None:
+            return refuse("the scene has not loaded yet", 503)
+        scene = copy_scene(self.viewer.scene)
+        try:
+            viewfile.apply_view_document(scene, viewfile.view_document(
+                msg["values"], msg["camera"], msg["view"]))
+            if self.meshes is None:
+                self.meshes = MeshWorker()
+            data, report = await self.meshes.file(scene, ext, resolution)
+        except SceneError as e:
+            return refuse(str(e), 422)
+        stem = "".join(c if c.isalnum() or c in "-_." else "_" for c in
+                       Path(self.viewer.name).stem) or "scene"
+        name = f"{stem}{ext}"
+        log.info("mesh %s: %s", name, report.summary())
+        return Response(data, media_type="application/octet-stream", headers={
+            **HEADERS, "Content-Disposition": f'attachment; filename="{name}"',
+            "X-Sdfray-Mesh": report.summary()})
 
     async def fallback(self, request):
         return _not_found()
@@ -443,6 +490,7 @@ def create_app(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True) -> S
         Route("/index.html", h.index),
         Route("/static/{name}", h.static),
         Route("/api/scene", h.api_scene),
+        Route("/api/mesh", h.api_mesh, methods=["POST"]),
         WebSocketRoute("/ws", h.websocket),
         Route("/{rest:path}", h.fallback),
     ]

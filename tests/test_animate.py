@@ -468,3 +468,13 @@ def test_viewer_plays_keyframes_and_orbits_in_the_page_and_functions_from_the_se
     finally:
         context.close()
         running.stop()
+
+
+def test_an_animated_material_set_deep_in_the_tree_moves():
+    """Scene.set with a function on a material of a nested union (the specular example)."""
+    balls = sr.union(*[sr.sphere(0.5).translate(x=i).material(shininess=4.0 * 4 ** i)
+                       for i in range(3)])
+    s = sr.Scene(balls)
+    s.set("materials[2].shininess", lambda t: 16.0 * (1 + t))
+    assert s.at(1).materials()[2].shininess == 32.0 and s.materials()[2].shininess == 16.0
+    assert [m.shininess for m in s.at(1).materials()][1:] == [4.0, 32.0, 64.0]

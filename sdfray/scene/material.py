@@ -38,6 +38,18 @@ class Material:
         )
 
 
+    # equality and hash count the animations too: an animated material is never merged with
+    # a still one of the same values, and replacing one in the tree finds only its own uses
+    def __eq__(self, other):
+        if not isinstance(other, Material):
+            return NotImplemented
+        return (self.color, self.shininess, self.specular, self.animations) == \
+            (other.color, other.shininess, other.specular, other.animations)
+
+    def __hash__(self):
+        return hash((self.color, self.shininess, self.specular, self.animations))
+
+
 DEFAULT_MATERIAL = Material()
 
 

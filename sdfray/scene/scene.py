@@ -238,7 +238,7 @@ class Scene:
                           help="seconds: every animated value shows its value at this time "
                                "(the GLSL library's u_time)")
     # setting path -> Animation of each animated value (scene/animation.py); None: pinned
-    animations: dict = field(default_factory=dict, repr=False, compare=False)
+    animations: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self):
         self.validate()

@@ -431,7 +431,7 @@ def test_scene_uniforms_of_lights_camera_and_toggles():
             sr.DirectionalLight(direction=(0, -1, 0), intensity=0.5, shadow_k=3.0),
         ],
         fog=sr.Fog(density=0.1, color=(0.2, 0.3, 0.4)),
-        shading=sr.Shading(shadow_k=12.0, ao=False, hard_shadows=True),
+        shading=sr.Shading.chapter(shadow_k=12.0, ao=False, hard_shadows=True),
         ambient=0.25,
     )
     u = codegen.scene_uniforms(scene, compile_sdf(scene.sdf), 320, 180, "shadow")

@@ -109,16 +109,30 @@ def _g():
 
 
 def _scalar_march(g, ro, rd):
-    t, steps = F32(0.0), 0
+    forward = g.u_camTarget - g.u_camPos
+    forward = forward / np.sqrt(np.float32(forward @ forward))
+    tmax = F32(g.u_maxDist / max(F32(rd @ forward), F32(1e-3)))
+    t, steps, omega = F32(0.0), 0, F32(g.u_marchRelax)
+    prev_t, prev_h, h = t, F32(0.0), F32(1e20)
     for i in range(g.u_maxSteps):
         steps = i + 1
         h = g.sceneSDF((ro + rd * t)[None])[0, 0]
+        if omega > 1.0 and prev_h > 0.0 and (h < g.u_hitEps or prev_h + h < t - prev_t):
+            t, omega = F32(prev_t + prev_h), F32(1.0)
+            continue
         if h < g.u_hitEps:
             return t, steps
-        t = F32(t + h)
-        if t > g.u_maxDist:
+        prev_t, prev_h = t, h
+        t = F32(t + omega * h)
+        if t > tmax:
             break
+    if t <= tmax and h < t * M.pixelAngle(g):
+        return t, steps
     return F32(-1.0), steps
+
+
+def _max_step(g, t):
+    return max(g.u_shadowMaxStep, F32(g.u_shadowStepGrowth * t))
 
 
 def _scalar_soft(g, ro, rd, mint, maxt, k):
@@ -126,8 +140,28 @@ def _scalar_soft(g, ro, rd, mint, maxt, k):
     for _ in range(g.u_shadowSteps):
         h = g.sceneSDF((ro + rd * t)[None])[0, 0]
         res = min(res, F32(k * h / t))
-        t = F32(t + np.clip(h, g.u_shadowMinStep, g.u_shadowMaxStep))
+        t = F32(t + np.clip(h, g.u_shadowMinStep, _max_step(g, t)))
         if h < g.u_shadowHitEps or t > maxt:
+            break
+    return np.clip(res, 0.0, 1.0)
+
+
+def _scalar_improved(g, ro, rd, mint, maxt, k):
+    """softShadowImproved written out: y = (h^2 - ph^2 + s^2) / (2 s) where the step s <= ph."""
+    res, t, ph, s = F32(1.0), F32(mint), F32(0.0), F32(0.0)
+    for _ in range(g.u_shadowSteps):
+        h = g.sceneSDF((ro + rd * t)[None])[0, 0]
+        if h < g.u_shadowHitEps:
+            return F32(0.0)
+        y = F32((h * h - ph * ph + s * s) / (F32(2.0) * s)) if 0.0 < s <= ph else F32(0.0)
+        if y * y > h * h:
+            y = F32(0.0)
+        d = np.sqrt(F32(h * h - y * y))
+        res = min(res, F32(k * d / max(F32(t - y), F32(1e-6))))
+        ph = h
+        s = F32(np.clip(h, g.u_shadowMinStep, _max_step(g, t)))
+        t = F32(t + s)
+        if t > maxt:
             break
     return np.clip(res, 0.0, 1.0)
 
@@ -138,7 +172,7 @@ def _scalar_hard(g, ro, rd, mint, maxt):
         h = g.sceneSDF((ro + rd * t)[None])[0, 0]
         if h < g.u_shadowHitEps:
             return 0.0
-        t = F32(t + np.clip(h, g.u_shadowMinStep, g.u_shadowMaxStep))
+        t = F32(t + np.clip(h, g.u_shadowMinStep, _max_step(g, t)))
         if t > maxt:
             break
     return 1.0
@@ -156,8 +190,22 @@ def test_march_matches_the_loop_ray_by_ray():
         assert (hit[j, 0], hit[j, 1]) == (t, steps), j
 
 
-@pytest.mark.parametrize("hard", [False, True])
-def test_shadow_loops_match_the_loop_ray_by_ray(hard):
+def test_relaxed_march_matches_the_loop_ray_by_ray():
+    g = _g()
+    g.u_marchRelax = F32(1.6)
+    ys, xs = np.mgrid[0:30:3, 0:40:3]
+    frag = np.stack([xs.ravel() + 0.5, ys.ravel() + 0.5], -1).astype(F32)
+    rd = M.cameraRay(g, frag)
+    hit = M.march(g, g.u_camPos, rd)
+    assert (hit[:, 0] > 0).any()
+    for j in range(len(rd)):
+        t, steps = _scalar_march(g, g.u_camPos, rd[j])
+        assert (hit[j, 0], hit[j, 1]) == (t, steps), j
+
+
+@pytest.mark.parametrize("kind", ["soft", "hard", "improved"])
+def test_shadow_loops_match_the_loop_ray_by_ray(kind):
+    hard = kind == "hard"
     g = _g()
     rng = np.random.default_rng(5)
     ro = np.column_stack([rng.uniform(-2.5, 2.5, 60), np.full(60, -0.99), rng.uniform(-2, 2, 60)])
@@ -167,6 +215,10 @@ def test_shadow_loops_match_the_loop_ray_by_ray(hard):
     if hard:
         got = S.hardShadow(g, ro, rd, g.u_shadowMint, maxt)
         want = [_scalar_hard(g, ro[j], rd[j], g.u_shadowMint, maxt[j]) for j in range(60)]
+    elif kind == "improved":
+        got = S.softShadowImproved(g, ro, rd, g.u_shadowMint, maxt, g.u_lightK[0])
+        want = [_scalar_improved(g, ro[j], rd[j], g.u_shadowMint, maxt[j], g.u_lightK[0])
+                for j in range(60)]  # fmt: skip
     else:
         got = S.softShadow(g, ro, rd, g.u_shadowMint, maxt, g.u_lightK[0])
         want = [_scalar_soft(g, ro[j], rd[j], g.u_shadowMint, maxt[j], g.u_lightK[0])

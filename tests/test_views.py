@@ -103,7 +103,7 @@ def corner_scene(**shading):
     return sr.Scene(
         shape,
         camera=sr.Camera(position=(0, 2, 4), target=(0, 0, -1), fov=45),
-        shading=sr.Shading(**shading),
+        shading=sr.Shading.chapter(**shading),  # the chapter's AO: its reach and darkness
     )
 
 

@@ -12,17 +12,54 @@ vec3 cameraRay(vec2 fragCoord) {
     return normalize(uv.x * right + uv.y * up + focal * forward);
 }
 
+// The size of one pixel as an angle (radians, at the image centre): a ray's footprint at t
+// is t * pixelAngle() wide.
+float pixelAngle() {
+    return 2.0 * tan(radians(u_fov) * 0.5) / u_resolution.y;
+}
+
+// The far plane: a ray ends where its depth along the view axis reaches u_maxDist. A cut at a
+// distance along each ray is a sphere, whose trace on a floor curves the horizon; a plane's is a
+// straight line.
+float farDistance(vec3 rd) {
+    vec3 forward = normalize(u_camTarget - u_camPos);
+    return u_maxDist / max(dot(rd, forward), 1e-3);
+}
+
+// Where march() starts: 0, or a t the caller knows the ray to be clear of every surface up to
+// (the anti-aliasing code sets it to the distance its pixel cone reached).
+float marchStart = 0.0;
+
 // Sphere tracing: step by the distance bound until it falls below u_hitEps.
-// Returns vec2(t, steps taken); t < 0 when the ray leaves the scene (u_maxDist) or runs out of steps.
+// Over-relaxed (Keinert et al. 2014) when u_marchRelax > 1: step omega*h; when the spheres of
+// two samples stop overlapping (h_prev + h < step) or the long step landed on the surface,
+// the step may have passed over a surface, so go back to the plain step h_prev and march plainly
+// from there (the safe fallback). A ray that runs out of steps within a pixel's footprint of a
+// surface hits it (rays grazing a silhouette crawl along it and used to show the sky there).
+// Returns vec2(t, steps taken); t < 0 when the ray passes the far plane or runs out of steps
+// away from any surface.
 vec2 march(vec3 ro, vec3 rd) {
-    float t = 0.0;
+    float tmax = farDistance(rd);
+    float t = marchStart;
+    float omega = u_marchRelax;
+    float prevT = t;
+    float prevH = 0.0;  // no previous sample yet
+    float h = 1e20;
     int steps = 0;
     for (int i = 0; i < u_maxSteps; i++) {
         steps = i + 1;
-        float h = sceneSDF(ro + rd * t).x;
+        h = sceneSDF(ro + rd * t).x;
+        if (omega > 1.0 && prevH > 0.0 && (h < u_hitEps || prevH + h < t - prevT)) {
+            t = prevT + prevH;  // the plain step from the last safe sample
+            omega = 1.0;
+            continue;
+        }
         if (h < u_hitEps) return vec2(t, float(steps));
-        t += h;
-        if (t > u_maxDist) break;
+        prevT = t;
+        prevH = h;
+        t += omega * h;
+        if (t > tmax) break;
     }
+    if (t <= tmax && h < t * pixelAngle()) return vec2(t, float(steps));
     return vec2(-1.0, float(steps));
 }

@@ -44,26 +44,65 @@ def _along(roT, rdT, active, t) -> np.ndarray:
     return (ro + rdT[:, active] * t).T
 
 
+def pixelAngle(g: Globals) -> np.float32:
+    """The size of one pixel as an angle (radians, at the image centre): a ray's footprint at
+    t is t * pixelAngle() wide."""
+    return F32(2.0) * np.tan(radians(g.u_fov) * F32(0.5)) / g.u_resolution[1]
+
+
+def farDistance(g: Globals, rd) -> np.ndarray:
+    """The far plane: a ray ends where its depth along the view axis reaches u_maxDist (a
+    straight horizon; a cut at a distance along each ray curves it). (N,) for rd (N, 3)."""
+    forward = normalize(g.u_camTarget - g.u_camPos)
+    return g.u_maxDist / np.maximum(_f(rd) @ forward, F32(1e-3))
+
+
 def march(g: Globals, ro, rd) -> np.ndarray:
-    """Sphere tracing: step by the distance bound until it falls below u_hitEps.
-    Returns vec2(t, steps taken) per ray, (N, 2); t < 0 when the ray leaves the scene
-    (u_maxDist) or runs out of steps. ``ro`` is one origin (3,) or one per ray (N, 3)."""
+    """Sphere tracing: step by the distance bound until it falls below u_hitEps; over-relaxed
+    (step omega*h, back to the plain step where two samples' spheres stop overlapping) when
+    u_marchRelax > 1; a ray that runs out of steps within a pixel's footprint of a surface hits.
+    Returns vec2(t, steps taken) per ray, (N, 2); t < 0 when the ray passes the far plane or
+    runs out of steps away from any surface. ``ro`` is one origin (3,) or one per ray (N, 3).
+    ``g.marchStart`` (GLSL: the global marchStart) is 0 or one start t per ray."""
     roT, rdT = _rays(ro), _rays(rd)
     n = rdT.shape[1]
-    t = np.zeros(n, F32)  # float t = 0.0;
+    tmax = farDistance(g, rdT.T)  # float tmax = farDistance(rd);
+    t = np.array(np.broadcast_to(_f(getattr(g, "marchStart", 0.0)), (n,)))  # t = marchStart
+    omega = np.full(n, F32(g.u_marchRelax))
+    prevT = t.copy()
+    prevH = np.zeros(n, F32)
+    h = np.full(n, F32(1e20))
     steps = np.zeros(n, np.int32)  # int steps = 0;
     result = np.full(n, F32(-1.0))  # what `return` gives each ray
     active = np.arange(n)  # the rays still in the loop
+    ran_out = np.zeros(n, bool)  # left the loop by its bound, not by a return or break
     for i in range(g.u_maxSteps):
         if active.size == 0:
             break
         steps[active] = i + 1
         ta = t[active]
-        h = g.sceneSDF(_along(roT, rdT, active, ta))[:, 0]
-        hit = h < g.u_hitEps  # if (h < u_hitEps) return vec2(t, steps);
-        result[active[hit]] = ta[hit]
-        go = ~hit
-        active, ta = active[go], ta[go] + h[go]  # t += h;
-        t[active] = ta
-        active = active[~(ta > g.u_maxDist)]  # if (t > u_maxDist) break;
+        ha = g.sceneSDF(_along(roT, rdT, active, ta))[:, 0]
+        h[active] = ha
+        # relaxed step that may have passed a surface: back to the plain step; continue
+        back = (omega[active] > 1.0) & (prevH[active] > 0.0) & (
+            (ha < g.u_hitEps) | (prevH[active] + ha < ta - prevT[active]))
+        if back.any():
+            b = active[back]
+            t[b] = prevT[b] + prevH[b]
+            omega[b] = F32(1.0)
+        go = ~back
+        a, ta, ha = active[go], ta[go], ha[go]
+        hit = ha < g.u_hitEps  # if (h < u_hitEps) return vec2(t, steps);
+        result[a[hit]] = ta[hit]
+        a, ta, ha = a[~hit], ta[~hit], ha[~hit]
+        prevT[a] = ta
+        prevH[a] = ha
+        ta = ta + omega[a] * ha  # t += omega * h;
+        t[a] = ta
+        stay = ~(ta > tmax[a])  # if (t > tmax) break;
+        active = np.concatenate([active[back], a[stay]]) if back.any() else a[stay]
+    ran_out[active] = True
+    # if (t <= tmax && h < t * pixelAngle()) return vec2(t, steps);
+    graze = ran_out & (t <= tmax) & (h < t * pixelAngle(g))
+    result[graze] = t[graze]
     return _vec(result, steps.astype(F32))

@@ -1,9 +1,12 @@
-// The chapter's six techniques, one function each, with the chapter's names and defaults.
+// The chapter's six techniques, one function each, with the chapter's names and defaults, and
+// beside them the better techniques the library uses by default (each a toggle; off, or
+// Shading.chapter(), gives the chapter's code): getNormalTetra, softShadowImproved,
+// ambientOcclusionCone, exact sRGB output and tone mapping.
 
 // Normals from the SDF gradient: central differences, six taps, eps = 0.001.
 #if UNROLL_NORMALS
 // Small scenes: the chapter's code as written (the compiler inlines sceneSDF six times).
-vec3 getNormal(vec3 p) {
+vec3 getNormalCentral(vec3 p) {
     float eps = u_normalEps;
     return normalize(vec3(
         sceneSDF(p + vec3(eps, 0.0, 0.0)).x - sceneSDF(p - vec3(eps, 0.0, 0.0)).x,
@@ -15,7 +18,7 @@ vec3 getNormal(vec3 p) {
 // Large scenes: the same six taps as one loop (axis i/2, sign + then -), so sceneSDF is
 // inlined once, not six times; ZERO keeps the compiler from unrolling it. Same sums:
 // n.x = sceneSDF(p + eps*x) - sceneSDF(p - eps*x), and so on.
-vec3 getNormal(vec3 p) {
+vec3 getNormalCentral(vec3 p) {
     float eps = u_normalEps;
     vec3 n = vec3(0.0);
     for (int i = ZERO; i < 6; i++) {
@@ -30,6 +33,36 @@ vec3 getNormal(vec3 p) {
 }
 #endif
 
+// Tetrahedral normals: four taps at the corners of a tetrahedron, each eps from p
+// (0.57735 = 1/sqrt(3)); their weighted sum is the gradient, from 4 sceneSDF calls, not 6.
+#if UNROLL_NORMALS
+vec3 getNormalTetra(vec3 p) {
+    float eps = u_normalEps * 0.57735027;
+    vec2 k = vec2(1.0, -1.0);
+    return normalize(k.xyy * sceneSDF(p + k.xyy * eps).x + k.yyx * sceneSDF(p + k.yyx * eps).x +
+                     k.yxy * sceneSDF(p + k.yxy * eps).x + k.xxx * sceneSDF(p + k.xxx * eps).x);
+}
+#else
+// the same four taps as one loop (sceneSDF inlined once): corner i is (+-1, +-1, +-1) with
+// the signs of k.xyy, k.yyx, k.yxy, k.xxx in that order
+vec3 getNormalTetra(vec3 p) {
+    float eps = u_normalEps * 0.57735027;
+    vec3 n = vec3(0.0);
+    for (int i = ZERO; i < 4; i++) {
+        vec3 e = vec3(i == 0 || i == 3 ? 1.0 : -1.0, i == 2 || i == 3 ? 1.0 : -1.0,
+                      i == 1 || i == 3 ? 1.0 : -1.0);
+        n += e * sceneSDF(p + e * eps).x;
+    }
+    return normalize(n);
+}
+#endif
+
+// The normal: tetrahedral taps when that toggle is on, else the chapter's central differences.
+vec3 getNormal(vec3 p) {
+    if (featureOn(FEATURE_TETRA_NORMALS)) return getNormalTetra(p);
+    return getNormalCentral(p);
+}
+
 // Lambert: brightness depends only on the angle between normal and light.
 float diffuseLambert(vec3 n, vec3 lightDir) {
     return max(dot(n, lightDir), 0.0);
@@ -41,6 +74,15 @@ float specularBlinnPhong(vec3 n, vec3 lightDir, vec3 viewDir, float shininess) {
     return pow(max(dot(n, halfDir), 0.0), shininess);
 }
 
+// The largest shadow step at t: the chapter's fixed clamp (0.1) until growth * t passes it. With
+// a fixed clamp 64 steps travel at most 6.4 units (a long shadow ends short of max t); a step
+// that grows with t keeps the same angular spacing of samples seen from the shaded point
+// (what k*h/t measures) and reaches max t = 20 in about 41 steps. The step is still at most h
+// (clamp), so no surface is stepped over. growth 0 is the chapter's code.
+float shadowMaxStep(float t) {
+    return max(u_shadowMaxStep, u_shadowStepGrowth * t);
+}
+
 // Soft shadow: march toward the light; k*h/t tracks the closest near miss.
 float softShadow(vec3 ro, vec3 rd, float mint, float maxt, float k) {
     float res = 1.0;
@@ -48,8 +90,39 @@ float softShadow(vec3 ro, vec3 rd, float mint, float maxt, float k) {
     for (int i = 0; i < u_shadowSteps; i++) {
         float h = sceneSDF(ro + rd * t).x;
         res = min(res, k * h / t);
-        t += clamp(h, u_shadowMinStep, u_shadowMaxStep);
+        t += clamp(h, u_shadowMinStep, shadowMaxStep(t));
         if (h < u_shadowHitEps || t > maxt) break;
+    }
+    return clamp(res, 0.0, 1.0);
+}
+
+// Improved soft shadow: the closest approach lies between two samples, not at one. The spheres
+// of the previous sample (radius ph, a step s back) and this one (radius h) meet on a circle
+// y = (h^2 - ph^2 + s^2) / (2 s) back along the ray, of radius d = sqrt(h^2 - y^2):
+// res = min(res, d / (w (t - y))), w = 1/k. With the step s = ph this is iq's (2018)
+// y = h^2/(2 ph); the steps here are clamped (s != ph near surfaces and in open space), where
+// h^2/(2 ph) puts the circle outside both spheres and shadows lit points, so the general form is
+// used. Where the step was longer than ph (the min step) the spheres may barely touch and the
+// circle shrinks to a point although nothing is near (dark dots on lit spheres), and where they
+// do not meet (y^2 > h^2) there is no circle: such a sample counts as the chapter's k*h/t.
+// A hit is full shadow (the chapter's k*h/t leaves k*h_hit/t, a few 1/255 that the output
+// curve lifts into visible dots in contact shadows).
+float softShadowImproved(vec3 ro, vec3 rd, float mint, float maxt, float k) {
+    float res = 1.0;
+    float ph = 0.0;  // no previous sample yet
+    float s = 0.0;   // the step from it
+    float t = mint;
+    for (int i = 0; i < u_shadowSteps; i++) {
+        float h = sceneSDF(ro + rd * t).x;
+        if (h < u_shadowHitEps) return 0.0;
+        float y = s > 0.0 && s <= ph ? (h * h - ph * ph + s * s) / (2.0 * s) : 0.0;
+        if (y * y > h * h) y = 0.0;
+        float d = sqrt(h * h - y * y);
+        res = min(res, k * d / max(t - y, 1e-6));
+        ph = h;
+        s = clamp(h, u_shadowMinStep, shadowMaxStep(t));
+        t += s;
+        if (t > maxt) break;
     }
     return clamp(res, 0.0, 1.0);
 }
@@ -60,7 +133,7 @@ float hardShadow(vec3 ro, vec3 rd, float mint, float maxt) {
     for (int i = 0; i < u_shadowSteps; i++) {
         float h = sceneSDF(ro + rd * t).x;
         if (h < u_shadowHitEps) return 0.0;
-        t += clamp(h, u_shadowMinStep, u_shadowMaxStep);
+        t += clamp(h, u_shadowMinStep, shadowMaxStep(t));
         if (t > maxt) break;
     }
     return 1.0;
@@ -80,12 +153,60 @@ float ambientOcclusion(vec3 p, vec3 n) {
     return clamp(1.0 - u_aoStrength * occ, 0.0, 1.0);
 }
 
+// Cone AO: the visible fraction of the hemisphere within u_aoRadius, cosine-weighted, estimated
+// along u_aoDirections cones: the normal, then a ring 45 degrees off it. Along each cone the
+// clearance d at u_aoSamples distances h, against the cone's radius h*tan(a) there, gives the
+// part of the cone left open, 0.5 + 0.5*d/(h*tan(a)) (a half-plane through the disc), and the
+// narrowest one is the cone's visibility. Every term is continuous in p: no hard bands where
+// a sample of the chapter's AO crosses a surface, and an open plane gives exactly 1.
+float ambientOcclusionCone(vec3 p, vec3 n) {
+    // a tangent frame around n (the branchless orthonormal basis of Duff et al. 2017)
+    float sgn = n.z >= 0.0 ? 1.0 : -1.0;
+    float a = -1.0 / (sgn + n.z);
+    float b = n.x * n.y * a;
+    vec3 t1 = vec3(1.0 + sgn * n.x * n.x * a, sgn * b, -sgn * n.x);
+    vec3 t2 = vec3(b, sgn + n.y * n.y * a, -n.y);
+    // the cones share the hemisphere's solid angle 2*pi, 2*pi*(1 - cos a) each, but are no
+    // wider than tan(a) = cos(45 degrees), so that the ring's cones clear an open plane
+    float cosA = max(1.0 - 1.0 / float(u_aoDirections), 0.5);
+    float tanA = min(sqrt(1.0 - cosA * cosA) / cosA, 0.70710678);
+    float ring = float(max(u_aoDirections - 1, 1));
+    float vis = 0.0;
+    float weight = 0.0;
+    for (int j = ZERO; j < u_aoDirections; j++) {
+        float phi = 6.2831853 * float(j - 1) / ring;
+        vec3 dir = j == 0 ? n : normalize(n + cos(phi) * t1 + sin(phi) * t2);
+        float open = 1.0;
+        for (int i = 0; i < u_aoSamples; i++) {
+            float h = u_aoRadius * float(i + 1) / float(u_aoSamples);
+            float d = sceneSDF(p + dir * h).x;
+            open = min(open, clamp(0.5 + 0.5 * d / (h * tanA), 0.0, 1.0));
+        }
+        float w = dot(dir, n);  // cosine weight
+        vis += w * open;
+        weight += w;
+    }
+    return vis / weight;
+}
+
 // Exponential fog: the fraction of the fog colour seen through `distance` of fog.
 float fogAmount(float distance, float density) {
     return 1.0 - exp(-density * distance);
 }
 vec3 applyFog(vec3 color, vec3 fogColor, float distance, float density) {
     return mix(color, fogColor, fogAmount(distance, density));
+}
+
+// What a ray that hits nothing sees: the background, a backdrop beyond the fog (the fog lies on
+// surfaces; scene.background None is the fog colour, so the two meet seamlessly).
+vec3 skyColor() {
+    return u_background;
+}
+
+// A surface fades into the sky over the last quarter of the way to the far plane, so the floor
+// meets the sky in a soft straight line rather than a seam where the march stops.
+vec3 fadeToSky(vec3 color, vec3 rd, float t) {
+    return mix(color, skyColor(), smoothstep(0.75, 1.0, t / farDistance(rd)));
 }
 
 // Direction to light i from p (unit) and the distance a shadow ray may travel.
@@ -104,6 +225,8 @@ float shadowFactor(int i, vec3 p, vec3 n, vec4 light) {
     // start just off the surface: the hit point may lie up to u_hitEps inside it
     vec3 ro = p + n * (u_shadowOffset * u_hitEps);
     if (featureOn(FEATURE_HARD_SHADOWS)) return hardShadow(ro, light.xyz, u_shadowMint, light.w);
+    if (featureOn(FEATURE_IMPROVED_SHADOWS))
+        return softShadowImproved(ro, light.xyz, u_shadowMint, light.w, u_lightK[i]);
     return softShadow(ro, light.xyz, u_shadowMint, light.w, u_lightK[i]);
 }
 
@@ -125,7 +248,8 @@ float luminance(vec3 c) {
 Lighting shadeSurface(vec3 p, vec3 n, vec3 rd, Surface s) {
     Lighting r = Lighting(vec3(0.0), vec3(0.0), vec3(0.0), 0.0, 1.0);
     vec3 viewDir = -rd;
-    if (featureOn(FEATURE_AO)) r.ao = ambientOcclusion(p, n);
+    if (featureOn(FEATURE_AO))
+        r.ao = featureOn(FEATURE_CONE_AO) ? ambientOcclusionCone(p, n) : ambientOcclusion(p, n);
     r.color = s.color * u_ambient * r.ao;
     float shadowWeight = 0.0;
     for (int i = 0; i < u_lightCount; i++) {
@@ -144,6 +268,25 @@ Lighting shadeSurface(vec3 p, vec3 n, vec3 rd, Surface s) {
     return r;
 }
 
+// Tone mapping (shading.tone_map): 0 none (values above 1 clip), 1 Reinhard c/(1+c),
+// 2 ACES filmic (Narkowicz's fit of the ACES reference curve), per channel.
+vec3 toneMap(vec3 c) {
+    if (u_toneMap == 1) return c / (1.0 + c);
+    if (u_toneMap == 2) return clamp(c * (2.51 * c + 0.03) / (c * (2.43 * c + 0.59) + 0.14), 0.0, 1.0);
+    return c;
+}
+
+// The exact sRGB transfer curve (IEC 61966-2-1), the inverse of how '#rrggbb' colours are read.
+vec3 linearToSrgb(vec3 c) {
+    c = clamp(c, 0.0, 1.0);
+    vec3 lo = c * 12.92;
+    vec3 hi = 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055;
+    return mix(lo, hi, step(vec3(0.0031308), c));
+}
+
+// Linear light to the display: tone map, then the sRGB curve, or the chapter's pow(1/gamma).
 vec3 gammaCorrect(vec3 color) {
+    color = toneMap(color);
+    if (featureOn(FEATURE_SRGB)) return linearToSrgb(color);
     return pow(clamp(color, 0.0, 1.0), vec3(1.0 / u_gamma));
 }

@@ -1,5 +1,7 @@
 """NumPy twins of sdfray/library/shading.glsl: the chapter's six techniques, one function each,
-with the chapter's names and defaults (the constants are uniforms: ``g.u_normalEps``, ...).
+with the chapter's names and defaults (the constants are uniforms: ``g.u_normalEps``, ...), and
+the better techniques beside them (getNormalTetra, softShadowImproved, ambientOcclusionCone,
+linearToSrgb, toneMap).
 
 Vectorized over points: ``p``, ``n``, ``rd`` are (N, 3); scalars per point are (N,).
 A GLSL branch on a uniform (``featureOn``, ``u_lightCount``) is a Python ``if``; the shadow
@@ -13,15 +15,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .march import _along, _rays
+from .march import _along, _rays, farDistance
 from .operators import Surface, normalize
 from .primitives import _f, _vec, clamp, dot, length, mix
 from .uniforms import (
     FEATURE_AO,
+    FEATURE_CONE_AO,
     FEATURE_DIFFUSE,
     FEATURE_HARD_SHADOWS,
+    FEATURE_IMPROVED_SHADOWS,
     FEATURE_SHADOWS,
     FEATURE_SPECULAR,
+    FEATURE_SRGB,
+    FEATURE_TETRA_NORMALS,
     ZERO,
     Globals,
     featureOn,
@@ -31,7 +37,7 @@ F32 = np.float32
 
 
 
-def getNormal(g: Globals, p) -> np.ndarray:
+def getNormalCentral(g: Globals, p) -> np.ndarray:
     """Normals from the SDF gradient: central differences, six taps, eps = 0.001.
     GLSL has two forms, picked by the generated ``#define UNROLL_NORMALS``; both compute the
     same sums (n.x = sceneSDF(p + eps*x) - sceneSDF(p - eps*x), ...), so the same bits."""
@@ -57,6 +63,33 @@ def getNormal(g: Globals, p) -> np.ndarray:
     return normalize(n)
 
 
+def getNormalTetra(g: Globals, p) -> np.ndarray:
+    """Tetrahedral normals: four taps at the corners of a tetrahedron, each eps from p. GLSL's
+    two forms (unrolled, loop) add the same four terms in the same order."""
+    p = _f(p)
+    eps = g.u_normalEps * F32(0.57735027)
+    if g.UNROLL_NORMALS:
+        xyy, yyx, yxy, xxx = (_f(v) for v in ([1, -1, -1], [-1, -1, 1], [-1, 1, -1], [1, 1, 1]))
+        return normalize(xyy * g.sceneSDF(p + xyy * eps)[..., 0:1]
+                         + yyx * g.sceneSDF(p + yyx * eps)[..., 0:1]
+                         + yxy * g.sceneSDF(p + yxy * eps)[..., 0:1]
+                         + xxx * g.sceneSDF(p + xxx * eps)[..., 0:1])  # fmt: skip
+    n = np.zeros(p.shape, F32)
+    for i in range(ZERO, 4):
+        e = _f([1.0 if i in (0, 3) else -1.0, 1.0 if i in (2, 3) else -1.0,
+                1.0 if i in (1, 3) else -1.0])  # fmt: skip
+        n += e * g.sceneSDF(p + e * eps)[..., 0:1]
+    return normalize(n)
+
+
+def getNormal(g: Globals, p) -> np.ndarray:
+    """The normal: tetrahedral taps when that toggle is on, else the chapter's central
+    differences."""
+    if featureOn(g, FEATURE_TETRA_NORMALS):
+        return getNormalTetra(g, p)
+    return getNormalCentral(g, p)
+
+
 def diffuseLambert(n, lightDir) -> np.ndarray:
     """Lambert: brightness depends only on the angle between normal and light."""
     return np.maximum(dot(n, lightDir), F32(0.0))
@@ -66,6 +99,11 @@ def specularBlinnPhong(n, lightDir, viewDir, shininess) -> np.ndarray:
     """Blinn-Phong: half vector between light and view; shininess tightens the highlight."""
     halfDir = normalize(_f(lightDir) + _f(viewDir))
     return np.power(np.maximum(dot(n, halfDir), F32(0.0)), _f(shininess))
+
+
+def shadowMaxStep(g: Globals, t) -> np.ndarray:
+    """The largest shadow step at t: the chapter's fixed clamp until growth * t passes it."""
+    return np.maximum(g.u_shadowMaxStep, g.u_shadowStepGrowth * _f(t))
 
 
 def softShadow(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
@@ -83,11 +121,49 @@ def softShadow(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
         ta = t[active]
         h = g.sceneSDF(_along(roT, rdT, active, ta))[:, 0]
         res[active] = np.minimum(res[active], k * h / ta)
-        ta = ta + clamp(h, g.u_shadowMinStep, g.u_shadowMaxStep)
+        ta = ta + clamp(h, g.u_shadowMinStep, shadowMaxStep(g, ta))
         t[active] = ta
         # if (h < u_shadowHitEps || t > maxt) break;
         stop = (h < g.u_shadowHitEps) | (ta > maxt[active])
         active = active[~stop]
+    return clamp(res, 0.0, 1.0)
+
+
+def softShadowImproved(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
+    """Improved soft shadow: the closest approach between two samples, where the spheres of
+    the previous sample (radius ph, a step s back) and this one meet, y = (h^2 - ph^2 + s^2) /
+    (2 s) back (iq's h^2/(2 ph) when s = ph), d = sqrt(h^2 - y^2): res = min(res, k d / (t - y));
+    a sample whose spheres do not meet counts as k*h/t; a hit is full shadow."""
+    roT, rdT = _rays(ro), _rays(rd)
+    n = rdT.shape[1]
+    maxt = np.broadcast_to(_f(maxt), (n,))
+    res = np.ones(n, F32)  # float res = 1.0;
+    ph = np.zeros(n, F32)  # float ph = 0.0;
+    s = np.zeros(n, F32)  # float s = 0.0;
+    t = np.full(n, F32(mint))  # float t = mint;
+    active = np.arange(n)
+    for _i in range(g.u_shadowSteps):
+        if active.size == 0:
+            break
+        ta = t[active]
+        h = g.sceneSDF(_along(roT, rdT, active, ta))[:, 0]
+        hit = h < g.u_shadowHitEps  # if (h < u_shadowHitEps) return 0.0;
+        res[active[hit]] = 0.0
+        go = ~hit
+        active, ta, h = active[go], ta[go], h[go]
+        pa, sa = ph[active], s[active]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            y = np.where((sa > 0.0) & (sa <= pa), (h * h - pa * pa + sa * sa) / (F32(2.0) * sa),
+                         F32(0.0))
+        y = np.where(y * y > h * h, F32(0.0), y)
+        d = np.sqrt(h * h - y * y)
+        res[active] = np.minimum(res[active], k * d / np.maximum(ta - y, F32(1e-6)))
+        ph[active] = h
+        sa = clamp(h, g.u_shadowMinStep, shadowMaxStep(g, ta))
+        s[active] = sa
+        ta = ta + sa
+        t[active] = ta
+        active = active[~(ta > maxt[active])]  # if (t > maxt) break;
     return clamp(res, 0.0, 1.0)
 
 
@@ -107,7 +183,8 @@ def hardShadow(g: Globals, ro, rd, mint, maxt) -> np.ndarray:
         hit = h < g.u_shadowHitEps  # if (h < u_shadowHitEps) return 0.0;
         result[active[hit]] = 0.0
         go = ~hit
-        active, ta = active[go], ta[go] + clamp(h[go], g.u_shadowMinStep, g.u_shadowMaxStep)
+        active, ta = active[go], ta[go] + clamp(h[go], g.u_shadowMinStep,
+                                                shadowMaxStep(g, ta[go]))
         t[active] = ta
         active = active[~(ta > maxt[active])]  # if (t > maxt) break;
     return result
@@ -127,6 +204,36 @@ def ambientOcclusion(g: Globals, p, n) -> np.ndarray:
     return clamp(1.0 - g.u_aoStrength * occ, 0.0, 1.0)
 
 
+def ambientOcclusionCone(g: Globals, p, n) -> np.ndarray:
+    """Cone AO: the cosine-weighted visible fraction of the hemisphere within u_aoRadius, along
+    u_aoDirections cones (the normal, then a ring 45 degrees off it); each cone's visibility is
+    its narrowest opening 0.5 + 0.5*d/(h*tan(a)) over u_aoSamples distances."""
+    p, n = _f(p), _f(n)
+    nx, ny, nz = n[..., 0], n[..., 1], n[..., 2]
+    sgn = np.where(nz >= 0.0, F32(1.0), F32(-1.0))
+    a = F32(-1.0) / (sgn + nz)
+    b = nx * ny * a
+    t1 = _vec(1.0 + sgn * nx * nx * a, sgn * b, -sgn * nx)
+    t2 = _vec(b, sgn + ny * ny * a, -ny)
+    cosA = max(F32(1.0) - F32(1.0) / F32(g.u_aoDirections), F32(0.5))
+    tanA = min(np.sqrt(F32(1.0) - cosA * cosA) / cosA, F32(0.70710678))
+    ring = F32(max(g.u_aoDirections - 1, 1))
+    vis = np.zeros(p.shape[:-1], F32)
+    weight = np.zeros(p.shape[:-1], F32)
+    for j in range(ZERO, g.u_aoDirections):
+        phi = F32(6.2831853) * F32(j - 1) / ring
+        dir = n if j == 0 else normalize(n + np.cos(phi) * t1 + np.sin(phi) * t2)
+        open_ = np.ones(p.shape[:-1], F32)
+        for i in range(g.u_aoSamples):
+            h = g.u_aoRadius * F32(i + 1) / F32(g.u_aoSamples)
+            d = g.sceneSDF(p + dir * h)[..., 0]
+            open_ = np.minimum(open_, clamp(0.5 + 0.5 * d / (h * tanA), 0.0, 1.0))
+        w = dot(dir, n)  # cosine weight
+        vis = vis + w * open_
+        weight = weight + w
+    return vis / weight
+
+
 def fogAmount(distance, density) -> np.ndarray:
     """Exponential fog: the fraction of the fog colour seen through `distance` of fog."""
     return 1.0 - np.exp(-density * _f(distance))
@@ -134,6 +241,17 @@ def fogAmount(distance, density) -> np.ndarray:
 
 def applyFog(color, fogColor, distance, density) -> np.ndarray:
     return mix(color, fogColor, fogAmount(distance, density)[..., None])
+
+
+def skyColor(g: Globals) -> np.ndarray:
+    """What a ray that hits nothing sees: the background, a backdrop beyond the fog."""
+    return g.u_background
+
+
+def fadeToSky(g: Globals, color, rd, t) -> np.ndarray:
+    """A surface fades into the sky over the last quarter of the way to the far plane."""
+    x = clamp((_f(t) / farDistance(g, rd) - F32(0.75)) / F32(0.25), 0.0, 1.0)
+    return mix(color, skyColor(g), (x * x * (F32(3.0) - F32(2.0) * x))[..., None])  # smoothstep
 
 
 def lightDirection(g: Globals, i: int, p) -> np.ndarray:
@@ -157,6 +275,9 @@ def shadowFactor(g: Globals, i: int, p, n, light) -> np.ndarray:
     ro = p + n * (g.u_shadowOffset * g.u_hitEps)
     if featureOn(g, FEATURE_HARD_SHADOWS):
         return hardShadow(g, ro, light[..., :3], g.u_shadowMint, light[..., 3])
+    if featureOn(g, FEATURE_IMPROVED_SHADOWS):
+        return softShadowImproved(g, ro, light[..., :3], g.u_shadowMint, light[..., 3],
+                                  g.u_lightK[i])
     return softShadow(g, ro, light[..., :3], g.u_shadowMint, light[..., 3], g.u_lightK[i])
 
 
@@ -184,7 +305,8 @@ def shadeSurface(g: Globals, p, n, rd, s: Surface) -> Lighting:
                  np.zeros(N, F32), np.ones(N, F32))  # fmt: skip
     viewDir = -rd
     if featureOn(g, FEATURE_AO):
-        r.ao = ambientOcclusion(g, p, n)
+        r.ao = (ambientOcclusionCone(g, p, n) if featureOn(g, FEATURE_CONE_AO)
+                else ambientOcclusion(g, p, n))
     r.color = s.color * g.u_ambient * r.ao[..., None]
     shadowWeight = F32(0.0)
     for i in range(g.u_lightCount):
@@ -206,5 +328,28 @@ def shadeSurface(g: Globals, p, n, rd, s: Surface) -> Lighting:
     return r
 
 
+def toneMap(g: Globals, c) -> np.ndarray:
+    """Tone mapping: 0 none, 1 Reinhard c/(1+c), 2 ACES filmic (Narkowicz's fit)."""
+    c = _f(c)
+    if g.u_toneMap == 1:
+        return c / (1.0 + c)
+    if g.u_toneMap == 2:
+        return clamp(c * (2.51 * c + 0.03) / (c * (2.43 * c + 0.59) + 0.14), 0.0, 1.0)
+    return c
+
+
+def linearToSrgb(c) -> np.ndarray:
+    """The exact sRGB transfer curve (IEC 61966-2-1)."""
+    c = clamp(c, 0.0, 1.0)
+    lo = c * F32(12.92)
+    hi = F32(1.055) * np.power(c, F32(1.0 / 2.4)) - F32(0.055)
+    return mix(lo, hi, (c >= F32(0.0031308)).astype(F32))
+
+
 def gammaCorrect(g: Globals, color) -> np.ndarray:
+    """Linear light to the display: tone map, then the sRGB curve, or the chapter's
+    pow(1/gamma)."""
+    color = toneMap(g, color)
+    if featureOn(g, FEATURE_SRGB):
+        return linearToSrgb(color)
     return np.power(clamp(color, 0.0, 1.0), F32(1.0) / g.u_gamma)

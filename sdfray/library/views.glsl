@@ -66,8 +66,7 @@ vec3 renderPixel(vec2 fragCoord) {
         if (u_view == VIEW_FOG) return vec3(fogOn ? fogAmount(u_maxDist, u_fogDensity) : 0.0);
         if (u_view == VIEW_DEPTH) return vec3(1.0);
         if (u_view != VIEW_BEAUTY) return vec3(0.0);
-        vec3 sky = fogOn ? applyFog(u_background, u_fogColor, u_maxDist, u_fogDensity) : u_background;
-        return gammaCorrect(sky);
+        return gammaCorrect(skyColor());
     }
     vec3 p = ro + rd * t;
     if (u_view == VIEW_DEPTH) return vec3(clamp(t / u_depthMax, 0.0, 1.0));
@@ -88,5 +87,5 @@ vec3 renderPixel(vec2 fragCoord) {
         return errorRamp((approx - (ao ? ref.y : ref.x) / ref.z) / u_errorRange);
     }
     vec3 color = fogOn ? applyFog(L.color, u_fogColor, t, u_fogDensity) : L.color;
-    return gammaCorrect(color);
+    return gammaCorrect(fadeToSky(color, rd, t));
 }

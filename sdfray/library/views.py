@@ -15,7 +15,15 @@ from .march import cameraRay, march
 from .montecarlo import REF_AO, REF_SHADOW, referenceSums
 from .operators import fract
 from .primitives import _f, _vec, clamp, mix
-from .shading import applyFog, fogAmount, gammaCorrect, getNormal, shadeSurface
+from .shading import (
+    applyFog,
+    fadeToSky,
+    fogAmount,
+    gammaCorrect,
+    getNormal,
+    shadeSurface,
+    skyColor,
+)
 from .uniforms import (
     FEATURE_FOG,
     VIEW_AO,
@@ -133,9 +141,7 @@ def _pixel(g: Globals, fragCoord) -> np.ndarray:
     elif g.u_view != VIEW_BEAUTY:
         sky = _f([0.0, 0.0, 0.0])
     else:
-        bg = applyFog(g.u_background, g.u_fogColor, g.u_maxDist, g.u_fogDensity) if fogOn \
-            else g.u_background  # fmt: skip
-        sky = gammaCorrect(g, bg)
+        sky = gammaCorrect(g, skyColor(g))
     out[missed] = sky
 
     # the rest of the function: the rays that hit
@@ -174,5 +180,5 @@ def _pixel(g: Globals, fragCoord) -> np.ndarray:
         out[i] = errorRamp((approx - (ref[:, 1] if ao else ref[:, 0]) / ref[:, 2]) / g.u_errorRange)
     else:
         color = applyFog(L.color, g.u_fogColor, t, g.u_fogDensity) if fogOn else L.color
-        out[i] = gammaCorrect(g, color)
+        out[i] = gammaCorrect(g, fadeToSky(g, color, rd, t))
     return out

@@ -313,6 +313,40 @@ def _write_exr(path: str, layers: dict) -> None:
         raise OSError(str(e)) from None
 
 
+# ---- picture quality -------------------------------------------------------------------------
+
+#: a speckle differs from every one of its 8 neighbours by more than this (of 255), in some
+#: channel: an isolated dot that no smooth shading makes
+SPECKLE_THRESHOLD = 24
+
+
+def speckle_mask(image: np.ndarray, threshold: int = SPECKLE_THRESHOLD) -> np.ndarray:
+    """Where the isolated pixels are: True at each pixel (not on the border) that differs from
+    all 8 of its neighbours by more than `threshold` (of 255) in its most different channel.
+    `image` is uint8 (height, width, 3) or (height, width)."""
+    a = np.asarray(image).astype(np.int16)
+    if a.ndim == 2:
+        a = a[..., None]
+    h, w = a.shape[:2]
+    mask = np.zeros((h, w), bool)
+    if h < 3 or w < 3:
+        return mask
+    centre = a[1:-1, 1:-1]
+    isolated = np.ones((h - 2, w - 2), bool)
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            if dy or dx:
+                neighbour = a[1 + dy : h - 1 + dy, 1 + dx : w - 1 + dx]
+                isolated &= np.abs(centre - neighbour).max(axis=-1) > threshold
+    mask[1:-1, 1:-1] = isolated
+    return mask
+
+
+def speckle_count(image: np.ndarray, threshold: int = SPECKLE_THRESHOLD) -> int:
+    """The number of isolated pixels (see speckle_mask)."""
+    return int(speckle_mask(image, threshold).sum())
+
+
 # ---- reading -------------------------------------------------------------------------------
 
 def read_png(path) -> np.ndarray:

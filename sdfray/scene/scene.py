@@ -204,8 +204,8 @@ class Shading:
         ray per pixel. The library's defaults differ where a measurement showed the chapter's
         choice speckles, cuts shadows short or aliases (README "Picture quality")."""
         chapter = dict(improved_shadows=False, tetra_normals=False, cone_ao=False, srgb=False,
-                       march_relax=1.0, shadow_offset=0.0, shadow_step_growth=0.0, tone_map=0,
-                       aa=1)
+                       aa_edges=False, march_relax=1.0, shadow_offset=0.0,
+                       shadow_step_growth=0.0, tone_map=0, aa=1)
         return cls(**{**chapter, **overrides})
 
     @property

@@ -14,6 +14,9 @@
 
 #define REF_SHADOW 1   // layers bit: light visibility
 #define REF_AO 2       // layers bit: hemisphere visibility
+// reference rays start this many hit epsilons off the surface along n, whatever the
+// approximations' shading.shadow_offset (0, the chapter's ro = p, would start them inside)
+#define REF_OFFSET 2.0
 
 // PCG hash (one round of the PCG-RXS-M-XS permutation): a well-mixed uint from a uint
 uint pcgHash(uint v) {
@@ -102,8 +105,7 @@ float visibleTo(vec3 ro, vec3 dir, float maxt) {
 // count). The layers bits pick what is computed (the other sum stays 0). One loop over every
 // (sample, target) pair, so the scene is inlined once.
 vec3 referenceSums(vec3 p, vec3 n, vec2 fragCoord, int first, int count, int layers) {
-    // the shadow rays start where shadowFactor's do: just off the surface
-    vec3 ro = p + n * (u_shadowOffset * u_hitEps);
+    vec3 ro = p + n * (REF_OFFSET * u_hitEps);
     float weight = 0.0;
     for (int i = 0; i < u_lightCount; i++) weight += luminance(u_lightColor[i]);
     float shadowSum = 0.0;

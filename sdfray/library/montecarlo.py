@@ -22,6 +22,7 @@ U32 = np.uint32
 
 REF_SHADOW = 1  # layers bit: light visibility
 REF_AO = 2      # layers bit: hemisphere visibility
+REF_OFFSET = 2.0  # reference rays start this many hit epsilons off the surface, along n
 
 #: rays per batch in referenceSums: bounds its memory
 BATCH_RAYS = 1 << 18
@@ -140,8 +141,7 @@ def referenceSums(g: Globals, p, n, fragCoord, first: int, count: int, layers: i
     the luminance-weighted light visibility, sum of the hemisphere visibility, count)."""
     p, n, fragCoord = _f(p), _f(n), _f(fragCoord)
     N = p.shape[0]
-    # the shadow rays start where shadowFactor's do: just off the surface
-    ro = p + n * (g.u_shadowOffset * g.u_hitEps)
+    ro = p + n * (F32(REF_OFFSET) * g.u_hitEps)
     weight = F32(0.0)
     for i in range(g.u_lightCount):
         weight += luminance(g.u_lightColor[i])

@@ -193,16 +193,19 @@ def approximation(scene, width: int, height: int, view: str, backend: str = "gl"
     return render_scene(scene, width, height, view=view, backend=gl, dtype="float32")[..., 0]
 
 
-def error_picture(error: np.ndarray, hit: np.ndarray, error_range: float) -> np.ndarray:
+def error_picture(error: np.ndarray, hit: np.ndarray, error_range: float,
+                  counted: np.ndarray | None = None) -> np.ndarray:
     """uint8 (height, width, 3): a signed error as the error views draw it (errorRamp of
     error / error_range, misses black, the colour bar at the right edge), through the views'
-    NumPy twins."""
+    NumPy twins. Surface pixels outside `counted` (if given) are dark grey."""
     from ..library import quantize
     from ..library.views import colorBar, errorRamp, inColorBar
 
     h, w = error.shape
     F32 = np.float32
     color = np.where(hit[..., None], errorRamp(error.astype(F32) / F32(error_range)), F32(0.0))
+    if counted is not None:
+        color = np.where((hit & ~counted)[..., None], F32(0.3), color)
 
     class Frame:   # the two uniforms the colour bar reads
         u_resolution = np.array([w, h], F32)

@@ -106,6 +106,10 @@ class RayFrames:
             for line in self.workers:
                 log(f"ray {line}")
 
+    def warm_up(self) -> None:
+        """One frame on every worker (each compiles its program): for timing the rest."""
+        self.ray.get([a.render.remote([0]) for a in self.actors])
+
     def frames(self, keys, todo):
         """(n, pixels) for every n of `keys` in `todo`, in the order of `keys`."""
         ray = self.ray

@@ -869,8 +869,8 @@ function buildTransport() {
   const note = streamed.length ? `${streamed.join(', ')}: Python functions of t${embedded ? ' (need sdfray view: they stay still here)' : ', from the server'}` : '';
   body.append(el('div', { class: 'row transport' }, playBtn,
     el('label', { text: ' loop ' }, loop),
-    el('span', { class: 'hint', text: moving ? `${A.tracks.length} animated` : 'nothing animated' })));
-  if (note) body.append(el('div', { class: 'hint', text: note }));
+    el('span', { class: 'group-title', text: moving ? `${A.tracks.length} animated` : 'nothing animated' })));
+  if (note) body.append(el('div', { class: 'group-title', text: note }));
   syncTransport();
 }
 

@@ -161,7 +161,10 @@ def table(res: dict) -> str:
     lines = [f"# Animation: {L['renderer']}", "",
              f"{L['version']}; default scene on a turntable, light orbiting; {w}x{h}, "
              f"{res['frames']} frames; libx264 preset {PRESET}, crf {CRF}, yuv420p "
-             f"(PyAV {res['av']}); {res['cpus']} CPUs", "",
+             f"(PyAV {res['av']}); {res['cpus']} CPUs, load average {res['load_before']:.1f} "
+             f"before the run and {res['load_after']:.1f} after (other work on the machine "
+             "takes cores from every measurement: above the core count, the Ray rows say "
+             "little)", "",
              "| stage | frames/s |", "|---|---|",
              f"| render alone (uniforms, dispatch, readback) | {L['render_fps']:.1f} |",
              f"| store alone (frame PNGs, zlib 1) | {L['store_fps']:.1f} |",
@@ -225,7 +228,7 @@ def main(argv=None) -> int:
     scene = moving_scene()
     name = machine_name(renderer)
     res = {"size": list(size), "frames": frames, "av": av.__version__, "cpus": os.cpu_count(),
-           "preset": PRESET, "crf": CRF}
+           "preset": PRESET, "crf": CRF, "load_before": os.getloadavg()[0]}
     tmp = Path(tempfile.mkdtemp(prefix="sdfray-bench-animate-"))
     try:
         if args.gpus:
@@ -241,6 +244,7 @@ def main(argv=None) -> int:
             out = RESULTS / f"{name}-animate"
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+    res["load_after"] = os.getloadavg()[0]
     RESULTS.mkdir(parents=True, exist_ok=True)
     out.with_suffix(".json").write_text(json.dumps(res, indent=1) + "\n")
     out.with_suffix(".md").write_text(table(res))

@@ -216,6 +216,9 @@ def animate(scene, output, *, duration=None, fps: float = 30.0, size=(640, 360),
              view, backend, fps, store, encoder, bar, result)
     except KeyboardInterrupt:
         result.interrupted = True
+    except BaseException:   # a failed write, a worker lost: no half film left behind
+        encoder.abort()
+        raise
     finally:
         bar.close()
         store.close()

@@ -22,6 +22,7 @@ from .program import Algebra, Function, Program, Slot, Step, lower
 from .scene.errors import SceneError
 from .scene.material import Material
 from .scene.params import Param
+from .scene.custom import glsl_of as custom_glsl
 from .scene.scene import Scene, Shading, declared_settings
 from .scene.sdf import SDF, Scaled
 from .scene.settings import MAX_LIGHTS, VIEW_MODES, VIEWS, feature_bits, glsl_type
@@ -56,6 +57,10 @@ def glsl_value(v) -> str:
             raise ValueError(f"no GLSL vector of {len(v)} components")
         return f"vec{len(v)}({', '.join(glsl_value(c) for c in v)})"
     return glsl_float(v)
+
+
+#: the GLSL type of the steps whose type is the same in every algebra
+_TYPED = {"point": "vec3", "point2": "vec2", "pair2": "vec2", "dist2": "float"}
 
 
 #: the GLSL type of the steps whose type is the same in every algebra
@@ -220,6 +225,7 @@ def compile_sdf(sdf: SDF) -> CompiledScene:
         f"uniform float u_matSpecular[{n}];\n"
         + "".join(f"uniform float {prm.uniform};  // Param {prm.name!r}\n"
                   for prm in program.params)
+        + custom_glsl(sdf)
         + "\nSurface surfaceOf(float d, int id) {\n"
         "    return Surface(d, u_matColor[id], u_matShininess[id], u_matSpecular[id], float(id));\n"
         "}\n\n"

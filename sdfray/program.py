@@ -25,6 +25,7 @@ from .scene.params import Param
 from .scene.sdf import SDF, Scaled, deep_recursion
 from .scene.shapes2d import lower_sweep
 from .scene.shapes2d import lower_sweep
+from .scene.shapes2d import lower_sweep
 
 
 @dataclass(frozen=True)
@@ -60,6 +61,9 @@ class Step:
 
     kind: "leaf"     a primitive's distance, tagged with `material` as a value of the algebra
           "point"    the mapped point (vec3) a domain operator's child is evaluated at
+          "point2", "pair2", "dist2"  a 2D profile's point (vec2), a polygon's running
+                     (squared distance, sign) (vec2) and a 2D distance (float); see
+                     sdfray.scene.shapes2d
           "point2", "pair2", "dist2"  a 2D profile's point (vec2), a polygon's running
                      (squared distance, sign) (vec2) and a 2D distance (float); see
                      sdfray.scene.shapes2d
@@ -293,6 +297,9 @@ class _Lowering:
             return self.instances(node, p, mat_id)
         if spec.kind == "sweep":  # a solid of 2D profiles: their steps, then its leaf
             return lower_sweep(self, node, p, mat_id)
+        if spec.kind == "custom":  # the user's GLSL function (sdfray.scene.custom)
+            a = node.args
+            return self.step("leaf", a["name"], [p, *a["values"]], "d", mat_id)
         raise TypeError(f"cannot lower a {spec.kind!r} node ({node.op})")
 
     def union_of(self, shapes: list[SDF], p: Slot, mat_id: int) -> Slot:

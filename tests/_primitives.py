@@ -910,3 +910,21 @@ RECORDS = (
 def every_shape() -> list[sr.SDF]:
     """The scene-API shapes of every record, in order."""
     return [shape for prim in RECORDS for shape in prim.shapes]
+
+
+def solids_of_2d() -> list[sr.SDF]:
+    """Solids made of 2D shapes: every 2D shape, boolean and transform, and every way to make
+    a solid of them (extrude, twisted extrude, extrude_to, revolve), Params included."""
+    star = [(0.5 * r * math.cos(a * math.pi / 5), 0.5 * r * math.sin(a * math.pi / 5))
+            for a, r in zip(range(10), [1.0, 0.4] * 5)]
+    return [
+        (sr.circle(P("disc", 0.4, 0.1, 0.6)) | sr.rectangle((0.6, 0.2)).translate(x=0.3))
+        .extrude(0.4),
+        sr.polygon(star).round(0.02).extrude(0.3, twist=P("twist2d", 30.0, -90.0, 90.0)),
+        sr.union(sr.hexagon(0.3), sr.regular_polygon(5, 0.25).rotate(20), k=0.05)
+        .extrude_to(sr.rounded_rectangle((0.4, 0.3), 0.05), 0.6, "smoothstep"),
+        sr.arc(0.3, 250, 0.08).shell(0.02).revolve(0.4),
+        sr.intersection(sr.ellipse((0.8, 0.4)), sr.segment((-0.4, 0), (0.4, 0.1), 0.3), k=0.05)
+        .difference(sr.circle(0.1), k=0.02).scale(1.2).extrude(0.2),
+        ((sr.rectangle(0.5) & sr.circle(0.3)) - sr.circle(0.1)).revolve(0.6),
+    ]

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from _primitives import every_shape
+from _primitives import every_shape, solids_of_2d
 
 import sdfray as sr
 
@@ -36,7 +36,7 @@ WRAPS = [
 def everything():
     """Every primitive (each shape of _primitives.py) under every operator and transform, Params
     and materials included, combined by every boolean, plain and smooth (a Param k too)."""
-    shapes = every_shape()
+    shapes = every_shape() + solids_of_2d()
     n = max(len(shapes), len(WRAPS))
     parts = [WRAPS[i % len(WRAPS)](shapes[i % len(shapes)]) for i in range(n)]
     tree = parts[0]

@@ -14,9 +14,11 @@ from sdfray import codegen
 
 
 def test_the_scene_uses_everything():
-    ops = {node.op for node in everything().walk()}
-    # instances are data, checked with glslang in tests/test_instances.py
-    assert ops == {n for n, spec in sr.OPS.items() if spec.kind not in ("method", "instances")}
+    ops = {node.op for node in everything().walk() if node.dim == 3}  # 2D: test_serialize
+    # instances are data, checked with glslang in tests/test_instances.py; custom shapes bring
+    # their own GLSL, checked with glslang when made (tests/test_custom.py)
+    assert ops == {n for n, spec in sr.OPS.items()
+                   if spec.kind not in ("method", "instances", "custom")}
     glsl = codegen.compile_sdf(everything()).glsl
     for fn in (
         "opUnion",

@@ -20,6 +20,7 @@ import numpy as np
 
 from .. import codegen
 from ..program import Algebra, Function, Slot, Step
+from ..scene.custom import twins as custom_twins
 from ..scene.params import Param
 from ..scene.sdf import Scaled
 from . import operators, primitives, shapes2d
@@ -82,7 +83,7 @@ def _kernel(step: Step, algebra: Algebra, g: Globals) -> Callable:
         if vec2:
             return nearest
         return lambda p: _surface_of_vec2(g, nearest(p))
-    fn = SCENE_TWINS[step.fn]
+    fn = SCENE_TWINS.get(step.fn) or g.customTwins[step.fn]  # a custom shape's: its node's
     if step.kind == "leaf":
         if vec2:  # vec2(sdXxx(...), id)
             mat = F32(step.material)
@@ -167,6 +168,7 @@ def scene_globals(
     for name, value in re.findall(r"^#define (\w+) (-?\d+)$", compiled.glsl, re.MULTILINE):
         setattr(g, name, int(value))
     program = compiled.program
+    g.customTwins = custom_twins(scene.sdf)
     g.instanceSets = _instance_sets(program, g)
     sdf = _executable(program.sdf, g)
     if program.material is not None:

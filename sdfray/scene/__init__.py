@@ -3,7 +3,7 @@
 Every operation registered in OPS (each primitive, boolean and transform, by the decorator of its
 factory) is exported here under its own name, so a new primitive needs no line in this file."""
 
-from . import instances, operators, primitives, shapes2d, transforms  # noqa: F401 - registers
+from . import custom, instances, operators, primitives, shapes2d, transforms  # noqa: F401
 from .animation import Keyframes, camera_path, orbit, turntable
 from .camera import Camera
 from .errors import SceneError
@@ -18,6 +18,9 @@ from .settings import MAX_LIGHTS, VIEWS
 #: the factories of the registered operations, by name: sphere, union, translate, orient, ...
 OPERATIONS = {name: spec.factory for name, spec in OPS.items() if spec.kind != "material"}
 globals().update(OPERATIONS)
+# the 2D shapes (circle, rectangle, polygon, ...): their own registry, shapes2d.OPS2
+OPERATIONS_2D = shapes2d.FACTORIES
+globals().update(OPERATIONS_2D)
 # the 2D shapes (circle, rectangle, polygon, ...): their own registry, shapes2d.OPS2
 OPERATIONS_2D = shapes2d.FACTORIES
 globals().update(OPERATIONS_2D)

@@ -94,7 +94,7 @@ class SDF:
 
     def __getattr__(self, name):
         spec = OPS.get(name)
-        if spec is None or spec.kind == "primitive":
+        if spec is None or spec.kind in ("primitive", "custom"):
             raise AttributeError(f"SDF has no operation {name!r}")
         return functools.partial(spec.factory, self)
 
@@ -314,7 +314,7 @@ def bounding_radius(node: SDF) -> float:
     """The radius of a ball about the origin that holds the shape, for any values of its
     Params; math.inf when it is unbounded (a plane, an infinite repeat) or not known."""
     spec = node.spec
-    if spec.kind == "primitive":
+    if spec.kind in ("primitive", "custom"):
         return spec.radius(node.args) if spec.radius else math.inf
     with deep_recursion():
         kids = [bounding_radius(c) for c in node.children]
@@ -327,6 +327,8 @@ def bounding_radius(node: SDF) -> float:
         return (min(kids) if node.op == "intersection" else kids[0]) + grow
     if spec.kind == "domain" and spec.radius is not None and kids[0] < math.inf:
         return spec.radius(node.args, kids[0])
+    if spec.kind == "sweep" and max(kids) < math.inf:  # a solid of 2D profiles
+        return spec.radius(node.args, kids)
     if spec.kind == "sweep" and max(kids) < math.inf:  # a solid of 2D profiles
         return spec.radius(node.args, kids)
     if spec.kind == "sweep" and max(kids) < math.inf:  # a solid of 2D profiles

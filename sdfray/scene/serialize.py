@@ -68,8 +68,8 @@ def _check_node_shape(d, where: str) -> None:
     if not isinstance(d["op"], str):
         raise SceneError(f"expected the name of an operation, got {_clip(d['op'])}",
                          f"{where}.op")
-    spec = OPS.get(d["op"])
-    if spec is None or spec.kind in ("method", "instances"):
+    spec = _spec_of(d["op"])
+    if spec is None or spec.kind in ("method", "instances", "custom"):
         raise SceneError(f"unknown operation {_clip(d['op'])}", where)
     if not isinstance(d.get("args", {}), dict):
         raise SceneError(f"args must be an object, got {_clip(d['args'])}", where)
@@ -99,10 +99,18 @@ def node_from_json(d, where="sdf") -> SDF:
     return built[0]
 
 
+def _spec_of(op: str):
+    """The operation a node's "op" names: "2d.circle" is the 2D shapes' (shapes2d.OPS2)."""
+    from .shapes2d import OPS2
+
+    return OPS2.get(op[3:]) if op.startswith("2d.") else OPS.get(op)
+
+
 def _build_node(d: dict, kids: list, where: str) -> SDF:
-    spec = OPS[d["op"]]
+    spec = _spec_of(d["op"])
     args = {k: _value_from_json(v, f"{where}.{k}") for k, v in d.get("args", {}).items()}
-    expected = {"primitive": 0, "domain": 1, "material": 1, "combine": 2}[spec.kind]
+    expected = {"primitive": 0, "domain": 1, "material": 1, "combine": 2,
+                "sweep": 2 if d["op"] == "extrude_to" else 1}[spec.kind]
     if len(kids) != expected:
         raise SceneError(f"{d['op']} takes {expected} children, got {len(kids)}", where)
     try:
@@ -141,7 +149,10 @@ def _node_dict(node: SDF) -> dict:
     if node.op == "instances":  # arrays of any size: a binary sidecar is planned, not built
         raise SceneError("scenes with instances cannot be saved as JSON yet (keep them in a "
                          ".py scene file)", "sdf")
-    out = {"op": node.op}
+    if node.op == "custom":  # its NumPy twin is Python code
+        raise SceneError("scenes with custom shapes cannot be saved as JSON (keep them in a "
+                         ".py scene file)", "sdf")
+    out = {"op": ("2d." if node.dim == 2 else "") + node.op}
     if node.op == "material":
         out["args"] = dataclasses.asdict(node.args["material"])
     else:

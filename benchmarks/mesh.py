@@ -187,8 +187,9 @@ def sampling_rate(res: int) -> dict:
 
 def report(results: dict) -> str:
     lines = [f"# Mesh export: {results['machine']}", "",
-             f"{results['renderer']}; {results['cpus']} CPU cores; Python {results['python']}",
-             ""]
+             f"{results['renderer']}; {results['cpus']} CPU cores; Python {results['python']}; "
+             f"load average {results['load_before']:.1f} before, {results['load_after']:.1f} "
+             "after (other work on the machine slows every column alike)", ""]
     lines += [f"Peer fogleman/sdf: {results['fogleman_peer']}", ""]
     lines += ["| shape | res | sdfray s | checks s | triangles | watertight | max \\|sdf\\| "
               "(voxel) | fogleman s | × | dense NumPy + MC s | × | volume sdfray / fogleman |",
@@ -240,7 +241,7 @@ def main(argv=None):
         print(f"note: fogleman/sdf {peer}", file=sys.stderr)
     results = {"machine": args.name or machine_name(device), "renderer": device,
                "cpus": os.cpu_count(), "python": platform.python_version(),
-               "fogleman_peer": peer, "rows": []}
+               "fogleman_peer": peer, "rows": [], "load_before": os.getloadavg()[0]}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         for name in args.shapes.split(","):
@@ -258,6 +259,7 @@ def main(argv=None):
                     print(f"  dense {row['dense']['seconds']:.2f} s", flush=True)
                 results["rows"].append(row)
     results["sampling"] = sampling_rate(max(sizes))
+    results["load_after"] = os.getloadavg()[0]
     RESULTS.mkdir(parents=True, exist_ok=True)
     name = f"{results['machine']}-mesh"
     (RESULTS / f"{name}.json").write_text(json.dumps(results, indent=2))

@@ -60,7 +60,7 @@ def test_sparse_bricks_weld_into_the_dense_marching_cubes(gl):
 
     shape = sr.union(sr.torus(0.7, 0.25), sr.sphere(0.45).translate(y=0.3), k=0.1)
     scene, box, _ = meshable(as_scene(shape))
-    grid = plan_grid(box, resolution=60, brick=8)
+    grid = plan_grid(box, resolution=60, brick=16)   # sub-bricks of 8: two a side
     sampler = Sampler(scene, "gl")
     active = active_bricks(sampler, grid)
     assert 0 < len(active) < grid.brick_count
@@ -79,13 +79,30 @@ def test_sparse_bricks_weld_into_the_dense_marching_cubes(gl):
     assert sparse.volume == pytest.approx(full.volume, rel=1e-6)
 
 
+def test_a_2048_grid_costs_what_its_surface_costs(gl):
+    """No dense array: a small sphere in a 2048^3 grid samples a few bricks, in little memory."""
+    import tracemalloc
+
+    tracemalloc.start()
+    try:
+        mesh = to_mesh(sr.sphere(0.03), bounds="-1,-1,-1,1,1,1", resolution=2048, backend="gl")
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    report = report_of(mesh)
+    assert min(report.resolution) >= 2048 and report.watertight
+    assert report.bricks < 100 < 250_000 < report.bricks_total
+    assert peak < 200e6   # a dense 2048^3 float32 grid is 34 GB
+    assert mesh.volume == pytest.approx(4 / 3 * math.pi * 0.03**3, rel=0.01)
+
+
 def test_gpu_brick_sampling_matches_the_numpy_twin(gl):
     shape = sr.box(0.8).rotate(30, "y") - sr.cylinder(0.3, 2.0)
     scene, box, _ = meshable(as_scene(shape))
     grid = plan_grid(box, resolution=64, brick=16)
     origins = grid.brick_origins()[::7]
-    a = Sampler(scene, "gl").bricks(grid, origins)
-    b = Sampler(scene, "numpy").bricks(grid, origins)
+    a = Sampler(scene, "gl").samples(grid, origins, 17)
+    b = Sampler(scene, "numpy").samples(grid, origins, 17)
     assert a.shape == b.shape == (len(origins), 17, 17, 17)
     assert np.max(np.abs(a - b)) < 1e-5
 
@@ -152,7 +169,7 @@ def test_every_format_reloads_with_colours_where_kept(gl, tmp_path):
         back = trimesh.load(path, force="mesh")
         assert len(back.faces) == len(mesh.faces), ext
         assert back.volume == pytest.approx(mesh.volume, rel=1e-4), ext
-        if ext in (".ply", ".glb"):
+        if ext in (".ply", ".glb", ".obj"):
             rgb = {tuple(c) for c in np.asarray(back.visual.vertex_colors)[:, :3]}
             assert (255, 0, 0) in rgb and (0, 0, 255) in rgb, ext
     assert (tmp_path / "part.stl").read_bytes()[:80] != b"solid"   # binary STL

@@ -30,7 +30,7 @@ from .sample import MAX_BATCH_SAMPLES, Grid, Sampler, active_bricks, plan_grid
 FORMATS = {".stl": "stl", ".obj": "obj", ".ply": "ply", ".glb": "glb", ".3mf": "3mf",
            ".off": "off"}
 #: formats that keep per-vertex colours
-COLOR_FORMATS = (".ply", ".glb", ".obj", ".off")
+COLOR_FORMATS = (".ply", ".glb", ".obj")
 MAX_FACES = 1 << 31
 
 

@@ -45,44 +45,42 @@ def cell_keys(grid: Grid, cell) -> np.ndarray:
 
 # ---- marching cubes ---------------------------------------------------------------------
 
-def _mc_one(volume: np.ndarray):
+def _mc_one(volume: np.ndarray, voxel: float):
     from skimage.measure import marching_cubes
 
-    verts, faces, _, _ = marching_cubes(volume, 0.0, gradient_direction="descent")
-    return verts, faces
+    verts, faces, _, _ = marching_cubes(off_zero(volume, voxel), 0.0,
+                                        gradient_direction="descent")
+    return verts, faces.astype(np.int32)
 
 
-def _mc_many(volumes: list) -> list:
-    return [_mc_one(v) for v in volumes]
+def _mc_many(volumes: list, voxel: float) -> list:
+    return [_mc_one(v, voxel) for v in volumes]
 
 
 class MarchingCubes:
-    """Accumulates the triangles of brick after brick; mesh() welds them."""
+    """Accumulates the triangles of brick after brick (scikit-image's marching cubes, in
+    `workers` processes when there are many bricks); mesh() welds them."""
 
     def __init__(self, grid: Grid, workers: int = 1):
         self.grid = grid
         self.workers = workers
-        self.local, self.owner, self.faces = [], [], []
-        self.count = 0
+        self.pieces = []   # (first corner of the brick, vertices in brick units, faces)
         self._pool = None
 
     def add(self, values: np.ndarray, origins: np.ndarray) -> None:
-        values = off_zero(values, self.grid.voxel)
-        lo = values.reshape(len(values), -1).min(axis=1)
-        hi = values.reshape(len(values), -1).max(axis=1)
-        crossing = np.nonzero((lo < 0) & (hi > 0))[0]   # bricks the surface passes through
+        flat = values.reshape(len(values), -1)
+        # bricks the surface passes through (off_zero counts 0 as outside)
+        crossing = np.nonzero((flat.min(axis=1) < 0) & (flat.max(axis=1) >= 0))[0]
         vols = [values[i] for i in crossing]
         if self.workers > 1 and len(vols) >= 4 * self.workers:
             results = self._parallel(vols)
         else:
-            results = _mc_many(vols)
+            results = _mc_many(vols, self.grid.voxel)
         for i, (verts, faces) in zip(crossing, results):
-            self.local.append(verts)
-            self.owner.append(np.broadcast_to(origins[i], verts.shape))
-            self.faces.append(faces.astype(np.int64) + self.count)
-            self.count += len(verts)
+            self.pieces.append((origins[i].astype(np.int64), verts, faces))
 
     def _parallel(self, vols: list) -> list:
+        import functools
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
@@ -91,7 +89,8 @@ class MarchingCubes:
                                              mp_context=multiprocessing.get_context("fork"))
         chunk = math.ceil(len(vols) / (4 * self.workers))
         parts = [vols[i : i + chunk] for i in range(0, len(vols), chunk)]
-        return [r for part in self._pool.map(_mc_many, parts) for r in part]
+        job = functools.partial(_mc_many, voxel=self.grid.voxel)
+        return [r for part in self._pool.map(job, parts) for r in part]
 
     def close(self) -> None:
         if self._pool is not None:
@@ -99,23 +98,39 @@ class MarchingCubes:
             self._pool = None
 
     def mesh(self) -> tuple[np.ndarray, np.ndarray]:
-        """(vertices (V, 3) float64 in index units, faces (F, 3) int64), seams welded."""
+        """(vertices (V, 3) float64 in index units, faces (F, 3) int64), seams welded. Only
+        a vertex on a brick's face can have a twin in the neighbour brick: those are keyed
+        by the grid edge they lie on and merged; the others are unique as they are."""
         self.close()
-        if not self.local:
+        if not self.pieces:
             return np.zeros((0, 3)), np.zeros((0, 3), np.int64)
-        local = np.concatenate(self.local)
-        owner = np.concatenate(self.owner).astype(np.int64)
-        faces = np.concatenate(self.faces)
-        # the edge of each vertex: its one coordinate that is not a whole number
-        whole = np.rint(local)
-        axis = np.argmax(np.abs(local - whole), axis=1)
+        b = self.grid.brick
+        counts = np.array([len(v) for _, v, _ in self.pieces])
+        base = np.concatenate([[0], np.cumsum(counts)])
+        local = np.concatenate([v for _, v, _ in self.pieces])
+        owner = np.repeat(np.array([o for o, _, _ in self.pieces]), counts, axis=0)
+        faces = np.concatenate([f.astype(np.int64) + base[k]
+                                for k, (_, _, f) in enumerate(self.pieces)])
+        vertices = owner + local.astype(np.float64)
+        on_face = np.nonzero(np.any((local == 0) | (local == b), axis=1))[0]
+        # the edge of each such vertex: its one coordinate that is not a whole number
+        lf = local[on_face]
+        whole = np.rint(lf)
+        axis = np.argmax(np.abs(lf - whole), axis=1)
         start = whole.astype(np.int64)
-        rows = np.arange(len(local))
-        start[rows, axis] = np.floor(local[rows, axis]).astype(np.int64)
-        keys = edge_keys(self.grid, axis, owner + start)
+        rows = np.arange(len(lf))
+        start[rows, axis] = np.floor(lf[rows, axis]).astype(np.int64)
+        keys = edge_keys(self.grid, axis, owner[on_face] + start)
         _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
-        vertices = owner[first] + local[first].astype(np.float64)
-        return vertices, inverse.reshape(-1)[faces]
+        # new numbering: the vertices inside bricks, then one per distinct face vertex
+        keep = np.ones(len(local), bool)
+        keep[on_face] = False
+        index = np.empty(len(local), np.int64)
+        inner = np.nonzero(keep)[0]
+        index[inner] = np.arange(len(inner))
+        index[on_face] = len(inner) + inverse.reshape(-1)
+        out = np.concatenate([vertices[inner], vertices[on_face[first]]])
+        return out, index[faces]
 
 
 # ---- dual contouring --------------------------------------------------------------------

@@ -24,6 +24,7 @@ from ..scene.errors import SceneError
 
 F32 = np.float32
 BRICK = 32                 # cells along a brick's edge
+SUB = 8                    # cells along a sub-brick's edge: sampled only near the surface
 PAD = 2                    # empty cells around the shape's box: the surface never meets the edge
 MIN_RESOLUTION, MAX_RESOLUTION = 8, 4096
 MAX_BATCH_SAMPLES = 1 << 24   # one GPU dispatch: 64 MB of float results (llvmpipe allows 128)
@@ -149,14 +150,43 @@ class Sampler:
             out[i : i + NUMPY_BATCH] = self.globals.sceneSDF(p[i : i + NUMPY_BATCH])
         return out
 
-    def bricks(self, grid: Grid, origins: np.ndarray) -> np.ndarray:
+    def bricks(self, grid: Grid, origins: np.ndarray, sub: int = SUB) -> np.ndarray:
         """Distances at every corner of the bricks whose first corners are `origins` (N, 3):
-        float32 (N, S, S, S) indexed [brick, x, y, z], S = grid.side."""
-        s = grid.side
+        float32 (N, S, S, S) indexed [brick, x, y, z], S = grid.side.
+
+        Inside each brick the same test runs again on sub-bricks of `sub` cells: one whose
+        centre is farther from the surface than its half-diagonal is not sampled but filled
+        with +-voxel, the sign of its centre (every point of it has that sign, so none of its
+        cells is crossed; a corner it shares with a sampled neighbour gets the sampled value)."""
+        n, s = len(origins), grid.side
+        sub = min(sub, grid.brick)
+        k = grid.brick // sub
+        if n == 0 or k == 1:
+            return self.samples(grid, origins, s)
+        first = np.indices((k, k, k)).reshape(3, -1).T.astype(np.int32) * sub
+        firsts = origins[:, None, :] + first[None]                       # (N, k^3, 3)
+        d = self.at(grid.points(firsts.reshape(-1, 3) + sub / 2.0))[:, 0].reshape(n, -1)
+        reach = grid.voxel * sub * math.sqrt(3.0) / 2.0
+        active = np.abs(d) <= reach * (1 + 1e-4) + grid.voxel * 1e-3
+        fill = np.where(d < 0, -grid.voxel, grid.voxel).astype(F32).reshape(n, k, k, k)
+        part = np.minimum(np.arange(s) // sub, k - 1)    # the sub-brick of each corner
+        out = fill[:, part[:, None, None], part[None, :, None], part[None, None, :]]
+        b, j = np.nonzero(active)
+        if len(b):
+            values = self.samples(grid, firsts[b, j], sub + 1).reshape(len(b), -1)
+            at = np.indices((sub + 1,) * 3).reshape(3, -1)                # (3, (sub+1)^3)
+            corner = first[j][:, :, None] + at[None]                     # (M, 3, (sub+1)^3)
+            out[b[:, None], corner[:, 0], corner[:, 1], corner[:, 2]] = values
+        return out
+
+    def samples(self, grid: Grid, origins: np.ndarray, side: int) -> np.ndarray:
+        """Distances at the side^3 corners from each first corner in `origins` (N, 3), every
+        one of them: float32 (N, side, side, side). main_bricks.glsl, or its NumPy twin."""
+        s = side
         n = len(origins)
         self.evaluations += n * s**3
         if self.renderer is not None:
-            return self._gl_bricks(grid, origins)
+            return self._gl_bricks(grid, origins, s)
         local = np.indices((s, s, s)).reshape(3, -1).T.astype(np.int32)
         out = np.empty((n, s**3), F32)
         per = max(1, NUMPY_BATCH // s**3)
@@ -166,7 +196,7 @@ class Sampler:
             out[i : i + per] = self.globals.sceneSDF(p)[:, 0].reshape(-1, s**3)
         return out.reshape(n, s, s, s)
 
-    def _gl_bricks(self, grid: Grid, origins: np.ndarray) -> np.ndarray:
+    def _gl_bricks(self, grid: Grid, origins: np.ndarray, s: int) -> np.ndarray:
         from .. import codegen
         from ..render.points import LOCAL_SIZE, points_program
 
@@ -175,7 +205,6 @@ class Sampler:
         prog = points_program(r, self.compiled, "bricks")
         r.set_uniforms(prog, codegen.scene_uniforms(self.scene, self.compiled, 1, 1))
         r.bind_instances(self.compiled.program)
-        s = grid.side
         per = s**3
         prog["u_gridOrigin"].value = tuple(float(v) for v in grid.origin)
         prog["u_voxel"].value = float(grid.voxel)

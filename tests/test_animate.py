@@ -478,3 +478,25 @@ def test_an_animated_material_set_deep_in_the_tree_moves():
     s.set("materials[2].shininess", lambda t: 16.0 * (1 + t))
     assert s.at(1).materials()[2].shininess == 32.0 and s.materials()[2].shininess == 16.0
     assert [m.shininess for m in s.at(1).materials()][1:] == [4.0, 32.0, 64.0]
+
+
+def test_moving_instances_place_their_copies_anew_each_frame_without_a_compile(gl, tmp_path):
+    rng = np.random.default_rng(0)
+    base = rng.uniform(-2, 2, (40, 3)) * (1, 0, 1) + (0, 0.6, 0)   # 40: data, not inline
+
+    def arrays(t):
+        return {"positions": base + [0.0, 0.4 * t, 0.0], "scales": np.full(40, 1 + t)}
+
+    s = sr.Scene(sr.moving_instances(sr.sphere(0.2), arrays, colors=(0.8, 0.3, 0.2))
+                 | sr.plane(y=0), camera=sr.Camera(position=(0, 3, 6)))
+    assert list(s.animations) == ["instances[0]"]
+    animate(s, tmp_path / "warm" / "%05d.png", duration=0.1, fps=10, size=SIZE)
+    before = gl.compile_count
+    r = animate(s, tmp_path / "f" / "%05d.png", duration=0.5, fps=8, size=SIZE)
+    assert r.rendered == 4 and gl.compile_count == before
+    store = FrameStore(tmp_path / "f")
+    frames = [store.read(n) for n in range(4)]
+    assert all(not np.array_equal(a, b) for a, b in zip(frames, frames[1:]))
+    assert np.array_equal(frames[3], s.at(frame_time(3, 8)).render(*SIZE))
+    again = animate(s, tmp_path / "f" / "%05d.png", duration=0.5, fps=8, size=SIZE)
+    assert (again.rendered, again.reused) == (0, 4)

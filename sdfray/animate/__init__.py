@@ -114,6 +114,8 @@ def check_request(scene, duration, fps, size, frames):
 
 def plan_frames(scene, fps, width, height, first, last, view, backend) -> Plan:
     """Every frame's key (evaluating each animated value at its time, as the render will)."""
+    from ..scene.animation import instance_digest
+
     compiled = codegen.compile_sdf(scene.sdf)
     source = scene_hash(compiled)
     keys = []
@@ -123,8 +125,10 @@ def plan_frames(scene, fps, width, height, first, last, view, backend) -> Plan:
         except SceneError as e:
             return Plan(compiled, keys, SceneError(f"frame {n} (t={frame_time(n, fps):g} s): "
                                                    f"{e}"))
-        uniforms = codegen.scene_uniforms(s, compiled, width, height, view)
-        keys.append((n, frame_key(uniforms, source, view, backend)))
+        digest = instance_digest(s.sdf)   # moving instance arrays: data, not uniforms
+        here = codegen.compile_sdf(s.sdf) if digest else compiled
+        uniforms = codegen.scene_uniforms(s, here, width, height, view)
+        keys.append((n, frame_key(uniforms, source + digest, view, backend)))
     return Plan(compiled, keys)
 
 
@@ -148,13 +152,17 @@ class FrameRenderer:
     def render(self, n: int):
         import numpy as np
 
+        from ..scene.animation import has_moving_instances
+
         s = self.scene.at(frame_time(n, self.fps))
         w, h = self.size
         if self.gl is None:
             from ..library import render_reference
 
             return render_reference(s, w, h, view=self.view)
-        image = self.gl.render(s, w, h, view=self.view, mode=self.mode, compiled=self.compiled)
+        # moving instances: the frame's own arrays (the same shader source: no compile)
+        compiled = codegen.compile_sdf(s.sdf) if has_moving_instances(s.sdf) else self.compiled
+        image = self.gl.render(s, w, h, view=self.view, mode=self.mode, compiled=compiled)
         return np.ascontiguousarray(image)
 
 

@@ -4,7 +4,7 @@ Every operation registered in OPS (each primitive, boolean and transform, by the
 factory) is exported here under its own name, so a new primitive needs no line in this file."""
 
 from . import custom, instances, operators, primitives, shapes2d, transforms  # noqa: F401
-from .animation import Keyframes, camera_path, orbit, turntable
+from .animation import Keyframes, camera_path, moving_instances, orbit, turntable
 from .camera import Camera
 from .errors import SceneError
 from .instances import spheres
@@ -32,6 +32,7 @@ __all__ = [
     "Camera",
     "Keyframes",
     "camera_path",
+    "moving_instances",
     "orbit",
     "turntable",
     "SceneError",

@@ -393,6 +393,7 @@ def collect(scene) -> None:
     for i, m in enumerate(_tree_materials(scene)):
         for name, anim in getattr(m, "animations", ()):
             table.setdefault(f"materials[{i}].{name}", anim)
+    _collect_instances(scene, table)
     if "time" in table:
         raise SceneError("is the clock itself and cannot be animated", "time")
     apply(scene, scene.time)
@@ -425,7 +426,10 @@ def apply(scene, t: float) -> None:
         return
     owners = dict(_field_owners(scene))
     materials: dict[int, dict] = {}
+    _apply_instances(scene, t, moving)
     for path, anim in moving.items():
+        if path.startswith("instances["):
+            continue
         value = evaluate(anim, t, path)
         if path.startswith("params."):
             scene.param_values[path[len("params."):]] = value
@@ -562,3 +566,69 @@ def values_at(scene, t: float, only_streamed: bool = True) -> dict:
         v = evaluate(anim, t, path)
         out[path] = list(v) if isinstance(v, tuple) else v
     return out
+
+
+# ---- instance arrays that move ----------------------------------------------------------------
+
+def moving_instances(shape, arrays, **options):
+    """Instances whose arrays are a function of t: ``arrays(t)`` returns the positions (N, 3),
+    or a dict of ``positions``, ``rotations``, ``scales``, ``colors`` (sr.instances' names);
+    `options` are sr.instances' other arguments (radius, inline, and arrays that stay). Each
+    frame the copies are placed anew: new instance data (textures), the same shader while N
+    stays on the same side of the inline threshold and the colours stay as many."""
+    anim = as_animation(arrays)
+    if anim is None:
+        raise SceneError("expected a function of t returning the arrays", "moving_instances")
+    return _instances_at(shape, anim, options, 0.0)
+
+
+def _instances_at(shape, anim, options, t: float):
+    from .instances import instances
+    from .sdf import SDF
+
+    value = evaluate(anim, t, "instances")
+    arrays = value if isinstance(value, dict) else {"positions": value}
+    node = instances(shape, **{**options, **arrays})
+    return SDF(node.op, {**node.args, "animation": (anim, shape, options)}, node.children)
+
+
+def _moving_instance_nodes(sdf) -> list:
+    return [n for n in sdf.walk() if n.op == "instances" and "animation" in n.args]
+
+
+def has_moving_instances(sdf) -> bool:
+    return bool(_moving_instance_nodes(sdf))
+
+
+def instance_digest(sdf) -> str:
+    """What the moving instance arrays of a tree hold now (for a frame's key)."""
+    return "".join(n.args["data"]._digest.hex()[:16] for n in _moving_instance_nodes(sdf))
+
+
+def _collect_instances(scene, table) -> None:
+    for k, node in enumerate(_moving_instance_nodes(scene.sdf)):
+        table.setdefault(f"instances[{k}]", node.args["animation"][0])
+
+
+def _apply_instances(scene, t: float, moving: dict) -> None:
+    from .sdf import SDF, deep_recursion
+
+    nodes = _moving_instance_nodes(scene.sdf)
+    new = {}
+    for k, node in enumerate(nodes):
+        if f"instances[{k}]" in moving:
+            anim, shape, options = node.args["animation"]
+            new[id(node)] = _instances_at(shape, anim, options, t)
+    if not new:
+        return
+
+    def swap(node):
+        if id(node) in new:
+            return new[id(node)]
+        kids = tuple(swap(c) for c in node.children)
+        if all(a is b for a, b in zip(kids, node.children)):
+            return node
+        return SDF(node.op, node.args, kids)
+
+    with deep_recursion():
+        scene.sdf = swap(scene.sdf)

@@ -333,3 +333,48 @@ def test_a_long_polygon_is_one_statement_per_edge():
     verts = regular_vertices(200, 1.0)
     glsl = codegen.compile_sdf(sr.polygon(verts).extrude(0.2)).glsl
     assert glsl.count("polygonEdge(") == 200 and glsl.count("polygonDistance(") == 1
+
+
+# ---- the slice view ------------------------------------------------------------------------
+
+
+def test_slice_view_of_a_sphere_has_contours_at_the_right_radii(backend):
+    """The plane y = 0.3 through a unit sphere: a dark line wherever the distance is a
+    multiple of the spacing (circles of radius sqrt((1 + k s)^2 - 0.3^2)), white on the
+    surface, blue inside, orange outside."""
+    w, h, spacing, offset = 160, 90, 0.25, 0.3
+    scene = sr.Scene(sr.sphere(1.0), camera=sr.Camera(position=(0, 0, 4), target=(0, 0, 0)))
+    scene.set("shading.slice_axis", 1)
+    scene.set("shading.slice_offset", offset)
+    scene.set("shading.slice_spacing", spacing)
+    img = backend(scene, w, h, view="slice").astype(np.float64) / 255.0
+    half = 4.0 * math.tan(math.radians(scene.camera.fov) / 2)
+    pixel = 2 * half / h
+    cols, rows = np.meshgrid(np.arange(w) + 0.5, h - np.arange(h) - 0.5)
+    x, z = (2 * cols - w) / h * half, -(2 * rows - h) / h * half  # looking down from +y
+    d = np.sqrt(x ** 2 + offset ** 2 + z ** 2) - 1.0
+    k = np.abs(d) / spacing
+    line = np.abs(k - np.floor(k + 0.5)) * spacing / pixel  # pixels to the nearest contour
+    colour = np.where((d > 0)[..., None], [0.90, 0.60, 0.30], [0.35, 0.60, 0.90])
+    base = colour * (0.6 + 0.4 * np.exp(-np.abs(d) / (10 * spacing)))[..., None]
+    ratio = img.sum(-1) / base.sum(-1)
+    away = np.abs(d) > 2.5 * pixel
+    on, off = away & (line < 0.3), away & (line > 1.7)
+    assert on.sum() > 300 and off.sum() > 3000
+    assert np.median(ratio[on]) < 0.55 and np.quantile(ratio[on], 0.95) < 0.7
+    assert np.quantile(ratio[off], 0.05) > 0.9
+    surface = np.abs(d) < 0.4 * pixel
+    assert surface.sum() > 20 and img[surface].min() > 0.85
+    inside, outside = d < -2.5 * pixel, d > 2.5 * pixel
+    assert (img[inside][:, 2] > img[inside][:, 0]).all()
+    assert (img[outside][:, 0] > img[outside][:, 2]).all()
+
+
+def test_slice_settings_are_checked():
+    scene = sr.Scene(sr.sphere(1.0))
+    scene.set("shading.slice_offset", "-0.5")  # a position: negative is fine
+    assert scene.shading.slice_offset == -0.5
+    with pytest.raises(SceneError, match="shading.slice_axis: must be 0 to 2, got 3"):
+        scene.set("shading.slice_axis", 3)
+    with pytest.raises(SceneError, match="shading.slice_spacing: must be positive"):
+        scene.set("shading.slice_spacing", 0)

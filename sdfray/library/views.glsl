@@ -53,7 +53,37 @@ float stepsScale(float steps) {
     return log(max(steps, 1.0)) / log(max(float(u_maxSteps), 2.0));
 }
 
+// ---- the slice view: the distance field on a plane, seen head-on ----------------------------
+// The plane is x, y or z = u_sliceOffset (u_sliceAxis 0, 1, 2); the picture is centred on the
+// camera's target and as tall as the 3D view is at the target's distance. Looking at the x plane
+// from +x (right is -z), the y plane from +y (up is -z), the z plane from +z.
+float sliceHalfHeight() {
+    return length(u_camPos - u_camTarget) * tan(radians(u_fov) * 0.5);
+}
+vec3 slicePoint(vec2 fragCoord) {
+    vec2 q = (2.0 * fragCoord - u_resolution) / u_resolution.y * sliceHalfHeight();
+    vec3 c = u_camTarget;
+    if (u_sliceAxis == 0) return vec3(u_sliceOffset, c.y + q.y, c.z - q.x);
+    if (u_sliceAxis == 2) return vec3(c.x + q.x, c.y + q.y, u_sliceOffset);
+    return vec3(c.x + q.x, u_sliceOffset, c.z - q.y);
+}
+// Orange outside, blue inside, fading with distance; a dark contour line every u_sliceSpacing
+// (about a pixel wide: pixel = the world size of one pixel) and the surface (d = 0) in white.
+vec3 sliceColor(float d, float pixel) {
+    vec3 base = d > 0.0 ? vec3(0.90, 0.60, 0.30) : vec3(0.35, 0.60, 0.90);
+    base *= 0.6 + 0.4 * exp(-abs(d) / (10.0 * u_sliceSpacing));
+    float k = abs(d) / u_sliceSpacing;
+    float line = abs(k - floor(k + 0.5)) * u_sliceSpacing / pixel;  // pixels to the nearest one
+    base *= mix(0.45, 1.0, clamp(line - 0.5, 0.0, 1.0));
+    return mix(vec3(1.0), base, clamp(abs(d) / pixel - 1.0, 0.0, 1.0));
+}
+vec3 sliceView(vec2 fragCoord) {
+    float pixel = 2.0 * sliceHalfHeight() / u_resolution.y;
+    return sliceColor(sceneSDF(slicePoint(fragCoord)).x, pixel);
+}
+
 vec3 renderPixel(vec2 fragCoord) {
+    if (u_view == VIEW_SLICE) return sliceView(fragCoord);
     bool errorView = u_view == VIEW_SHADOW_ERROR || u_view == VIEW_AO_ERROR;
     if (errorView && inColorBar(fragCoord)) return colorBar(fragCoord);
     vec3 ro = u_camPos;

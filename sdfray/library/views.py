@@ -13,8 +13,8 @@ import numpy as np
 from ..scene.settings import VIEWS
 from .march import cameraRay, march
 from .montecarlo import REF_AO, REF_SHADOW, referenceSums
-from .operators import fract
-from .primitives import _f, _vec, clamp, mix
+from .operators import fract, radians
+from .primitives import _f, _vec, clamp, length, mix
 from .shading import (
     applyFog,
     fadeToSky,
@@ -36,6 +36,7 @@ from .uniforms import (
     VIEW_NORMALS,
     VIEW_SHADOW,
     VIEW_SHADOW_ERROR,
+    VIEW_SLICE,
     VIEW_SPECULAR,
     VIEW_STEPS,
     Globals,
@@ -107,9 +108,44 @@ def _gray(x) -> np.ndarray:
     return np.repeat(x[..., None], 3, axis=-1)
 
 
+def sliceHalfHeight(g: Globals):
+    """Half the slice view's height in world units: the 3D view's at the target's distance."""
+    return length(g.u_camPos - g.u_camTarget) * np.tan(radians(g.u_fov) * F32(0.5))
+
+
+def slicePoint(g: Globals, fragCoord) -> np.ndarray:
+    """The point of the slice plane each pixel shows."""
+    q = (F32(2.0) * _f(fragCoord) - g.u_resolution) / g.u_resolution[1] * sliceHalfHeight(g)
+    c = g.u_camTarget
+    o = np.full(q.shape[:-1], g.u_sliceOffset, F32)
+    if g.u_sliceAxis == 0:
+        return _vec(o, c[1] + q[..., 1], c[2] - q[..., 0])
+    if g.u_sliceAxis == 2:
+        return _vec(c[0] + q[..., 0], c[1] + q[..., 1], o)
+    return _vec(c[0] + q[..., 0], o, c[2] - q[..., 1])
+
+
+def sliceColor(g: Globals, d, pixel) -> np.ndarray:
+    """Orange outside, blue inside; a dark contour every u_sliceSpacing; the surface white."""
+    d = _f(d)
+    base = np.where((d > 0.0)[..., None], _f([0.90, 0.60, 0.30]), _f([0.35, 0.60, 0.90]))
+    base = base * (0.6 + 0.4 * np.exp(-np.abs(d) / (F32(10.0) * g.u_sliceSpacing)))[..., None]
+    k = np.abs(d) / g.u_sliceSpacing
+    line = np.abs(k - np.floor(k + 0.5)) * g.u_sliceSpacing / pixel
+    base = base * mix(0.45, 1.0, clamp(line - 0.5, 0.0, 1.0))[..., None]
+    return mix(_f([1.0, 1.0, 1.0]), base, clamp(np.abs(d) / pixel - 1.0, 0.0, 1.0)[..., None])
+
+
+def sliceView(g: Globals, fragCoord) -> np.ndarray:
+    pixel = F32(2.0) * sliceHalfHeight(g) / g.u_resolution[1]
+    return sliceColor(g, g.sceneSDF(slicePoint(g, fragCoord))[..., 0], pixel)
+
+
 def renderPixel(g: Globals, fragCoord) -> np.ndarray:
     """The colour of each pixel, (N, 3) float32 before quantization."""
     fragCoord = _f(fragCoord)
+    if g.u_view == VIEW_SLICE:
+        return sliceView(g, fragCoord)
     errorView = g.u_view in (VIEW_SHADOW_ERROR, VIEW_AO_ERROR)
     if errorView:  # if (errorView && inColorBar(fragCoord)) return colorBar(fragCoord);
         bar = inColorBar(g, fragCoord)

@@ -174,6 +174,17 @@ class Shading:
     error_range: float = setting(0.5, "u_errorRange", "error at full colour", lo=0.01, hi=1.0,
                                  log=True, help="the shadow-error and ao-error views saturate "
                                                 "at this signed difference", **_REFERENCE)
+    # the slice view: the distance field on a plane, as contour lines
+    slice_axis: int = setting(1, "u_sliceAxis", "plane faces", lo=0, hi=2, step=1,
+                              group="Slice view", help="the slice view's plane is x = offset "
+                                                       "(0), y = offset (1) or z = offset (2)")
+    slice_offset: float = setting(0.0, "u_sliceOffset", "offset", lo=-5.0, hi=5.0, signed=True,
+                                  group="Slice view", help="where the slice view's plane cuts "
+                                                           "its axis")
+    slice_spacing: float = setting(0.1, "u_sliceSpacing", "contour spacing", lo=0.01, hi=1.0,
+                                   log=True, positive=True, group="Slice view",
+                                   help="the slice view draws a contour line every this much "
+                                        "distance")
 
     def validate(self, where="shading"):
         for f in dataclasses.fields(self):
@@ -183,8 +194,8 @@ class Shading:
                 if not isinstance(v, bool):
                     raise SceneError(f"must be true or false, got {v!r}", w)
                 continue
-            positive = f.metadata["setting"].positive
-            v = value_of(check_number(v, w, positive=positive, nonnegative=True))
+            s = f.metadata["setting"]
+            v = value_of(check_number(v, w, positive=s.positive, nonnegative=not s.signed))
             if isinstance(f.default, int):
                 if v != int(v):
                     raise SceneError(f"must be a whole number, got {v}", w)
@@ -192,7 +203,8 @@ class Shading:
                 if v > 100000:
                     raise SceneError(f"must be at most 100000, got {v}", w)
             setattr(self, f.name, v if isinstance(f.default, int) else float(v))
-        for name, lo, hi in (("aa", 1, 8), ("tone_map", 0, len(TONE_MAPS) - 1)):
+        for name, lo, hi in (("aa", 1, 8), ("tone_map", 0, len(TONE_MAPS) - 1),
+                             ("slice_axis", 0, 2)):
             if not lo <= getattr(self, name) <= hi:
                 raise SceneError(f"must be {lo} to {hi}, got {getattr(self, name)}",
                                  f"{where}.{name}")

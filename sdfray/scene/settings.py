@@ -30,6 +30,7 @@ class Setting:
     hi: float = 1.0
     log: bool = False  # logarithmic slider
     positive: bool = False  # validation: > 0 (every number is >= 0)
+    signed: bool = False  # validation: may be negative too (a position, not a size)
     nice_max: bool = False  # slider end: a round number above twice the value, at least hi
     color: bool = False  # an RGB colour (vec3), not a number
     step: float | None = None  # slider step (default: from the range)
@@ -72,6 +73,7 @@ VIEW_MODES = (
     View("material", "material id"),
     View("shadow-error", "shadow error vs Monte Carlo"),
     View("ao-error", "AO error vs Monte Carlo"),
+    View("slice", "distance slice"),
 )
 VIEWS = tuple(v.name for v in VIEW_MODES)
 

@@ -63,14 +63,6 @@ def glsl_value(v) -> str:
 _TYPED = {"point": "vec3", "point2": "vec2", "pair2": "vec2", "dist2": "float"}
 
 
-#: the GLSL type of the steps whose type is the same in every algebra
-_TYPED = {"point": "vec3", "point2": "vec2", "pair2": "vec2", "dist2": "float"}
-
-
-#: the GLSL type of the steps whose type is the same in every algebra
-_TYPED = {"point": "vec3", "point2": "vec2", "pair2": "vec2", "dist2": "float"}
-
-
 def _statements(step: Step, algebra: Algebra) -> list[str]:
     """The GLSL statement(s) of one step of a Program."""
     T, out = algebra.type, step.out

@@ -24,8 +24,6 @@ from .scene.material import DEFAULT_MATERIAL, Material
 from .scene.params import Param
 from .scene.sdf import SDF, Scaled, deep_recursion
 from .scene.shapes2d import lower_sweep
-from .scene.shapes2d import lower_sweep
-from .scene.shapes2d import lower_sweep
 
 
 @dataclass(frozen=True)
@@ -61,12 +59,6 @@ class Step:
 
     kind: "leaf"     a primitive's distance, tagged with `material` as a value of the algebra
           "point"    the mapped point (vec3) a domain operator's child is evaluated at
-          "point2", "pair2", "dist2"  a 2D profile's point (vec2), a polygon's running
-                     (squared distance, sign) (vec2) and a 2D distance (float); see
-                     sdfray.scene.shapes2d
-          "point2", "pair2", "dist2"  a 2D profile's point (vec2), a polygon's running
-                     (squared distance, sign) (vec2) and a 2D distance (float); see
-                     sdfray.scene.shapes2d
           "point2", "pair2", "dist2"  a 2D profile's point (vec2), a polygon's running
                      (squared distance, sign) (vec2) and a 2D distance (float); see
                      sdfray.scene.shapes2d

@@ -21,12 +21,6 @@ globals().update(OPERATIONS)
 # the 2D shapes (circle, rectangle, polygon, ...): their own registry, shapes2d.OPS2
 OPERATIONS_2D = shapes2d.FACTORIES
 globals().update(OPERATIONS_2D)
-# the 2D shapes (circle, rectangle, polygon, ...): their own registry, shapes2d.OPS2
-OPERATIONS_2D = shapes2d.FACTORIES
-globals().update(OPERATIONS_2D)
-# the 2D shapes (circle, rectangle, polygon, ...): their own registry, shapes2d.OPS2
-OPERATIONS_2D = shapes2d.FACTORIES
-globals().update(OPERATIONS_2D)
 
 __all__ = [
     "Camera",

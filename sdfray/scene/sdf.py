@@ -329,10 +329,6 @@ def bounding_radius(node: SDF) -> float:
         return spec.radius(node.args, kids[0])
     if spec.kind == "sweep" and max(kids) < math.inf:  # a solid of 2D profiles
         return spec.radius(node.args, kids)
-    if spec.kind == "sweep" and max(kids) < math.inf:  # a solid of 2D profiles
-        return spec.radius(node.args, kids)
-    if spec.kind == "sweep" and max(kids) < math.inf:  # a solid of 2D profiles
-        return spec.radius(node.args, kids)
     return math.inf
 
 

@@ -179,7 +179,7 @@ class Viewer:
                 self.clients.discard(ws)
 
     async def reload(self) -> None:
-        ok = await asyncio.to_thread(self.load)
+        ok = await off_loop(self.load)
         if ok:
             log.info("reloaded %s (version %d)", self.name, self.version)
             await self.broadcast([self.payload, {"type": "ok"}])
@@ -230,6 +230,30 @@ class Viewer:
         out = viewfile.view_file_for(self.scene_path)
         atomic_write_bytes(out, viewfile.view_json(doc).encode())
         return out
+
+
+async def off_loop(fn):
+    """fn() on a daemon thread of its own, awaited. Not asyncio.to_thread: a scene still
+    loading (up to its timeout) would hold up the executor's shutdown, and Ctrl-C with it."""
+    loop = asyncio.get_running_loop()
+    done = loop.create_future()
+
+    def settle(result, error):
+        if not done.done():
+            done.set_exception(error) if error is not None else done.set_result(result)
+
+    def run():
+        try:
+            result, error = fn(), None
+        except BaseException as e:   # handed to the awaiting task
+            result, error = None, e
+        try:
+            loop.call_soon_threadsafe(settle, result, error)
+        except RuntimeError:   # the loop closed meanwhile (the server stopped)
+            pass
+
+    threading.Thread(target=run, name="sdfray-view-load", daemon=True).start()
+    return await done
 
 
 def copy_scene(scene: Scene) -> Scene:
@@ -470,7 +494,7 @@ class _Handlers:
     async def lifespan(self, app):
         stop = asyncio.Event()
         if self.viewer.payload is None and self.viewer.error is None:
-            await asyncio.to_thread(self.viewer.load)
+            await off_loop(self.viewer.load)
         task = asyncio.ensure_future(self.viewer.watch(stop)) if self.watch else None
         try:
             yield
@@ -515,25 +539,36 @@ def bind_socket(host: str, port: int) -> socket.socket:
     except OSError as e:
         sock.close()
         hint = f"; try --port {port + 1}" if e.errno == 98 else ""
-        raise SceneError(f"cannot listen on {host}:{port}: {e.strerror}{hint}", "--port") from None
+        # a port in use or not allowed is the port's fault; anything else (a name that does
+        # not resolve, an address not on this machine) the host's
+        option = "--port" if e.errno in (98, 13) else "--host"
+        raise SceneError(f"cannot listen on {host}:{port}: {e.strerror}{hint}", option) from None
     sock.listen(128)
     sock.set_inheritable(True)
     return sock
 
 
 def make_server(viewer: Viewer, host: str = "127.0.0.1", watch: bool = True):
+    """uvicorn with the defences of guard.py: a deadline for request headers, a connection
+    limit, resource errors logged once per interval; a page that stops answering pings for
+    20 s is dropped."""
     import uvicorn
+
+    from .guard import GuardedH11Protocol, GuardedServer
 
     config = uvicorn.Config(
         create_app(viewer, host, watch),
+        http=GuardedH11Protocol,
         log_level="warning",
         ws_max_size=4 * MAX_MESSAGE,
-        ws_ping_interval=None,
+        ws_ping_interval=20,
+        ws_ping_timeout=20,
+        timeout_keep_alive=5,
         lifespan="on",
         timeout_graceful_shutdown=2,
         access_log=False,
     )
-    return uvicorn.Server(config)
+    return GuardedServer(config)
 
 
 @dataclasses.dataclass

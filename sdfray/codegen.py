@@ -19,10 +19,10 @@ import jinja2
 
 from .bvh import LEAF_SIZE, TEXTURE_SHIFT
 from .program import Algebra, Function, Program, Slot, Step, lower
+from .scene.custom import glsl_of as custom_glsl
 from .scene.errors import SceneError
 from .scene.material import Material
 from .scene.params import Param
-from .scene.custom import glsl_of as custom_glsl
 from .scene.scene import Scene, Shading, declared_settings
 from .scene.sdf import SDF, Scaled
 from .scene.settings import MAX_LIGHTS, VIEW_MODES, VIEWS, feature_bits, glsl_type

@@ -147,14 +147,13 @@ def renderPixel(g: Globals, fragCoord) -> np.ndarray:
     if g.u_view == VIEW_SLICE:
         return sliceView(g, fragCoord)
     errorView = g.u_view in (VIEW_SHADOW_ERROR, VIEW_AO_ERROR)
+    out = _pixel(g, fragCoord)
     if errorView:  # if (errorView && inColorBar(fragCoord)) return colorBar(fragCoord);
+        # (every pixel is shaded first: per-pixel state in g, such as the march's start, keeps
+        # its shape; the bar's pixels are then replaced, as GLSL returns before shading them)
         bar = inColorBar(g, fragCoord)
-        out = _pixel(g, fragCoord[~bar])
-        full = np.empty((fragCoord.shape[0], 3), F32)
-        full[bar] = colorBar(g, fragCoord[bar])
-        full[~bar] = out
-        return full
-    return _pixel(g, fragCoord)
+        out[bar] = colorBar(g, fragCoord[bar])
+    return out
 
 
 def _pixel(g: Globals, fragCoord) -> np.ndarray:

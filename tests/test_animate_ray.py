@@ -9,6 +9,7 @@ import sdfray as sr
 from sdfray.animate import animate
 
 ray = pytest.importorskip("ray")
+pytestmark = pytest.mark.slow   # a local Ray takes 20 s and more to start
 
 
 @pytest.fixture(scope="module")

@@ -125,7 +125,8 @@ def test_a_value_that_fails_at_some_time_names_the_time_and_the_setting():
 
 
 def test_a_function_inside_the_shape_tree_must_be_a_param():
-    with pytest.raises(sr.SceneError):
+    with pytest.raises(sr.SceneError, match="sphere.radius: a value that moves with time must "
+                                            "be a Param here"):
         sr.sphere(lambda t: 1.0)
 
 

@@ -84,6 +84,12 @@ def check_number(x, where: str, *, positive=False, nonnegative=False) -> float |
     """Validate one scalar (a number or a Param); returns it as float or Param."""
     v = x.value if isinstance(x, Param) else x
     if isinstance(v, bool) or not isinstance(v, numbers.Real):
+        from .animation import is_animated
+
+        if is_animated(x):   # reached only where a moving value cannot go: the shape tree
+            raise SceneError("a value that moves with time must be a Param here (only a Param "
+                             "is a uniform in the shape tree): sr.Param('name', value, lo, hi)",
+                             where)
         raise SceneError(f"expected a number, got {x!r}", where)
     if not _finite(v):
         raise SceneError(f"must be finite, got {_show(v)}", where)

@@ -157,7 +157,7 @@ def renderPixel(g: Globals, fragCoord) -> np.ndarray:
 
 
 def _pixel(g: Globals, fragCoord) -> np.ndarray:
-    """renderPixel after the colour bar: the march and the view's value."""
+    """renderPixel but for the error views' colour bar: the march and the view's value."""
     ro = g.u_camPos
     rd = cameraRay(g, fragCoord)
     hit = march(g, ro, rd)

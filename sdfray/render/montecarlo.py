@@ -186,9 +186,16 @@ def monte_carlo(scene, width: int, height: int, *, samples: int = 4096,
 
 
 def approximation(scene, width: int, height: int, view: str, backend: str = "gl") -> np.ndarray:
-    """The scene's shadow or ao view as float32 (height, width): what the reference judges."""
+    """The scene's shadow or ao view as float32 (height, width): what the reference judges.
+    One ray per pixel (shading.aa = 1), since the reference shades each pixel's centre."""
+    import copy
+
     from . import render_scene
 
+    if getattr(scene.shading, "aa", 1) != 1:
+        scene = copy.copy(scene)
+        scene.shading = copy.copy(scene.shading)
+        scene.shading.aa = 1
     gl = backend if backend in ("numpy", "auto") else "gl"
     return render_scene(scene, width, height, view=view, backend=gl, dtype="float32")[..., 0]
 

@@ -193,3 +193,25 @@ def test_cli_writes_the_layers(tmp_path, capsys):
     from sdfray.render.image import read_png
 
     assert read_png(png).shape == (18, 32, 3)
+
+
+@pytest.mark.usefixtures("gl")
+def test_the_approximations_benchmark_runs_and_writes_its_table(monkeypatch):
+    """benchmarks/approximations.py on a cut-down corpus: every column and the k fit are there
+    (the full run is `python -m benchmarks.approximations --report`)."""
+    from benchmarks import approximations as bench
+
+    monkeypatch.setattr(bench, "CORPUS", bench.CORPUS[:2])
+    monkeypatch.setattr(bench, "RADII", (0.15, 0.3))
+    monkeypatch.setattr(bench, "K_GRID", (8.0, 64.0))
+    monkeypatch.setattr(bench, "STRENGTH_GRID", (0.5, 3.0))
+    res, images = bench.measure((32, 18), 4, progress=False)
+    res["machine"] = "test"
+    text = bench.table(res)
+    assert set(res["scenes"]) == {"chapter", "default"} and set(images) == set(res["scenes"])
+    for row in res["scenes"].values():
+        assert set(row["shadow"]) == {key for key, *_ in bench.SHADOWS}
+        assert set(row["ao"]) == {key for key, *_ in bench.AOS}
+        assert all(0.0 <= v["rmse"] <= 1.0 for v in row["shadow"].values())
+    assert set(res["k_fit"]["chapter"]["k_best"].values()) <= {8.0, 64.0}
+    assert "| chapter |" in text and "| **mean** |" in text and "k = " in text

@@ -99,9 +99,11 @@ def stl_volume(path) -> float:
     return float(np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2])).sum() / 6.0)
 
 
-def run_sdfray(shape, res: int, tmp: Path) -> dict:
+def run_sdfray(shape, res: int, tmp: Path, check: bool = True) -> dict:
+    import resource
+
     t0 = time.perf_counter()
-    mesh = to_mesh(shape, resolution=res, colors=False)
+    mesh = to_mesh(shape, resolution=res, colors=False, check=check)
     write_mesh(mesh, tmp / "sdfray.stl")
     total = time.perf_counter() - t0
     r = report_of(mesh)
@@ -110,7 +112,8 @@ def run_sdfray(shape, res: int, tmp: Path) -> dict:
             "watertight": r.watertight, "manifold": r.manifold,
             "max_abs_sdf_voxels": r.max_abs_sdf_voxels, "volume": r.volume,
             "samples": r.samples, "bricks": r.bricks, "bricks_total": r.bricks_total,
-            "device": r.device}
+            "device": r.device,
+            "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
 
 
 def run_fogleman(name: str, grid, tmp: Path) -> dict:
@@ -151,7 +154,8 @@ def sampling_rate(res: int) -> dict:
     """Distance evaluations per second of the brick sampler on the bracket."""
     from sdfray import codegen
     from sdfray.bench import time_gl
-    from sdfray.render.points import LOCAL_SIZE, points_program
+    from sdfray.mesh.sample import BRICK_LOCAL_SIZE
+    from sdfray.render.points import points_program
 
     scene, box, _ = meshable(as_scene(bracket_part()))
     grid = plan_grid(box, res)
@@ -159,9 +163,9 @@ def sampling_rate(res: int) -> dict:
     active = active_bricks(sampler, grid)
     per = grid.side**3
     batch = active[: max(1, min(len(active), (1 << 24) // per))]
-    sampler.bricks(grid, batch)   # compile, warm up
+    sampler.samples(grid, batch, grid.side)   # compile, warm up
     t0 = time.perf_counter()
-    sampler.bricks(grid, batch)
+    sampler.samples(grid, batch, grid.side)   # every corner of whole bricks
     wall = time.perf_counter() - t0
     out = {"resolution": res, "samples": int(len(batch) * per), "device": sampler.device,
            "wall_rate": len(batch) * per / wall}
@@ -177,7 +181,7 @@ def sampling_rate(res: int) -> dict:
         src, dst = r.ctx.buffer(padded.tobytes()), r.ctx.buffer(reserve=len(batch) * per * 4)
         src.bind_to_storage_buffer(0)
         dst.bind_to_storage_buffer(1)
-        groups = (per + LOCAL_SIZE - 1) // LOCAL_SIZE
+        groups = (grid.side**2 + BRICK_LOCAL_SIZE - 1) // BRICK_LOCAL_SIZE
         ms = sorted(time_gl(r.ctx, lambda: prog.run(groups, len(batch))) for _ in range(5))
         src.release()
         dst.release()
@@ -204,14 +208,23 @@ def report(results: dict) -> str:
         lines.append(f"| {row['shape']} | {row['resolution']}³ | {s['seconds']:.2f} | "
                      f"{s['check_seconds']:.2f} | {s['triangles']:,} | {s['watertight']} | "
                      f"{s['max_abs_sdf_voxels']:.3f} | {fs} | {fx} | {ds} | {dx} | {vol} |")
+    if "big" in results:
+        b = results["big"]["sdfray"]
+        lines += ["", f"Bracket at {results['big']['resolution']}³ (checks off): "
+                      f"{b['seconds']:.2f} s, {b['triangles']:,} triangles, {b['bricks']:,} of "
+                      f"{b['bricks_total']:,} bricks sampled, {b['samples']:,} distance "
+                      f"evaluations; the process's peak memory {b['peak_rss_mb']:,.0f} MB "
+                      "(a dense grid of this size would be "
+                      f"{(results['big']['resolution'] + 1) ** 3 * 4 / 1e9:,.0f} GB)."]
     rate = results["sampling"]
     lines += ["", f"Sampling rate (bracket, {rate['resolution']}³ grid, "
                   f"{rate['samples']:,} samples, {rate['device']}): "
                   f"{rate['wall_rate'] / 1e6:,.0f} M evaluations/s with upload and read-back"
                   + (f", {rate['gpu_rate'] / 1e6:,.0f} M/s GPU time alone"
                      if "gpu_rate" in rate else ""), ""]
-    lines += ["sdfray s: Scene.mesh (colours off) and the binary .stl written, the checks "
-              "(watertight, manifold, |sdf| at every vertex, volume) not counted; × = peer's "
+    lines += ["sdfray s: Scene.mesh (colours off, its shader already compiled) and the binary "
+              ".stl written, the checks (watertight, manifold, |sdf| at every vertex, "
+              "volume) not counted; × = peer's "
               "time / sdfray's. fogleman: save() to .stl with one thread per core on the same "
               "grid. dense: the grid evaluated by sdfray's NumPy twin, one marching cubes.", ""]
     return "\n".join(lines)
@@ -224,6 +237,12 @@ def main(argv=None):
     ap.add_argument("--dense-max", type=int, default=256,
                     help="largest resolution for the dense peer (default 256)")
     ap.add_argument("--no-fogleman", action="store_true")
+    ap.add_argument("--fogleman-max", type=int, default=512,
+                    help="largest resolution for fogleman/sdf (default 512: it takes minutes "
+                         "beyond)")
+    ap.add_argument("--big", type=int, default=None,
+                    help="also mesh the bracket at this resolution, checks off (default: 2048 "
+                         "on a GPU, none on llvmpipe): memory stays bounded")
     ap.add_argument("--name", default=None, help="results name (default: from the GPU)")
     args = ap.parse_args(argv)
     to_mesh(sr.sphere(1), resolution=16)   # GL context, compile
@@ -244,6 +263,14 @@ def main(argv=None):
                "fogleman_peer": peer, "rows": [], "load_before": os.getloadavg()[0]}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
+        for shape in SHAPES.values():   # each shape's shader compiled before any timing
+            to_mesh(shape(), resolution=16, colors=False)
+        # first, so that the process's peak memory is this run's
+        big = args.big if args.big is not None else (None if cpu else 2048)
+        if big:
+            results["big"] = {"shape": "bracket", "resolution": big,
+                              "sdfray": run_sdfray(bracket_part(), big, tmp, check=False)}
+            print(f"bracket {big}: {results['big']['sdfray']['seconds']:.2f} s", flush=True)
         for name in args.shapes.split(","):
             for res in sizes:
                 shape = SHAPES[name]()
@@ -251,7 +278,7 @@ def main(argv=None):
                 grid = plan_grid(box, res)
                 row = {"shape": name, "resolution": res, "sdfray": run_sdfray(shape, res, tmp)}
                 print(f"{name} {res}: sdfray {row['sdfray']['seconds']:.2f} s", flush=True)
-                if have_peer:
+                if have_peer and res <= args.fogleman_max:
                     row["fogleman"] = run_fogleman(name, grid, tmp)
                     print(f"  fogleman {row['fogleman']['seconds']:.2f} s", flush=True)
                 if res <= args.dense_max:

@@ -40,7 +40,8 @@ class MeshReport:
 
     triangles: int = 0
     vertices: int = 0
-    watertight: bool = False          # every edge shared by exactly two triangles, one winding
+    watertight: bool | None = False   # every edge shared by exactly two triangles, one winding
+                                      # (None: not checked)
     manifold: bool | None = None      # manifold3d accepts it (None: manifold3d not installed)
     max_abs_sdf: float = math.nan     # the largest |sceneSDF| at a vertex, in scene units
     voxel: float = math.nan
@@ -65,7 +66,8 @@ class MeshReport:
 
     def summary(self) -> str:
         """One line: triangles, watertight, max |sdf|, time."""
-        tight = "watertight" if self.watertight else "NOT watertight"
+        tight = {True: "watertight", False: "NOT watertight", None: "not checked"}[
+            self.watertight]
         if self.manifold is False:
             tight += ", NOT manifold"
         return (f"{self.triangles:,} triangles, {tight}, max |sdf| "
@@ -135,7 +137,7 @@ def _workers(requested) -> int:
 def to_mesh(thing, *, resolution: int | None = None, voxel: float | None = None,
             bounds=None, sharp: bool = False, faces: int | None = None, ground: bool = False,
             colors: bool = True, backend: str = "auto", workers: int | None = None,
-            progress=None, renderer=None):
+            progress=None, renderer=None, check: bool = True):
     """The surface of a Scene or shape as a closed trimesh.Trimesh in scene units.
 
     resolution: voxels along the longest side of the box (default 256; 8..4096), or voxel: the
@@ -145,7 +147,8 @@ def to_mesh(thing, *, resolution: int | None = None, voxel: float | None = None,
     ground: keep the planes of the top-level union (by default a render scene's ground plane
     is left out). colors: per-vertex colours from the materials. backend: "auto", "gl" or
     "numpy"; renderer: a GLRenderer other than the shared one. workers: processes for
-    marching cubes (default: one per core). progress(fraction).
+    marching cubes (default: one per core). progress(fraction). check=False skips the
+    watertight and manifold checks (seconds on millions of triangles; they read None).
     The quality report (MeshReport) is in mesh.metadata["sdfray"], as a dict."""
     import trimesh
 
@@ -184,7 +187,7 @@ def to_mesh(thing, *, resolution: int | None = None, voxel: float | None = None,
     if colors and len(mesh.vertices):
         mesh.visual.vertex_colors = vertex_colors(target, at[:, 1])
     t1 = time.perf_counter()
-    report = check_mesh(mesh, distances=at[:, 0], voxel=grid.voxel)
+    report = check_mesh(mesh, distances=at[:, 0], voxel=grid.voxel, topology=check)
     report.seconds, report.check_seconds = t1 - t0, time.perf_counter() - t1
     report.samples = sampler.evaluations
     report.bricks, report.bricks_total = len(active), grid.brick_count
@@ -224,7 +227,8 @@ def vertex_colors(scene, ids) -> np.ndarray:
     return rgba
 
 
-def check_mesh(mesh, scene=None, voxel: float = math.nan, distances=None) -> MeshReport:
+def check_mesh(mesh, scene=None, voxel: float = math.nan, distances=None,
+               topology: bool = True) -> MeshReport:
     """How good a mesh is: watertight and consistently wound (trimesh), manifold
     (manifold3d, when installed), the largest |sceneSDF| at its vertices (from `distances`,
     or evaluated in `scene`), its volume."""
@@ -235,9 +239,12 @@ def check_mesh(mesh, scene=None, voxel: float = math.nan, distances=None) -> Mes
     r = MeshReport(triangles=len(mesh.faces), vertices=len(mesh.vertices), voxel=float(voxel))
     r.max_abs_sdf = float(d.max()) if len(d) else 0.0
     if len(mesh.faces):
-        r.watertight = bool(mesh.is_watertight and mesh.is_winding_consistent)
         r.volume = volume(mesh)
-        r.manifold = _manifold(mesh)
+        if topology:
+            r.watertight = bool(mesh.is_watertight and mesh.is_winding_consistent)
+            r.manifold = _manifold(mesh)
+        else:
+            r.watertight = None
     return r
 
 
@@ -255,7 +262,10 @@ def _manifold(mesh) -> bool | None:
         return None
     m = manifold3d.Mesh(vert_properties=np.ascontiguousarray(mesh.vertices, np.float32),
                         tri_verts=np.ascontiguousarray(mesh.faces, np.uint32))
-    return manifold3d.Manifold(m).status() == manifold3d.Error.NoError
+    try:
+        return manifold3d.Manifold(m).status() == manifold3d.Error.NoError
+    except manifold3d.ManifoldError:   # some versions raise where others return a status
+        return False
 
 
 # ---- files ------------------------------------------------------------------------------

@@ -28,6 +28,7 @@ SUB = 8                    # cells along a sub-brick's edge: sampled only near t
 PAD = 2                    # empty cells around the shape's box: the surface never meets the edge
 MIN_RESOLUTION, MAX_RESOLUTION = 8, 4096
 MAX_BATCH_SAMPLES = 1 << 24   # one GPU dispatch: 64 MB of float results (llvmpipe allows 128)
+BRICK_LOCAL_SIZE = 32      # main_bricks.glsl's local_size_x
 NUMPY_BATCH = 1 << 18      # points per NumPy call: bounds the twin's temporary arrays
 
 
@@ -144,6 +145,8 @@ class Sampler:
         if self.renderer is not None:
             from ..render.points import gl_scene_sdf
 
+            # gl_scene_sdf leaves the instance sets' textures to the caller
+            self.renderer.bind_instances(self.compiled.program)
             return gl_scene_sdf(self.scene, p, renderer=self.renderer, compiled=self.compiled)
         out = np.empty((len(p), 2), F32)
         for i in range(0, len(p), NUMPY_BATCH):
@@ -198,7 +201,7 @@ class Sampler:
 
     def _gl_bricks(self, grid: Grid, origins: np.ndarray, s: int) -> np.ndarray:
         from .. import codegen
-        from ..render.points import LOCAL_SIZE, points_program
+        from ..render.points import points_program
 
         r = self.renderer
         ctx = r.ctx
@@ -212,7 +215,7 @@ class Sampler:
         n = len(origins)
         out = np.empty((n, per), F32)
         batch = max(1, min(65535, MAX_BATCH_SAMPLES // per))
-        groups_x = (per + LOCAL_SIZE - 1) // LOCAL_SIZE
+        groups_x = (s * s + BRICK_LOCAL_SIZE - 1) // BRICK_LOCAL_SIZE   # one per line of s
         for start in range(0, n, batch):
             chunk = origins[start : start + batch]
             m = len(chunk)

@@ -27,6 +27,22 @@ PRIMITIVES = {
     "capped_torus": sr.capped_torus(240, 0.7, 0.18),
     "box_frame": sr.box_frame(1.3, 0.12).rotate(30, "y"),
     "pyramid": sr.pyramid(1.3).translate(y=-0.6).scale(1.2),
+    "vertical_capsule": sr.vertical_capsule(1.6, 0.35),
+    "rounded_cylinder": sr.rounded_cylinder(0.6, 1.3, 0.15),
+    "capped_cone": sr.capped_cone((-0.5, -0.6, 0.0), (0.4, 0.6, 0.0), 0.55, 0.2),
+    "round_cone": sr.round_cone(0.5, 0.2, 1.0),
+    "solid_angle": sr.solid_angle(80, 1.2).translate(y=-0.7),
+    "rhombus": sr.rhombus((1.6, 0.3, 1.0), 0.08).rotate(50, "x").rotate(30, "y"),
+    "cut_sphere": sr.cut_sphere(0.9, -0.3).rotate(-55, "x").rotate(40, "y"),
+    "cut_hollow_sphere": sr.cut_hollow_sphere(0.9, 0.3, 0.08),
+    "death_star": sr.death_star(0.9, 0.6, 0.9).rotate(-40, "y"),
+    "horseshoe": sr.horseshoe(250, 0.6, 0.35, (0.2, 0.2)).rotate(-20, "y"),
+    "triangle": sr.triangle((-0.8, -0.7, 0.3), (0.8, -0.6, -0.2), (0.0, 0.8, 0.0), 0.1),
+    "quad": sr.quad((-0.7, -0.7, 0), (0.7, -0.7, 0), (0.5, 0.7, 0), (-0.5, 0.7, 0), 0.1)
+    .rotate(30, "y"),
+    "tetrahedron": sr.tetrahedron(1.0).rotate(20, "y"),
+    "dodecahedron": sr.dodecahedron(0.9),
+    "icosahedron": sr.icosahedron(0.9),
 }
 
 

@@ -162,7 +162,9 @@ def configure_render(p):
     p.add_argument("--size", type=parse_size, default=(1280, 720), metavar="WxH",
                    help="image size in pixels (default: 1280x720)")
     p.add_argument("--view", default="beauty", choices=VIEWS,
-                   help="what to show: the lit picture or one technique alone")
+                   help="what to show: the lit picture or one technique alone; slice: the "
+                        "distance field on the plane shading.slice_axis (0 x, 1 y, 2 z) = "
+                        "shading.slice_offset, as contour lines every shading.slice_spacing")
     p.add_argument("--aovs", type=parse_aovs, default=(), metavar="depth,normals",
                    help="extra layers in an .exr (channels Z, N.X, N.Y, N.Z) or .npz (arrays "
                         "depth, normals): distance from the camera, world-space normal")

@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -378,3 +379,24 @@ def test_slice_settings_are_checked():
         scene.set("shading.slice_axis", 3)
     with pytest.raises(SceneError, match="shading.slice_spacing: must be positive"):
         scene.set("shading.slice_spacing", 0)
+
+
+# ---- the modeling examples ------------------------------------------------------------------
+
+EXAMPLES = sorted((Path(__file__).parent.parent / "examples" / "modeling").glob("*.py"))
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
+def test_modeling_examples_load_and_render(gl, path):
+    from sdfray.loader import load_scene
+
+    scene = load_scene(str(path))
+    img = scene.render(160, 90)
+    centre = img[35:55, 70:90].astype(float)
+    background = np.asarray(scene.background) ** (1 / 2.2) * 255  # gamma-corrected sky colour
+    assert np.abs(centre - background).max() > 30, f"{path.name}: nothing at the centre"
+    p = RNG.uniform(-1, 1, (500, 3)).astype(np.float32)
+    from sdfray.render.points import gl_scene_sdf
+
+    np.testing.assert_allclose(gl_scene_sdf(scene, p, renderer=gl)[:, 0], scene.distance(p),
+                               atol=2e-5)

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from . import __version__
 from .scene.errors import SceneError
-from .scene.scene import Shading
+from .scene.scene import PRESETS, Shading
 from .scene.settings import VIEWS, toggles_of
 
 EXIT_USAGE = 2
@@ -64,8 +64,9 @@ def _toggle_flags() -> dict:
 TOGGLE_FLAGS = _toggle_flags()
 
 
-def add_scene_arguments(p: argparse.ArgumentParser) -> None:
-    """SCENE, --set, the feature toggles and --backend: shared by every rendering command."""
+def add_scene_arguments(p: argparse.ArgumentParser, preset_flag: str = "--preset") -> None:
+    """SCENE, --set, the feature toggles and --backend: shared by every rendering command.
+    preset_flag: the shading preset's flag (animate's --preset is the video encoder's)."""
     p.add_argument("scene", nargs="?", metavar="SCENE",
                    help="a .py file defining `scene`, or a .json scene file "
                         "(default: the built-in still life)")
@@ -75,6 +76,13 @@ def add_scene_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--set", action="append", default=[], metavar="PATH=VALUE",
                    help="override a value, e.g. lights[0].position=3,5,-2 or shading.shadow_k=16 "
                         "or params.radius=0.5 (repeatable)")
+    p.add_argument(preset_flag, dest="shading_preset", choices=tuple(PRESETS), default=None,
+                   help="chapter: the chapter's code literally (six-tap normals, k*h/t shadow, "
+                        "5-sample AO, pow(1/gamma), one ray per pixel); library: the library's "
+                        "defaults for the same settings. Applied before --set and the toggles")
+    p.add_argument("--aa", type=int, choices=(1, 2, 3, 4), default=None, metavar="N",
+                   help="anti-aliasing: N x N samples per pixel on a rotated grid, refined at "
+                        "edges only unless --no-aa-edges (sets shading.aa; default 2, 1 = off)")
     labels = {f.name: t.label for f, t in toggles_of(Shading)}
     for flag, (name, value) in TOGGLE_FLAGS.items():
         what = f"use {labels[name]}" if value else f"turn {labels[name]} off"
@@ -98,10 +106,16 @@ def scene_from_args(args):
         from .viewfile import apply_view_file
 
         apply_view_file(scene, args.params)
+    if getattr(args, "shading_preset", None):
+        scene.shading.use_preset(args.shading_preset)
+    if getattr(args, "aa", None):
+        scene.shading.aa = args.aa
     for item in args.set:
         if "=" not in item:
             raise SceneError(f"--set needs PATH=VALUE, got {item!r}")
         path, value = item.split("=", 1)
+        if not path.strip():
+            raise SceneError(f"--set needs PATH=VALUE, got {item!r}")
         scene.set(path.strip(), value)
     for _, (name, _value) in TOGGLE_FLAGS.items():
         v = getattr(args, f"toggle_{name}")
@@ -487,7 +501,7 @@ def run_mesh(args):
 
 
 def configure_animate(p):
-    add_scene_arguments(p)
+    add_scene_arguments(p, preset_flag="--shading-preset")
     p.add_argument("-o", "--output", default="out.mp4",
                    help="the film, by its extension: .mp4 (H.264, yuv420p: even sizes), .webm "
                         "(VP9), .gif (one palette, looping), or a PNG sequence like "

@@ -10,6 +10,7 @@ interpreter start to every load.)"""
 
 from __future__ import annotations
 
+import functools
 import os
 import runpy
 import site
@@ -126,7 +127,12 @@ def _load_python(p: Path) -> Scene:
         raise SceneError("defines no module-level `scene` (scene = sdfray.Scene(...))", str(p))
     if not isinstance(scene, (Scene, SDF)):
         raise SceneError(f"`scene` is a {type(scene).__name__}, expected sdfray.Scene", str(p))
-    return as_scene(scene)   # a bare shape gets the default camera and light
+    try:   # a bare shape gets the default camera and light, and is checked as a whole
+        scene = as_scene(scene)   # (two different Params of one name)
+        scene.sdf.params()
+    except SceneError as e:
+        raise SceneError(str(e), str(p)) from None
+    return scene
 
 
 class _ExitCalled(Exception):
@@ -176,6 +182,7 @@ def _user_frame(exc: BaseException, p: Path) -> str:
     return where
 
 
+@functools.cache
 def _not_user_folders() -> list[Path]:
     paths = sysconfig.get_paths()
     folders = [paths[k] for k in ("stdlib", "platstdlib", "purelib", "platlib") if k in paths]
@@ -183,6 +190,7 @@ def _not_user_folders() -> list[Path]:
     return [Path(__file__).resolve().parent] + [Path(f).resolve() for f in folders]
 
 
+@functools.lru_cache(maxsize=1024)   # a RecursionError's traceback has 1,000 frames
 def _is_user_file(filename: str) -> bool:
     if filename.startswith("<"):   # <frozen importlib._bootstrap>, <string>
         return False

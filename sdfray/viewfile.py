@@ -17,7 +17,7 @@ from pathlib import Path
 from .scene.camera import Camera
 from .scene.errors import SceneError
 from .scene.scene import Scene
-from .scene.serialize import check_fields
+from .scene.serialize import check_fields, check_numbers, parse_json
 
 VIEW_SCHEMA = "sdfray.view"
 VIEW_VERSION = 1
@@ -71,7 +71,7 @@ def apply_view_document(scene: Scene, doc, where: str | None = None) -> None:
     """Apply a parsed view document (camera + values) to the scene in place."""
     if not isinstance(doc, dict) or doc.get("schema") != VIEW_SCHEMA:
         raise SceneError(f'not an sdfray view file (expected "schema": "{VIEW_SCHEMA}")', where)
-    if doc.get("version") != VIEW_VERSION:
+    if type(doc.get("version")) is not int or doc["version"] != VIEW_VERSION:   # not true
         raise SceneError(
             f"view file version {doc.get('version')!r} is not supported "
             f"(this sdfray reads version {VIEW_VERSION})",
@@ -100,6 +100,8 @@ def _camera_from(camera: Camera, cam, where: str | None) -> Camera:
 
 def load_view_file(path) -> dict:
     p = Path(path)
+    if p.exists() and not p.is_file():   # a folder; a FIFO would block the read for ever
+        raise SceneError("is not a regular file; give a .view.json file", str(path))
     try:
         text = p.read_text()
     except FileNotFoundError:
@@ -107,9 +109,19 @@ def load_view_file(path) -> dict:
     except (OSError, UnicodeDecodeError) as e:
         raise SceneError(f"cannot read: {e}", str(path)) from None
     try:
-        return json.loads(text)
+        doc = json.loads(text)
     except json.JSONDecodeError as e:
         raise SceneError(f"invalid JSON: {e.msg}", f"{path}:{e.lineno}") from None
+    except (RecursionError, ValueError):   # nested too deep; an integer of 5,000 digits
+        try:
+            parse_json(text)
+        except SceneError as e:
+            raise SceneError(str(e), str(path)) from None
+    try:
+        check_numbers(doc)   # 1e39 or a 400-digit integer: beyond a float32 uniform
+    except SceneError as e:
+        raise SceneError(str(e), str(path)) from None
+    return doc
 
 
 def apply_view_file(scene: Scene, path) -> None:

@@ -630,13 +630,13 @@ def serve(
     viewer = Viewer(scene_path, load)
     if not viewer.load():  # the error is logged
         print("sdfray view: fix the file; the page will update", file=sys.stderr)
+    sock = bind_socket(host, port)   # first: a host it cannot bind is the one line shown
     if not _is_loopback(host):
         print(
             f"sdfray view: warning: listening on {host}: anyone who can reach this machine "
             f"can see the scene and save {viewfile.view_file_for(scene_path).name}",
             file=sys.stderr,
         )
-    sock = bind_socket(host, port)
     shown = host if ":" not in host else f"[{host}]"
     if host in ("0.0.0.0", "::"):
         shown = "127.0.0.1"

@@ -289,6 +289,7 @@ def test_viewer_mesh_button_downloads(browser, served, tmp_path):
         page.goto(served.url)
         page.wait_for_function("() => window.sdfray && window.sdfray.frames > 0", timeout=60_000)
         assert page.locator("#download-mesh").is_visible()
+        page.evaluate("window.sdfray.meshResolution = 48")   # the button's 256 is slow here
         with page.expect_download(timeout=120_000) as info:
             page.click("#download-mesh")
         download = info.value

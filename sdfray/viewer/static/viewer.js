@@ -699,6 +699,31 @@ for (const b of document.querySelectorAll('#scale button')) {
 }
 $('#reset-camera').addEventListener('click', resetCamera);
 $('#save').addEventListener('click', save);
+$('#download-mesh').addEventListener('click', () => downloadMesh('stl', api.meshResolution));
+if (embedded || host) $('#download-mesh').hidden = true;   // meshes are made by the server
+
+// the shape with the current values as a closed mesh, made by the server (POST /api/mesh)
+async function downloadMesh(format = 'stl', resolution = 256) {
+  if (!S.payload) return;
+  const { type, ...state } = saveMessage();
+  setSaveStatus(`meshing at ${resolution}³…`);
+  try {
+    const r = await fetch('/api/mesh', { method: 'POST', headers: { 'Content-Type': 'application/json' },
+                                        body: JSON.stringify({ ...state, format, resolution }) });
+    if (!r.ok) {
+      const m = await r.json().catch(() => ({ message: `mesh failed (HTTP ${r.status})` }));
+      setSaveStatus(m.message, 'bad');
+      return;
+    }
+    const name = (/filename="([^"]+)"/.exec(r.headers.get('Content-Disposition') || '') || [])[1] || `mesh.${format}`;
+    const a = el('a', { href: URL.createObjectURL(await r.blob()), download: name });
+    a.click();
+    api.meshes += 1;
+    setSaveStatus(`downloaded ${name} (${r.headers.get('X-Sdfray-Mesh') || ''})`, 'ok');
+  } catch (err) {
+    setSaveStatus(`mesh failed: ${err}`, 'bad');
+  }
+}
 $('#download-mesh').addEventListener('click', () => downloadMesh());
 if (embedded || host) $('#download-mesh').hidden = true;   // meshes are made by the server
 
@@ -911,6 +936,8 @@ const api = {
   webgl2: !!gl,
   version: 0,
   saved: 0,
+  meshes: 0,        // meshes downloaded (the "mesh" button, or api.downloadMesh)
+  meshResolution: 256,   // the button's voxels across the shape (the server allows 8..512)
   meshes: 0,        // meshes downloaded (the "mesh" button, or api.downloadMesh)
   error: null,
   get frames() { return F.finished; },

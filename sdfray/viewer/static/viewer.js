@@ -724,31 +724,6 @@ async function downloadMesh(format = 'stl', resolution = 256) {
     setSaveStatus(`mesh failed: ${err}`, 'bad');
   }
 }
-$('#download-mesh').addEventListener('click', () => downloadMesh());
-if (embedded || host) $('#download-mesh').hidden = true;   // meshes are made by the server
-
-// the shape with the current values as a closed mesh, made by the server (POST /api/mesh)
-async function downloadMesh(format = 'stl', resolution = 256) {
-  if (!S.payload) return;
-  const { type, ...state } = saveMessage();
-  setSaveStatus(`meshing at ${resolution}³…`);
-  try {
-    const r = await fetch('/api/mesh', { method: 'POST', headers: { 'Content-Type': 'application/json' },
-                                        body: JSON.stringify({ ...state, format, resolution }) });
-    if (!r.ok) {
-      const m = await r.json().catch(() => ({ message: `mesh failed (HTTP ${r.status})` }));
-      setSaveStatus(m.message, 'bad');
-      return;
-    }
-    const name = (/filename="([^"]+)"/.exec(r.headers.get('Content-Disposition') || '') || [])[1] || `mesh.${format}`;
-    const a = el('a', { href: URL.createObjectURL(await r.blob()), download: name });
-    a.click();
-    api.meshes += 1;
-    setSaveStatus(`downloaded ${name} (${r.headers.get('X-Sdfray-Mesh') || ''})`, 'ok');
-  } catch (err) {
-    setSaveStatus(`mesh failed: ${err}`, 'bad');
-  }
-}
 
 function saveMessage() {
   return { type: 'save', values: sceneValues(), camera: clone(S.camera), view: S.values.view };
@@ -938,7 +913,6 @@ const api = {
   saved: 0,
   meshes: 0,        // meshes downloaded (the "mesh" button, or api.downloadMesh)
   meshResolution: 256,   // the button's voxels across the shape (the server allows 8..512)
-  meshes: 0,        // meshes downloaded (the "mesh" button, or api.downloadMesh)
   error: null,
   get frames() { return F.finished; },
   get lastFrameMs() { return F.last ? F.last.ms : 0; },

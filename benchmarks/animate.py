@@ -4,7 +4,7 @@ The default scene on a turntable with its light orbiting (every frame differs), 
 run on this machine:
 
   render     FrameRenderer.render alone: uniforms, dispatch, readback (frames/s)
-  store      the frame folder's PNG writes alone (zlib level 1)
+  store      the frame folder's PNG writes alone (zlib level 1, on STORE_THREADS threads)
   encode     libx264 (preset medium, crf 18, yuv420p) through PyAV alone, frames in memory
   end-to-end sdfray's animate() into a fresh frame folder and an .mp4: planning, rendering,
              storing and encoding, as `sdfray animate` runs them
@@ -32,6 +32,7 @@ import shutil
 import sys
 import tempfile
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -40,8 +41,8 @@ RESULTS = ROOT / "benchmarks" / "results"
 
 import sdfray as sr  # noqa: E402
 from sdfray import codegen  # noqa: E402
-from sdfray.animate import FrameRenderer, animate, plan_frames  # noqa: E402
-from sdfray.animate.frames import FrameStore  # noqa: E402
+from sdfray.animate import STORE_THREADS, FrameRenderer, animate, plan_frames  # noqa: E402
+from sdfray.animate.frames import FrameStore, png_encode  # noqa: E402
 from sdfray.default_scene import default_scene  # noqa: E402
 
 PRESET, CRF = "medium", 18
@@ -69,9 +70,10 @@ def measure_local(scene, size, frames, tmp: Path) -> dict:
     pictures = [r.render(n) for n in range(frames)]
     t_render = time.perf_counter() - t0
     store = FrameStore(tmp / "store")
-    t0 = time.perf_counter()
-    for n, p in enumerate(pictures):
-        store.write(n, "bench", p)
+    t0 = time.perf_counter()   # as the store stage does it: compressed on STORE_THREADS threads
+    with ThreadPoolExecutor(STORE_THREADS) as pool:
+        for n, data in enumerate(pool.map(png_encode, pictures)):
+            store.write_png(n, "bench", data)
     t_store = time.perf_counter() - t0
     store.close()
     from sdfray.animate.encoders import VideoEncoder
@@ -167,7 +169,8 @@ def table(res: dict) -> str:
              "little)", "",
              "| stage | frames/s |", "|---|---|",
              f"| render alone (uniforms, dispatch, readback) | {L['render_fps']:.1f} |",
-             f"| store alone (frame PNGs, zlib 1) | {L['store_fps']:.1f} |",
+             f"| store alone (frame PNGs, zlib 1, {res.get('store_threads', 1)} threads) | "
+             f"{L['store_fps']:.1f} |",
              f"| encode alone (H.264) | {L['encode_fps']:.1f} |",
              f"| end to end (`animate`: render, store, encode overlapped) | "
              f"{L['end_to_end_fps']:.1f} |", "",
@@ -228,7 +231,8 @@ def main(argv=None) -> int:
     scene = moving_scene()
     name = machine_name(renderer)
     res = {"size": list(size), "frames": frames, "av": av.__version__, "cpus": os.cpu_count(),
-           "preset": PRESET, "crf": CRF, "load_before": os.getloadavg()[0]}
+           "preset": PRESET, "crf": CRF, "load_before": os.getloadavg()[0],
+           "store_threads": STORE_THREADS}
     tmp = Path(tempfile.mkdtemp(prefix="sdfray-bench-animate-"))
     try:
         if args.gpus:

@@ -18,10 +18,13 @@ output is left as it was, and the error names the frame.
 from __future__ import annotations
 
 import math
+import os
 import queue
 import sys
 import threading
 import time
+from collections import deque
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -29,9 +32,10 @@ from .. import codegen
 from ..scene.errors import SceneError
 from ..scene.settings import VIEWS
 from .encoders import GifEncoder, SequenceWriter, VideoEncoder, check_video_output
-from .frames import PATTERN, FrameStore, frame_key, scene_hash, sequence_pattern
+from .frames import PATTERN, FrameStore, frame_key, png_encode, scene_hash, sequence_pattern
 
 QUEUE_FRAMES = 4   # frames waiting between two stages: the overlap, bounded in memory
+STORE_THREADS = max(1, min(4, (os.cpu_count() or 1) - 1))   # PNG compressions at once
 
 
 class Interrupted(KeyboardInterrupt):
@@ -253,20 +257,40 @@ def _run(keys, todo, source, scene, compiled, size, view, backend, fps, store, e
     errors: list[BaseException] = []
 
     def store_stage():
+        # PNGs are compressed (or, for frames of an earlier run the encoder needs, decoded) on
+        # a few threads at once (zlib lets go of the GIL): at 1080p one thread is slower than
+        # the GPU and the encoder. Files, log lines and the encoder still go in frame order.
         failed = False
-        while (item := to_store.get()) is not None:
-            if failed:
-                continue   # drain, so that the renderer never blocks
-            try:
-                n, key, pixels = item
+        pending: deque = deque()   # (n, key, pixels, future): oldest first
+        with ThreadPoolExecutor(STORE_THREADS, thread_name_prefix="sdfray-png") as pool:
+            def hand_on():
+                n, key, pixels, job = pending.popleft()
                 if pixels is None:   # a frame from an earlier run
-                    pixels = store.read(n) if encoder.needs_pixels else None
+                    pixels = job.result() if job is not None else None
                 else:
-                    store.write(n, key, pixels)
+                    store.write_png(n, key, job.result())
                 to_encode.put((n, pixels))
+
+            while (item := to_store.get()) is not None:
+                if failed:
+                    continue   # drain, so that the renderer never blocks
+                try:
+                    n, key, pixels = item
+                    if pixels is None:
+                        job = pool.submit(store.read, n) if encoder.needs_pixels else None
+                    else:
+                        job = pool.submit(png_encode, pixels)
+                    pending.append((n, key, pixels, job))
+                    while len(pending) > STORE_THREADS:
+                        hand_on()
+                except BaseException as e:
+                    errors.append(e)
+                    failed = True
+            try:
+                while pending and not failed:
+                    hand_on()
             except BaseException as e:
                 errors.append(e)
-                failed = True
         to_encode.put(None)
 
     def encode_stage():

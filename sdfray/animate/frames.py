@@ -105,9 +105,13 @@ class FrameStore:
 
     def write(self, n: int, key: str, pixels: np.ndarray) -> None:
         """The frame's PNG (written to a temporary name, then renamed), then its log line."""
+        self.write_png(n, key, png_encode(pixels))
+
+    def write_png(self, n: int, key: str, data: bytes) -> None:
+        """write() with the PNG already encoded (png_encode, on any thread)."""
         target = self.path(n)
         tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
-        tmp.write_bytes(png_encode(pixels))
+        tmp.write_bytes(data)
         os.replace(tmp, target)
         if self._log is None:
             self._log = open(self.folder / LOG, "a")

@@ -10,6 +10,7 @@ says, so the device is picked by index); each worker says which device it used. 
 
 from __future__ import annotations
 
+import logging
 import os
 import sys
 from collections import deque
@@ -73,12 +74,12 @@ class RayFrames:
         self.started = False
         if not ray.is_initialized():
             try:
+                # workers' own output stays in Ray's logs: the driver prints their lines
+                quiet = dict(log_to_driver=False, logging_level=logging.WARNING)
                 if address is None:
-                    ray.init(include_dashboard=False, log_to_driver=log is not None,
-                             configure_logging=False)
+                    ray.init(include_dashboard=False, **quiet)
                 else:
-                    ray.init(address=address, log_to_driver=log is not None,
-                             configure_logging=False)
+                    ray.init(address=address, **quiet)
             except Exception as e:   # a wrong address, no cluster there
                 first = str(e).splitlines()[0] if str(e) else type(e).__name__
                 raise SceneError(f"cannot start or join Ray: {first}", "--ray") from None

@@ -501,3 +501,17 @@ def test_moving_instances_place_their_copies_anew_each_frame_without_a_compile(g
     assert np.array_equal(frames[3], s.at(frame_time(3, 8)).render(*SIZE))
     again = animate(s, tmp_path / "f" / "%05d.png", duration=0.5, fps=8, size=SIZE)
     assert (again.rendered, again.reused) == (0, 4)
+
+
+def test_a_renderer_on_an_egl_device_by_index_draws_the_same_frame(gl):
+    """What a GPU worker of Ray does (device = its GPU's index), on the devices EGL lists here."""
+    from sdfray.animate import FrameRenderer
+    from sdfray.render.gl import GLUnavailable
+
+    s = moving_scene()
+    compiled = codegen.compile_sdf(s.sdf)
+    by_index = FrameRenderer(s, compiled, *SIZE, fps=4, device_index=0)
+    assert by_index.gl is not gl and by_index.gl.device_index == 0
+    assert np.array_equal(by_index.render(2), s.at(0.5).render(*SIZE))
+    with pytest.raises(GLUnavailable, match="device index 99"):
+        FrameRenderer(s, compiled, *SIZE, device_index=99)

@@ -121,8 +121,11 @@ def test_numpy_backend_mesh():
     (sr.sphere(0.3).translate(x=1, y=0.5).mirror("xz")) | sr.capsule((0, 0, 0), (0, 2, 1), 0.2),
     sr.union(sr.box(0.5), sr.sphere(0.4).translate(y=0.5), k=0.2) & sr.box((0.6, 3, 3)),
     sr.box(0.3).repeat((1, 0, 0), count=(2, 0, 0)).scale(1.5),
+    # lopsided and turned twice: the box of a turned box is loose, but it must hold
+    pytest.param(sr.capsule((0, 0, 0), (0, 2, 1), 0.2).rotate(50, "x").rotate(-30, (0, 1, 1)),
+                 id="turned-capsule"),
 ])
-def test_shape_box_holds_the_inside(shape):
+def test_shape_box_holds_the_inside(shape, request):
     lo, hi = shape_box(shape)
     rng = np.random.default_rng(1)
     centre, half = (lo + hi) / 2, (hi - lo) / 2
@@ -131,6 +134,8 @@ def test_shape_box_holds_the_inside(shape):
     inside = p[d < 0]
     assert len(inside) > 100
     assert np.all(inside >= lo - 1e-6) and np.all(inside <= hi + 1e-6)
+    if "turned-capsule" in request.node.name:
+        return
     # and it is not loose: the inside reaches near every face
     assert np.all(inside.min(axis=0) < lo + 0.25 * (hi - lo))
     assert np.all(inside.max(axis=0) > hi - 0.25 * (hi - lo))
@@ -301,3 +306,32 @@ def test_viewer_mesh_button_downloads(browser, served, tmp_path):
         assert "downloaded ball.stl" in page.locator("#save-status").inner_text()
     finally:
         page.close()
+
+
+def test_brick_entry_compiles_with_glslang(tmp_path):
+    from _trees import everything
+    from _util import glslang_check
+
+    from sdfray import codegen
+
+    source = codegen.compose(codegen.compile_sdf(everything()), "bricks")
+    path = tmp_path / "everything_bricks.comp"
+    path.write_text(source)
+    glslang_check(path)
+
+
+def test_shape_box_of_every_operation_holds_its_inside():
+    from _trees import everything
+
+    tree = everything()
+    box = shape_box(tree)
+    if box is None:   # an infinite repeat in it: its bounded operands instead
+        parts = [c for c in tree.children if shape_box(c) is not None]
+        assert parts
+    else:
+        parts = [tree]
+    for part in parts:
+        lo, hi = shape_box(part)
+        p = np.random.default_rng(2).uniform(lo - (hi - lo), hi + (hi - lo), (300_000, 3))
+        inside = p[as_scene(part).distance(p) < 0]
+        assert np.all(inside >= lo - 1e-5) and np.all(inside <= hi + 1e-5), part.op

@@ -57,8 +57,7 @@ def _primitive_box(node: SDF, values: dict) -> Box | None:
         return _centred((r, a["minor"], r))
     if op == "capsule":
         return np.minimum(a["a"], a["b"]) - a["radius"], np.maximum(a["a"], a["b"]) + a["radius"]
-    r = bounding_radius(node)   # the registry's ball (Params over their whole range)
-    return None if math.isinf(r) else _centred(r)
+    return _ball(node)   # the registry's ball (Params over their whole range)
 
 
 def _rotation(axis, degrees: float) -> np.ndarray:
@@ -86,6 +85,8 @@ def shape_box(node: SDF, values: dict | None = None) -> Box | None:
     spec = node.spec
     if spec.kind == "primitive":
         return _primitive_box(node, values)
+    if any(getattr(c, "dim", 3) != 3 for c in node.children):   # a solid of a 2D shape
+        return _ball(node)
     with deep_recursion():
         kids = [shape_box(c, values) for c in node.children]
     if spec.kind == "material":
@@ -107,7 +108,7 @@ def shape_box(node: SDF, values: dict | None = None) -> Box | None:
         return _grow(kids[0], k)   # difference: inside the first shape
     child = kids[0] if kids else None
     if child is None:
-        return None
+        return _ball(node)
     a = node.args
     op = node.op
     if op == "translate":
@@ -149,6 +150,11 @@ def shape_box(node: SDF, values: dict | None = None) -> Box | None:
         reach = float(a["radius"]) * d.scales.astype(np.float64)[:, None]
         pos = d.positions.astype(np.float64)
         return (pos - reach).min(axis=0), (pos + reach).max(axis=0)
+    return _ball(node)
+
+
+def _ball(node: SDF) -> Box | None:
+    """The box of the registry's ball (`radius=`), or None where it has none."""
     r = bounding_radius(node)
     return None if math.isinf(r) else _centred(r)
 

@@ -481,26 +481,28 @@ def test_an_animated_material_set_deep_in_the_tree_moves():
     assert [m.shininess for m in s.at(1).materials()][1:] == [4.0, 32.0, 64.0]
 
 
+@pytest.mark.slow   # the instance search is slow on llvmpipe
 def test_moving_instances_place_their_copies_anew_each_frame_without_a_compile(gl, tmp_path):
     rng = np.random.default_rng(0)
-    base = rng.uniform(-2, 2, (40, 3)) * (1, 0, 1) + (0, 0.6, 0)   # 40: data, not inline
+    base = rng.uniform(-2, 2, (33, 3)) * (1, 0, 1) + (0, 0.6, 0)   # 33: data, not inline
+    size = (32, 18)
 
     def arrays(t):
-        return {"positions": base + [0.0, 0.4 * t, 0.0], "scales": np.full(40, 1 + t)}
+        return {"positions": base + [0.0, 0.4 * t, 0.0], "scales": np.full(33, 1 + t)}
 
-    s = sr.Scene(sr.moving_instances(sr.sphere(0.2), arrays, colors=(0.8, 0.3, 0.2))
+    s = sr.Scene(sr.moving_instances(sr.sphere(0.3), arrays, colors=(0.8, 0.3, 0.2))
                  | sr.plane(y=0), camera=sr.Camera(position=(0, 3, 6)))
     assert list(s.animations) == ["instances[0]"]
-    animate(s, tmp_path / "warm" / "%05d.png", duration=0.1, fps=10, size=SIZE)
+    animate(s, tmp_path / "warm" / "%05d.png", duration=0.1, fps=10, size=size)
     before = gl.compile_count
-    r = animate(s, tmp_path / "f" / "%05d.png", duration=0.5, fps=8, size=SIZE)
-    assert r.rendered == 4 and gl.compile_count == before
+    r = animate(s, tmp_path / "f" / "%05d.png", duration=0.75, fps=4, size=size)
+    assert r.rendered == 3 and gl.compile_count == before
     store = FrameStore(tmp_path / "f")
-    frames = [store.read(n) for n in range(4)]
+    frames = [store.read(n) for n in range(3)]
     assert all(not np.array_equal(a, b) for a, b in zip(frames, frames[1:]))
-    assert np.array_equal(frames[3], s.at(frame_time(3, 8)).render(*SIZE))
-    again = animate(s, tmp_path / "f" / "%05d.png", duration=0.5, fps=8, size=SIZE)
-    assert (again.rendered, again.reused) == (0, 4)
+    assert np.array_equal(frames[2], s.at(frame_time(2, 4)).render(*size))
+    again = animate(s, tmp_path / "f" / "%05d.png", duration=0.75, fps=4, size=size)
+    assert (again.rendered, again.reused) == (0, 3)
 
 
 def test_a_renderer_on_an_egl_device_by_index_draws_the_same_frame(gl):

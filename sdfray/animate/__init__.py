@@ -129,10 +129,9 @@ def plan_frames(scene, fps, width, height, first, last, view, backend) -> Plan:
         except SceneError as e:
             return Plan(compiled, keys, SceneError(f"frame {n} (t={frame_time(n, fps):g} s): "
                                                    f"{e}"))
-        digest = instance_digest(s.sdf)   # moving instance arrays: data, not uniforms
-        here = codegen.compile_sdf(s.sdf) if digest else compiled
-        uniforms = codegen.scene_uniforms(s, here, width, height, view)
-        keys.append((n, frame_key(uniforms, source + digest, view, backend)))
+        uniforms = codegen.scene_uniforms(s, compiled, width, height, view)
+        # moving instance arrays are data, not uniforms: their digest joins the key
+        keys.append((n, frame_key(uniforms, source + instance_digest(s.sdf), view, backend)))
     return Plan(compiled, keys)
 
 

@@ -752,5 +752,13 @@ def main(argv=None) -> int:
         else:
             print("sdfray: interrupted", file=sys.stderr)
         return EXIT_USAGE if isinstance(e, SceneError) else 130
+    except (MemoryError, RecursionError) as e:   # a scene too big for this machine, in a walk
+        if args.traceback:                       # or buffer no budget foresaw: one line too
+            traceback.print_exception(e)
+        else:
+            what = "out of memory" if isinstance(e, MemoryError) else "the scene is nested too deep"
+            print(f"sdfray: {what} ({type(e).__name__}); make the scene smaller (sr.instances "
+                  f"for copies of one shape) or the picture smaller", file=sys.stderr)
+        return EXIT_USAGE
     detail(f"{args.command} took {time.perf_counter() - t0:.2f} s")
     return 0

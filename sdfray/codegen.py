@@ -18,7 +18,7 @@ from importlib import resources
 import jinja2
 
 from .bvh import LEAF_SIZE, TEXTURE_SHIFT
-from .program import Algebra, Function, Program, Slot, Step, lower
+from .program import Algebra, Function, Program, Slot, Step, check_shader_budget, lower
 from .scene.custom import glsl_of as custom_glsl
 from .scene.errors import SceneError
 from .scene.material import Material
@@ -267,6 +267,7 @@ def compose(compiled: CompiledScene, entry: str = "compute",
     compiler can then unroll and fold (see README "Performance"); every knob is then fixed."""
     if entry not in ENTRIES:
         raise ShaderComposeError(f"Cannot compose shader: unknown entry {entry!r}")
+    check_shader_budget(compiled.program)   # a one-line refusal, not a GL compiler run out
     version, main = ENTRIES[entry]
     parts = [("scene", compiled.glsl) if n == "{scene}" else (n, library_source(n))
              for n in LIBRARY + (main,)]

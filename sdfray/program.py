@@ -20,6 +20,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .bvh import BVH, build_bvh
+from .scene.errors import SceneError
 from .scene.material import DEFAULT_MATERIAL, Material
 from .scene.params import Param
 from .scene.sdf import SDF, Scaled, deep_recursion
@@ -213,7 +214,45 @@ def lower(sdf: SDF) -> Program:
     return program
 
 
+#: the deepest nesting of operators lowering takes (chains of hard unions are lowered as lists
+#: and do not count): it recurses once per level, and Python's stack ends near 10,000 levels
+MAX_DEPTH = 5000
+#: the most steps a shader's scene function may have. Measured on llvmpipe (2 cores), the
+#: compile's memory grows faster than the steps: 750 steps (250 different spheres) 0.7 GB and
+#: 15 s, 1,500 steps 1.9 GB and 42 s, 3,000 steps (1,000 spheres) 6.2 GB and 150 s; twice that
+#: is beyond most machines (the compiler then dies of it: a segfault or the OOM killer)
+MAX_SHADER_STEPS = 3000
+
+
+def check_depth(sdf: SDF) -> None:
+    """SceneError, before any recursion, for a tree nested deeper than MAX_DEPTH."""
+    stack, deepest = [(sdf, 1)], 0
+    while stack:
+        node, depth = stack.pop()
+        deepest = max(deepest, depth)
+        if deepest > MAX_DEPTH:
+            raise SceneError(f"the shape tree nests more than {MAX_DEPTH:,} operators deep; "
+                             f"sdfray lowers at most that many (combine shapes side by side "
+                             f"with sr.union(a, b, c, ...) rather than inside each other)", "sdf")
+        chain = node.op == "union" and not is_smooth(node.args.get("k", 0))
+        stack.extend((c, depth + (0 if chain and c.op == "union" else 1))
+                     for c in node.children)
+
+
+def check_shader_budget(program: Program) -> None:
+    """SceneError, before a GL compile, for a scene function over MAX_SHADER_STEPS."""
+    n = len(program.sdf.steps)
+    if n > MAX_SHADER_STEPS:
+        raise SceneError(
+            f"the shader would have {n:,} steps ({program.primitives:,} primitives); the GL "
+            f"compiler's memory grows faster than that (3,000 steps took 6 GB), so sdfray "
+            f"stops at {MAX_SHADER_STEPS:,}: make copies of one shape an instance set "
+            f"(sr.instances, sr.spheres), or render a still with --backend numpy (slow, "
+            f"little memory)", "sdf")
+
+
 def _lower(sdf: SDF) -> Program:
+    check_depth(sdf)
     lowering = _Lowering()
     with deep_recursion():  # `a | b | c | ...` trees are as deep as they are long
         result = lowering.node(sdf, P, 0)

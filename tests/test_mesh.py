@@ -65,7 +65,9 @@ def test_sparse_bricks_weld_into_the_dense_marching_cubes(gl):
     active = active_bricks(sampler, grid)
     assert 0 < len(active) < grid.brick_count
     mc = MarchingCubes(grid)
-    mc.add(sampler.bricks(grid, active), active)
+    values, near = sampler.bricks(grid, active)
+    assert near is not None and 0 < near.mean() < 1   # sub-bricks skipped, and scans too
+    mc.add(values, active, near)
     verts, faces = mc.mesh()
     sparse = trimesh.Trimesh(verts, faces, process=False)
     n = grid.corners

@@ -171,7 +171,8 @@ def to_mesh(thing, *, resolution: int | None = None, voxel: float | None = None,
     try:
         for i in range(0, len(active), batch):
             chunk = active[i : i + batch]
-            extractor.add(sampler.bricks(grid, chunk), chunk)
+            values, near = sampler.bricks(grid, chunk)
+            extractor.add(values, chunk, near)
             if progress is not None:
                 progress(min(1.0, (i + len(chunk)) / max(1, len(active))) * 0.9)
         index_verts, tris = extractor.mesh()

@@ -45,16 +45,19 @@ def cell_keys(grid: Grid, cell) -> np.ndarray:
 
 # ---- marching cubes ---------------------------------------------------------------------
 
-def _mc_one(volume: np.ndarray, voxel: float):
+def _mc_one(volume: np.ndarray, voxel: float, near=None):
+    """Marching cubes of one brick; `near`: the corners where a crossed cell can start (the
+    others' cells are skipped unscanned: the scan, not the triangles, is most of the cost of
+    a brick the surface only grazes)."""
     from skimage.measure import marching_cubes
 
     verts, faces, _, _ = marching_cubes(off_zero(volume, voxel), 0.0,
-                                        gradient_direction="descent")
+                                        gradient_direction="descent", mask=near)
     return verts, faces.astype(np.int32)
 
 
-def _mc_many(volumes: list, voxel: float) -> list:
-    return [_mc_one(v, voxel) for v in volumes]
+def _mc_many(jobs: list, voxel: float) -> list:
+    return [_mc_one(v, voxel, m) for v, m in jobs]
 
 
 class MarchingCubes:
@@ -67,11 +70,11 @@ class MarchingCubes:
         self.pieces = []   # (first corner of the brick, vertices in brick units, faces)
         self._pool = None
 
-    def add(self, values: np.ndarray, origins: np.ndarray) -> None:
+    def add(self, values: np.ndarray, origins: np.ndarray, near=None) -> None:
         flat = values.reshape(len(values), -1)
         # bricks the surface passes through (off_zero counts 0 as outside)
         crossing = np.nonzero((flat.min(axis=1) < 0) & (flat.max(axis=1) >= 0))[0]
-        vols = [values[i] for i in crossing]
+        vols = [(values[i], None if near is None else near[i]) for i in crossing]
         if self.workers > 1 and len(vols) >= 4 * self.workers:
             results = self._parallel(vols)
         else:
@@ -164,7 +167,7 @@ class DualContouring:
         self.cells, self.verts = [], []
         self.quads, self.flip = [], []
 
-    def add(self, values: np.ndarray, origins: np.ndarray) -> None:
+    def add(self, values: np.ndarray, origins: np.ndarray, near=None) -> None:
         grid = self.grid
         values = off_zero(values, grid.voxel)
         n, s = len(values), grid.side

@@ -153,9 +153,11 @@ class Sampler:
             out[i : i + NUMPY_BATCH] = self.globals.sceneSDF(p[i : i + NUMPY_BATCH])
         return out
 
-    def bricks(self, grid: Grid, origins: np.ndarray, sub: int = SUB) -> np.ndarray:
+    def bricks(self, grid: Grid, origins: np.ndarray, sub: int = SUB):
         """Distances at every corner of the bricks whose first corners are `origins` (N, 3):
-        float32 (N, S, S, S) indexed [brick, x, y, z], S = grid.side.
+        float32 (N, S, S, S) indexed [brick, x, y, z], S = grid.side; and which corners lie
+        in a sampled sub-brick (bool, the same shape; None when there are no sub-bricks): the
+        only cells the surface can cross start there.
 
         Inside each brick the same test runs again on sub-bricks of `sub` cells: one whose
         centre is farther from the surface than its half-diagonal is not sampled but filled
@@ -165,7 +167,7 @@ class Sampler:
         sub = min(sub, grid.brick)
         k = grid.brick // sub
         if n == 0 or k == 1:
-            return self.samples(grid, origins, s)
+            return self.samples(grid, origins, s), None
         first = np.indices((k, k, k)).reshape(3, -1).T.astype(np.int32) * sub
         firsts = origins[:, None, :] + first[None]                       # (N, k^3, 3)
         d = self.at(grid.points(firsts.reshape(-1, 3) + sub / 2.0))[:, 0].reshape(n, -1)
@@ -180,7 +182,16 @@ class Sampler:
             at = np.indices((sub + 1,) * 3).reshape(3, -1)                # (3, (sub+1)^3)
             corner = first[j][:, :, None] + at[None]                     # (M, 3, (sub+1)^3)
             out[b[:, None], corner[:, 0], corner[:, 1], corner[:, 2]] = values
-        return out
+        # a corner on a sub-brick's face belongs to both sides: near if either was sampled
+        c = np.arange(s)
+        below = np.where((c % sub == 0) & (c > 0), c // sub - 1, part)
+        act = active.reshape(n, k, k, k)
+        near = np.zeros((n, s, s, s), bool)
+        for ix in (part, below):
+            for iy in (part, below):
+                for iz in (part, below):
+                    near |= act[:, ix[:, None, None], iy[None, :, None], iz[None, None, :]]
+        return out, near
 
     def samples(self, grid: Grid, origins: np.ndarray, side: int) -> np.ndarray:
         """Distances at the side^3 corners from each first corner in `origins` (N, 3), every

@@ -177,3 +177,12 @@ def test_two_functions_of_one_name_are_refused():
                       numpy=lambda p, s: np.linalg.norm(p, axis=-1) - 0.5 * s, params={"s": 1.0})
     with pytest.raises(SceneError, match="two different custom shapes are named sdMySphere"):
         codegen.compile_sdf(my_sphere() | other.translate(x=2))
+
+
+def test_the_composed_webgl_shader_compiles(tmp_path):
+    from _util import glslang_check
+
+    source = codegen.compose(codegen.compile_sdf(my_sphere() | sr.box(1)), "webgl")
+    path = tmp_path / "scene.frag"
+    path.write_text(source)
+    glslang_check(path, "frag")

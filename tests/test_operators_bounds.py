@@ -49,7 +49,7 @@ _PROGRAMS: dict[str, object] = {}
 
 
 def points_source(scene_glsl: str) -> str:
-    parts = ["conventions", "settings", "uniforms", "primitives", "operators", None]
+    parts = ["conventions", "settings", "uniforms", "primitives", "operators", "shapes2d", None]
     text = "#version 430\n"
     for name in parts:
         text += scene_glsl if name is None else codegen.library_source(name)
@@ -207,6 +207,32 @@ CASES = {
     ),
 }
 
+STAR = [(0.9 * r * math.cos(a * math.pi / 5), 0.9 * r * math.sin(a * math.pi / 5))
+        for a, r in zip(range(10), [1.0, 0.4] * 5)]
+
+
+def _custom_sphere():
+    return sr.custom(glsl="float sdBoundsBall(vec3 p, float r) { return length(p) - r; }",
+                     numpy=lambda p, r: np.linalg.norm(p, axis=-1) - r,
+                     params={"r": P("cr", 0.7, 0.1, 1.5)})
+
+
+# the solids made of 2D shapes, and custom shapes
+CASES.update({
+    "extrude": (lambda: sr.polygon(STAR).round(P("pr", 0.05, 0.0, 0.2))
+                .extrude(P("eh", 1.0, 0.2, 2.0)), {}),
+    "extrude_twist": (lambda: sr.rectangle((1.6, 0.3)).extrude(1.5, twist=P("tw", 60.0, -270.0,
+                                                                             270.0)), {}),
+    "extrude_to": (lambda: sr.hexagon(0.9).extrude_to(sr.rectangle((0.2, 1.6)),
+                                                      P("mh", 1.0, 0.2, 2.0), "smoothstep"), {}),
+    "revolve": (lambda: sr.circle(P("rc", 0.3, 0.05, 0.6)).translate(x=P("rx", 0.2, -0.5, 0.5))
+                .revolve(P("ro", 0.8, 0.0, 1.5)), {}),
+    "booleans_2d": (lambda: sr.union(sr.circle(0.5), sr.rectangle((1.4, 0.3)).rotate(
+        P("r2", 20.0, -180.0, 180.0)), k=P("k2", 0.2, 0.0, 0.8)).shell(0.1).scale(
+        P("s2", 1.0, 0.5, 2.0)).extrude(0.5), {}),
+    "custom": (lambda: _custom_sphere().translate(x=0.3), {}),
+})
+
 _FIELDS: dict[str, Field] = {}
 
 
@@ -235,6 +261,10 @@ def test_every_operator_and_transform_has_a_case():
         "shell",
         "material",
         "instances",  # tests/test_instances.py: its distance against a brute-force minimum
+        "extrude",
+        "extrude_to",
+        "revolve",
+        "custom",
     }
     ops = {name for name, spec in sr.OPS.items() if spec.kind != "primitive"}
     assert ops == covered, f"operations without a Lipschitz case: {sorted(ops - covered)}"

@@ -1,4 +1,4 @@
-"""The corpus of malformed inputs (tests/corpus/cases.json, written by tests/corpus/
+"""The corpus of malformed inputs (tests/malformed/cases.json, written by tests/malformed/
 make_corpus.py): every case exits with its status (2), prints exactly one line on stderr that
 names the fault's location, no traceback, never hangs, never crashes, and leaves every file
 of its folder as it was (no temporary file either). Most cases run in this process through
@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 from _util import run_cli
 
-CORPUS = Path(__file__).parent / "corpus"
+CORPUS = Path(__file__).parent / "malformed"
 CASES = json.loads((CORPUS / "cases.json").read_text())["cases"]
 OLD = b"the old picture"   # out.png in every case's folder: it must survive
 HANG = 60   # seconds after which a case counts as hung (the hanging scenes time out in 2)
@@ -80,6 +80,14 @@ def test_the_corpus_is_big_enough_and_each_case_is_well_formed():
     assert len(set(names)) == len(names)
     for c in CASES:
         assert c["exit"] == 2 and c["where"] and isinstance(c["argv"], list), c["name"]
+
+
+def test_cases_json_is_what_make_corpus_writes():
+    """The data file is the rules' output: edit make_corpus.py, then run it."""
+    import runpy
+
+    made = runpy.run_path(str(CORPUS / "make_corpus.py"), run_name="make_corpus")["cases"]
+    assert made == CASES, "tests/malformed/cases.json is stale: run tests/malformed/make_corpus.py"
 
 
 def test_every_case_in_process(tmp_path, capsys, monkeypatch):

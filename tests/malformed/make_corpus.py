@@ -1,8 +1,8 @@
-"""Write tests/corpus/cases.json: malformed inputs to the `sdfray` command, each with the exit
+"""Write tests/malformed/cases.json: malformed inputs to the `sdfray` command, each with the exit
 status it must give (2) and the text that must name the fault's location in its one line
 (file:line, JSON path or option). Run it after changing the rules below:
 
-    .venv/bin/python tests/corpus/make_corpus.py
+    .venv/bin/python tests/malformed/make_corpus.py
 
 Cases come from rules, never from running sdfray: a JSON scene with one field replaced by a
 value of the wrong kind (its JSON path is the expected location), a Python scene whose line K

@@ -139,32 +139,32 @@ class _ExitCalled(Exception):
     """os._exit() called by a scene while it loads: it would end the process without a word."""
 
 
+_loading: set[int] = set()   # threads running a scene file now
 _exit_guard = threading.Lock()
+_real_exit = os._exit
 
 
 class _no_os_exit:
-    """os._exit raises _ExitCalled while a scene loads (the scene is the user's code: a stray
-    os._exit(0) would make `sdfray render` exit 0 without writing anything)."""
+    """os._exit raises _ExitCalled in a thread loading a scene (the scene is the user's code: a
+    stray os._exit(0) would make `sdfray render` exit 0 without writing anything). Other
+    threads' os._exit is the real one, also while a hung scene's thread is left behind."""
 
     def __enter__(self):
         with _exit_guard:
-            if os._exit is not _raise_exit:
-                _no_os_exit.real = os._exit
-                os._exit = _raise_exit
-            _no_os_exit.depth += 1
+            os._exit = _exit_unless_loading
+            _loading.add(threading.get_ident())
 
     def __exit__(self, *exc):
         with _exit_guard:
-            _no_os_exit.depth -= 1
-            if _no_os_exit.depth == 0:
-                os._exit = _no_os_exit.real
-
-    depth = 0
-    real = os._exit
+            _loading.discard(threading.get_ident())
+            if not _loading:
+                os._exit = _real_exit
 
 
-def _raise_exit(status=0):
-    raise _ExitCalled(status)
+def _exit_unless_loading(status=0):
+    if threading.get_ident() in _loading:
+        raise _ExitCalled(status)
+    _real_exit(status)
 
 
 def _short(path: str, limit: int = 120) -> str:

@@ -165,6 +165,16 @@ def test_os_exit_in_a_scene_is_an_error_and_os_exit_comes_back(tmp_path):
     assert os._exit is real
 
 
+def test_os_exit_elsewhere_still_exits_while_a_hung_scene_is_left_behind(tmp_path):
+    (tmp_path / "hangs.py").write_text("import time\nwhile True:\n    time.sleep(0.05)\n")
+    script = ("import os, sys\nfrom sdfray.loader import load_scene\n"
+              "try:\n    load_scene(sys.argv[1], timeout=0.3)\nexcept Exception as e:\n"
+              "    print(e)\nos._exit(7)\n")
+    res = subprocess.run([sys.executable, "-c", script, str(tmp_path / "hangs.py")],
+                         capture_output=True, text=True, timeout=60)
+    assert res.returncode == 7 and "still loading" in res.stdout
+
+
 def test_a_scene_that_hangs_exits_2_from_the_command(tmp_path):
     scene = tmp_path / "hangs.py"
     scene.write_text("import threading\nthreading.Event().wait()\n")

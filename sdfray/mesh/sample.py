@@ -174,23 +174,19 @@ class Sampler:
         reach = grid.voxel * sub * math.sqrt(3.0) / 2.0
         active = np.abs(d) <= reach * (1 + 1e-4) + grid.voxel * 1e-3
         fill = np.where(d < 0, -grid.voxel, grid.voxel).astype(F32).reshape(n, k, k, k)
-        part = np.minimum(np.arange(s) // sub, k - 1)    # the sub-brick of each corner
-        out = fill[:, part[:, None, None], part[None, :, None], part[None, None, :]]
+        out = _expand(fill, sub)
         b, j = np.nonzero(active)
         if len(b):
-            values = self.samples(grid, firsts[b, j], sub + 1).reshape(len(b), -1)
-            at = np.indices((sub + 1,) * 3).reshape(3, -1)                # (3, (sub+1)^3)
-            corner = first[j][:, :, None] + at[None]                     # (M, 3, (sub+1)^3)
-            out[b[:, None], corner[:, 0], corner[:, 1], corner[:, 2]] = values
-        # a corner on a sub-brick's face belongs to both sides: near if either was sampled
-        c = np.arange(s)
-        below = np.where((c % sub == 0) & (c > 0), c // sub - 1, part)
-        act = active.reshape(n, k, k, k)
-        near = np.zeros((n, s, s, s), bool)
-        for ix in (part, below):
-            for iy in (part, below):
-                for iz in (part, below):
-                    near |= act[:, ix[:, None, None], iy[None, :, None], iz[None, None, :]]
+            values = self.samples(grid, firsts[b, j], sub + 1)
+            for bi, (x, y, z), v in zip(b, first[j], values):   # slices: cheap, no index arrays
+                out[bi, x : x + sub + 1, y : y + sub + 1, z : z + sub + 1] = v
+        # a corner is near when a cell it belongs to is in a sampled sub-brick
+        near = _expand(active.reshape(n, k, k, k), sub)
+        for axis in (1, 2, 3):
+            front = [slice(None)] * 4
+            back = [slice(None)] * 4
+            front[axis], back[axis] = slice(1, None), slice(None, -1)
+            near[tuple(front)] |= near[tuple(back)].copy()
         return out, near
 
     def samples(self, grid: Grid, origins: np.ndarray, side: int) -> np.ndarray:
@@ -244,6 +240,21 @@ class Sampler:
                 src.release()
                 dst.release()
         return out.reshape(n, s, s, s)
+
+
+def _expand(per_sub: np.ndarray, sub: int) -> np.ndarray:
+    """(N, k, k, k) values of sub-bricks -> (N, S, S, S) at their corners, S = k * sub + 1:
+    each corner takes its sub-brick's value (the last layer the last sub-brick's)."""
+    n, k = per_sub.shape[0], per_sub.shape[1]
+    s = k * sub + 1
+    out = np.empty((n, s, s, s), per_sub.dtype)
+    inner = np.broadcast_to(per_sub[:, :, None, :, None, :, None],
+                            (n, k, sub, k, sub, k, sub)).reshape(n, s - 1, s - 1, s - 1)
+    out[:, :-1, :-1, :-1] = inner
+    out[:, -1, :-1, :-1] = inner[:, -1]
+    out[:, :, -1, :-1] = out[:, :, -2, :-1]
+    out[:, :, :, -1] = out[:, :, :, -2]
+    return out
 
 
 def active_bricks(sampler: Sampler, grid: Grid) -> np.ndarray:

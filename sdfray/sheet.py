@@ -317,6 +317,9 @@ def _view_detail(scene: Scene, view: str, n_materials: int) -> str:
         return f"1 − exp(−{fog.density:g}·distance)"
     if view == "material":
         return f"{n_materials} materials, a colour each"
+    if view == "slice":
+        return (f"distance on {'xyz'[sh.slice_axis]} = {sh.slice_offset:g}, a line every "
+                f"{sh.slice_spacing:g}")
     return ""
 
 

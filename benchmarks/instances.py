@@ -6,13 +6,17 @@
 The scene is a sphere field over a floor with one point light and every technique of the
 chapter on (normals, diffuse, specular, soft shadows, AO, fog), at constant density: the spheres
 fill the same slab whatever N is, their radius shrinking as N^(-1/3).
-  pruned   sdfray's instances: the BVH in two textures, searched per distance evaluation
-  brute    the same textures, every copy visited (no pruning): the shader's search replaced
-           by a loop over all slots
-  inline   today's expression path: a union of N translated spheres (only where it compiles
-           in reasonable time)
+  pruned   sdfray's instances: the uniform grid of candidate lists (sdfray/grid.py), one cell's
+           list visited per distance evaluation
+  bvh      the BVH that instance sets used before the grid (benchmarks/instances_bvh.py),
+           searched per distance evaluation
+  brute    the same data texture, every copy visited (no pruning)
+  inline   the expression path: a union of N translated spheres (only where it compiles in
+           reasonable time)
 Frame time is the median GPU time of the compute shader (GL timer queries on NVIDIA, the wall
-clock around glFinish on llvmpipe); compile time is the wall time of the first build and draw.
+clock around glFinish on llvmpipe); compile time is the wall time of the first build and draw;
+build is the grid's (or the BVH's) build and the lowering. PSNR is each peer's picture against
+the pruned one.
 Writes benchmarks/results/<machine>-instances.{json,md}, and a plot in docs/images/ where
 matplotlib is installed.
 """
@@ -33,6 +37,8 @@ import sdfray as sr
 from sdfray import codegen
 from sdfray.bench import time_gl
 from sdfray.render.gl import GLRenderer
+
+from . import instances_bvh
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results"
@@ -57,10 +63,8 @@ def scene_of(tree) -> sr.Scene:
 
 BRUTE_SEARCH = """vec2 sceneInstances0(vec3 p) {
     vec2 best = vec2(1e30, 0.0);
-    int slots = (1 << u_inst0Levels) * INST_LEAF;
-    for (int slot = ZERO; slot < slots; slot++) {
+    for (int slot = ZERO; slot < BRUTE_COUNT; slot++) {
         vec4 a = fetchTexel(u_inst0Data, 2 * slot);
-        if (a.w == 0.0) continue;
         vec4 b = fetchTexel(u_inst0Data, 2 * slot + 1);
         vec2 d = instanceShape0(instanceLocal(a, b, p));
         float dist = max(d.x * a.w, length(p - a.xyz) - a.w * u_inst0Radius);
@@ -71,29 +75,33 @@ BRUTE_SEARCH = """vec2 sceneInstances0(vec3 p) {
 """
 
 
-def brute(compiled: codegen.CompiledScene) -> codegen.CompiledScene:
-    """The same scene with the BVH search replaced by a visit of every slot."""
-    glsl = re.sub(r"vec2 sceneInstances0\(vec3 p\) \{.*?\n\}\n", BRUTE_SEARCH, compiled.glsl,
+def brute(compiled: codegen.CompiledScene, n: int) -> codegen.CompiledScene:
+    """The same scene with the grid's search replaced by a visit of every slot."""
+    search = f"const int BRUTE_COUNT = {n};\n" + BRUTE_SEARCH
+    glsl = re.sub(r"vec2 sceneInstances0\(vec3 p\) \{.*?\n\}\n", search, compiled.glsl,
                   count=1, flags=re.S)  # fmt: skip
     assert glsl != compiled.glsl
     return codegen.CompiledScene(glsl, compiled.materials, compiled.params, compiled.program)
 
 
-def measure(r: GLRenderer, scene, compiled, size, repeats) -> dict:
+def measure(r: GLRenderer, scene, compiled, size, repeats, bvh=None) -> dict:
     w, h = size
     t0 = time.perf_counter()
     frame = r.prepare(scene, w, h, mode="compute", compiled=compiled)
+    textures = [] if bvh is None else instances_bvh.bind(r, frame.prog, bvh)
     frame.draw(0)
     r.ctx.finish()
     compile_s = time.perf_counter() - t0
     times = [time_gl(r.ctx, lambda: frame.draw(0)) for _ in range(repeats)]
     # a frame of several seconds can make the driver's timer query read 0: no number then
     ms = statistics.median(times) if min(times) > 0 else None
-    return {"ms": ms, "compile_s": compile_s,
-            "image": frame.read(0)[:, :, :3].copy()}  # fmt: skip
+    image = frame.read(0)[:, :, :3].copy()
+    for t in textures:
+        t.release()
+    return {"ms": ms, "compile_s": compile_s, "image": image}
 
 
-def run(ns, size, inline_max, brute_max, repeats) -> dict:
+def run(ns, size, inline_max, brute_max, bvh_max, repeats) -> dict:
     r = GLRenderer.shared()
     out = {"renderer": r.info["renderer"], "version": r.info["version"], "size": list(size),
            "runs": []}  # fmt: skip
@@ -104,20 +112,31 @@ def run(ns, size, inline_max, brute_max, repeats) -> dict:
         scene = scene_of(sr.spheres(pos, rad, inline=False))  # the data path, whatever N
         compiled = codegen.compile_sdf(scene.sdf)
         build_s = time.perf_counter() - t0
-        peers = {"pruned": (scene, compiled)}
+        (grid,) = [s.grid for s in compiled.program.instances]
+        peers = {"pruned": (scene, compiled, None)}
+        bvh_build = None
+        if n <= bvh_max:
+            t0 = time.perf_counter()
+            tree = instances_bvh.build_bvh(grid.positions, grid.scales, 1.0)
+            bvh_build = time.perf_counter() - t0
+            peers["bvh"] = (scene, instances_bvh.compiled_with_bvh(compiled), tree)
         if n <= brute_max:
-            peers["brute"] = (scene, brute(compiled))
+            peers["brute"] = (scene, brute(compiled, n), None)
         if n <= inline_max:
             tree = sr.union(*[sr.sphere(float(rr)).translate(tuple(map(float, p)))
                               for p, rr in zip(pos, rad)]) if n > 1 else sr.sphere(float(rad[0]))
             inline = scene_of(tree)
-            peers["inline"] = (inline, codegen.compile_sdf(inline.sdf))
+            peers["inline"] = (inline, codegen.compile_sdf(inline.sdf), None)
         images = {}
-        for peer, (s, c) in peers.items():
-            m = measure(r, s, c, size, repeats)
+        for peer, (s, c, tree) in peers.items():
+            m = measure(r, s, c, size, repeats, tree)
             images[peer] = m.pop("image")
             row = {"n": n, "peer": peer, **m,
-                   "scene_build_s": build_s if peer != "inline" else None}
+                   "scene_build_s": {"pruned": build_s, "bvh": bvh_build}.get(peer)}
+            if peer == "pruned":
+                row["grid"] = {"dims": list(grid.dims), "cell": grid.cell,
+                               "margin": grid.margin, "entries": int(grid.count.sum()),
+                               "longest": int(grid.count.max())}  # fmt: skip
             if peer != "pruned":
                 row["psnr_vs_pruned"] = _psnr(images["pruned"], images[peer])
             out["runs"].append(row)
@@ -139,12 +158,13 @@ def table(results) -> str:
     lines = [f"# Instances: {results['renderer']}", "",
              f"{results['version']}; {results['size'][0]}x{results['size'][1]}, sphere field, "
              "all six techniques on; ms of GPU time per frame (compile s)", "",
-             "| N | pruned | brute force | inline | BVH build + lowering |",
-             "|---|---|---|---|---|"]
+             "| N | pruned (grid) | BVH | brute force | inline | grid build + lowering | "
+             "BVH build | PSNR of inline against pruned |",
+             "|---|---|---|---|---|---|---|---|"]
     by = {(x["n"], x["peer"]): x for x in results["runs"]}
     for n in sorted({x["n"] for x in results["runs"]}):
         cells = []
-        for peer in ("pruned", "brute", "inline"):
+        for peer in ("pruned", "bvh", "brute", "inline"):
             x = by.get((n, peer))
             if x is None:
                 cells.append("–")
@@ -152,6 +172,10 @@ def table(results) -> str:
                 ms = "timer failed" if x["ms"] is None else f"{x['ms']:.2f}"
                 cells.append(f"{ms} ({x['compile_s']:.2f} s)")
         cells.append(f"{by[(n, 'pruned')]['scene_build_s'] * 1e3:.0f} ms")
+        bvh = by.get((n, "bvh"))
+        cells.append("–" if bvh is None else f"{bvh['scene_build_s'] * 1e3:.0f} ms")
+        inline = by.get((n, "inline"))
+        cells.append("–" if inline is None else f"{inline['psnr_vs_pruned']:.1f} dB")
         lines.append(f"| {n:,} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -165,7 +189,7 @@ def plot(results, name) -> None:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
-    for peer in ("pruned", "brute", "inline"):
+    for peer in ("pruned", "bvh", "brute", "inline"):
         pts = [(x["n"], x["ms"], x["compile_s"]) for x in results["runs"]
                if x["peer"] == peer and x["ms"] is not None]  # fmt: skip
         if pts:
@@ -186,8 +210,11 @@ def plot(results, name) -> None:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cpu", action="store_true", help="llvmpipe sizes: 640x360, N <= 10^4")
-    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--cpu", action="store_true",
+                    help="llvmpipe sizes: 640x360, N <= 10^4 (BVH <= 10^3, brute and inline "
+                         "<= 100)")
+    ap.add_argument("--repeats", type=int, default=None,
+                    help="frames timed per cell (default 5 on a GPU, 2 with --cpu)")
     ap.add_argument("--report", metavar="JSON", help="rewrite the table and plot of a results file")
     args = ap.parse_args(argv)
     if args.report:
@@ -198,10 +225,11 @@ def main(argv=None) -> int:
         print(table(results))
         return 0
     if args.cpu:
-        results = run([10, 100, 1000, 10_000], (640, 360), 100, 1000, args.repeats)
+        results = run([10, 100, 1000, 10_000], (640, 360), 100, 100, 1000,
+                      args.repeats or 2)  # fmt: skip
     else:
         results = run([10, 100, 1000, 10_000, 100_000, 1_000_000], (1920, 1080), 1000, 10_000,
-                      args.repeats)  # fmt: skip
+                      1_000_000, args.repeats or 5)  # fmt: skip
     name = re.sub(r"[^a-z0-9]+", "-", results["renderer"].lower().split("/")[0]).strip("-")
     if "llvmpipe" in name:
         name = "cpu-llvmpipe-2core"

@@ -17,7 +17,7 @@ from importlib import resources
 
 import jinja2
 
-from .bvh import LEAF_SIZE, TEXTURE_SHIFT
+from .grid import CHUNK, TEXTURE_SHIFT
 from .program import Algebra, Function, Program, Slot, Step, check_shader_budget, lower
 from .scene.custom import glsl_of as custom_glsl
 from .scene.errors import SceneError
@@ -84,85 +84,46 @@ def _statements(step: Step, algebra: Algebra) -> list[str]:
 
 
 INSTANCE_SEARCH = """\
-// the slot that was nearest at the last evaluation: a ray moves a little between two, so its
-// leaf is searched first and gives a close bound (a hint only: the search stays complete)
-int inst{j}Hint = -1;
-
 vec2 sceneInstances{j}(vec3 p) {{
-    // the nearest copy: depth first through the BVH, nearer child first, skipping nodes
-    // farther than the best so far (each copy counts at least its bounding ball's distance).
-    // No stack: the tree is complete and in heap order, so one bit per level (farSide: the
-    // far child there is searched, or need not be) says where to go back to. Starting at the
-    // hint's leaf, going back up visits every sibling subtree on its way to the root: the
-    // whole tree.
-    vec2 best = vec2(1e30, 0.0);
-    int bestSlot = -1;
-    int n = 0;
-    int level = 0;
-    int farSide = 0;
-    float nodeDist = -1.0;  // the hint's leaf is searched whatever its distance
-    if (inst{j}Hint >= 0 && u_inst{j}Levels > 0) {{
-        level = u_inst{j}Levels;
-        n = (1 << level) - 1 + inst{j}Hint / INST_LEAF;
+    // the nearest copy: p's cell of the grid, then its candidates (sdfray/grid.py says why
+    // the result is a lower bound everywhere and exact below the cell's bound). Outside the
+    // grid's box, a coarse outer grid's (its cells follow); outside that every copy is at least
+    // its padding farther than its box.
+    int c;
+    if (boxDistance(p, u_inst{j}Lo, u_inst{j}Hi) <= 0.0) {{
+        c = gridCell(p, u_inst{j}Lo, u_inst{j}Cell, u_inst{j}Dims);
     }} else {{
-        nodeDist = nodeDistance(u_inst{j}Nodes, 0, p);
+        float outside = boxDistance(p, u_inst{j}OuterLo, u_inst{j}OuterHi);
+        if (outside > 0.0) return vec2(outside + u_inst{j}OuterPad, 0.0);
+        c = u_inst{j}OuterFirst + gridCell(p, u_inst{j}OuterLo, u_inst{j}OuterCell,
+                                           u_inst{j}OuterDims);
     }}
-    // two loops, so that the costly leaf search runs once per leaf reached, not once per
-    // node visited (lanes that run in step, on a GPU and in llvmpipe, wait less)
-    while (true) {{
-        bool leaf = false;
-        while (true) {{  // to the next leaf worth searching, or to the end of the tree
-            // a box holding p stays open while p is inside a copy: a deeper one may be in it
-            bool open = nodeDist < best.x || nodeDist <= 0.0;
-            if (open && level == u_inst{j}Levels) {{
-                leaf = true;
-                break;
-            }}
-            if (open) {{  // down to the nearer child; a far child already too far stays shut
-                int c = 2 * n + 1;
-                float da = nodeDistance(u_inst{j}Nodes, c, p);
-                float db = nodeDistance(u_inst{j}Nodes, c + 1, p);
-                bool right = db < da;
-                float far = right ? da : db;
-                n = right ? c + 1 : c;
-                nodeDist = right ? db : da;
-                if (!(far < best.x || far <= 0.0)) farSide |= 1 << level;
-                level++;
-                continue;
-            }}
-            while (level > 0 && (farSide & (1 << (level - 1))) != 0) {{  // up past finished
-                farSide &= ~(1 << (level - 1));
-                n = (n - 1) / 2;
-                level--;
-            }}
-            if (level == 0) break;
-            farSide |= 1 << (level - 1);
-            n = (n & 1) == 1 ? n + 1 : n - 1;  // the sibling (left children are odd)
-            nodeDist = nodeDistance(u_inst{j}Nodes, n, p);
-        }}
-        if (!leaf) break;
-        int base = (n - ((1 << level) - 1)) * INST_LEAF;
-        // a constant bound: unrolled, so Mesa's llvmpipe does not count these iterations
+    ivec4 cell = fetchCell(u_inst{j}Cells, c);
+    vec2 best = vec2(intBitsToFloat(cell.z), 0.0);  // every copy not listed is this far
+    int bestSlot = 1 << 30;  // ties: the lower slot, whatever order the lists keep
+    int end = cell.x + cell.y;
+    for (int base = cell.x; base < end; base += INST_CHUNK) {{
+        // a constant bound: unrolled, so Mesa's llvmpipe counts one iteration per chunk
         // against its cap on loop iterations per outermost loop (65535)
-        for (int k = 0; k < INST_LEAF; k++) {{
-            int slot = base + k;
-            vec4 a = fetchTexel(u_inst{j}Data, 2 * slot);  // no break: the loads overlap
-            float ball = length(p - a.xyz) - a.w * u_inst{j}Radius;
-            // a copy counts at least its ball's distance: one beyond the best cannot win
-            // (scale 0 marks an empty slot)
-            if (a.w > 0.0 && ball <= best.x) {{
-                vec4 b = fetchTexel(u_inst{j}Data, 2 * slot + 1);
-                vec2 d = instanceShape{j}(instanceLocal(a, b, p));
-                float dist = max(d.x * a.w, ball);
-                if (dist < best.x || (dist == best.x && slot < bestSlot)) {{
-                    best = vec2(dist, b.w < 0.0 ? d.y : b.w);
-                    bestSlot = slot;
+        for (int k = 0; k < INST_CHUNK; k++) {{
+            int e = base + k;
+            if (e < end) {{
+                int slot = fetchCandidate(u_inst{j}List, e);
+                vec4 a = fetchTexel(u_inst{j}Data, 2 * slot);
+                float ball = length(p - a.xyz) - a.w * u_inst{j}Radius;
+                // a copy counts at least its ball's distance: one beyond the best cannot win
+                if (ball <= best.x) {{
+                    vec4 b = fetchTexel(u_inst{j}Data, 2 * slot + 1);
+                    vec2 d = instanceShape{j}(instanceLocal(a, b, p));
+                    float dist = max(d.x * a.w, ball);
+                    if (dist < best.x || (dist == best.x && slot < bestSlot)) {{
+                        best = vec2(dist, b.w < 0.0 ? d.y : b.w);
+                        bestSlot = slot;
+                    }}
                 }}
             }}
         }}
-        nodeDist = 1e30;  // searched: the inner loop goes on from here
     }}
-    inst{j}Hint = bestSlot;
     return best;
 }}
 """
@@ -176,10 +137,20 @@ def _instance_sets_glsl(program: Program) -> str:
     for s in program.instances:
         j = s.index
         out.append(
-            f"uniform sampler2D u_inst{j}Data;   // instance set {j}: 2 texels per slot\n"
-            f"uniform sampler2D u_inst{j}Nodes;  // its BVH: 2 texels per node\n"
-            f"uniform int u_inst{j}Levels;       // depth of the BVH's leaves\n"
-            f"uniform float u_inst{j}Radius;     // a ball this large holds the shape\n\n"
+            f"uniform sampler2D u_inst{j}Data;    // instance set {j}: 2 texels per slot\n"
+            f"uniform isampler2D u_inst{j}Cells;  // its grid: a texel per cell\n"
+            f"uniform isampler2D u_inst{j}List;   // the cells' candidate slots\n"
+            f"uniform vec3 u_inst{j}Lo;           // the grid's box\n"
+            f"uniform vec3 u_inst{j}Hi;\n"
+            f"uniform ivec3 u_inst{j}Dims;        // cells along x, y, z\n"
+            f"uniform float u_inst{j}Cell;        // a cell's edge\n"
+            f"uniform vec3 u_inst{j}OuterLo;      // the outer grid's box, shape, cell size\n"
+            f"uniform vec3 u_inst{j}OuterHi;\n"
+            f"uniform ivec3 u_inst{j}OuterDims;\n"
+            f"uniform float u_inst{j}OuterCell;\n"
+            f"uniform float u_inst{j}OuterPad;    // how far every copy is inside its box\n"
+            f"uniform int u_inst{j}OuterFirst;    // its first cell in the cells texture\n"
+            f"uniform float u_inst{j}Radius;      // a ball this large holds the shape\n\n"
             f"vec2 instanceShape{j}(vec3 p) {{\n{_body(s.shape)}}}\n\n"
             + INSTANCE_SEARCH.format(j=j) + "\n")
     return "".join(out)
@@ -231,7 +202,7 @@ def compile_sdf(sdf: SDF) -> CompiledScene:
 # ---- composing whole shaders from the library files --------------------------------------
 
 LIBRARY = ("conventions", "settings", "uniforms", "primitives", "operators", "shapes2d",
-           "instances", "{scene}", "march", "shading", "montecarlo", "views")
+           "instances", "{scene}", "march", "shading", "montecarlo", "views", "antialias")
 ENTRIES = {"compute": ("430", "main_compute"), "fragment": ("430", "main_fragment"),
            "webgl": ("300 es", "main_fragment"), "points": ("430", "main_points"),
            "bricks": ("430", "main_bricks"), "reference": ("430", "main_reference")}
@@ -309,7 +280,7 @@ def settings_glsl() -> str:
     VIEW_<NAME> per view mode, and a uniform per declared knob (its setting path as comment)."""
     lines = ["// generated by sdfray.codegen from the declared settings, toggles and view modes",
              f"#define MAX_LIGHTS {MAX_LIGHTS}",
-             f"#define INST_LEAF {LEAF_SIZE}",  # instances per BVH leaf (sdfray/bvh.py)
+             f"#define INST_CHUNK {CHUNK}",  # candidates per unrolled loop (sdfray/grid.py)
              f"#define INST_TEXTURE_SHIFT {TEXTURE_SHIFT}"]  # instance textures: 2^n wide
     lines += [f"#define FEATURE_{name.upper()} {bit}"
               for name, bit in feature_bits(Shading).items()]
@@ -374,11 +345,17 @@ def require_no_instances(compiled: CompiledScene, what: str) -> None:
 
 
 def instance_uniforms(program: Program) -> dict:
-    """Each instance set's uniforms: its two textures' units (2j and 2j + 1; the runtime binds
-    the textures there), the depth of its BVH and its shape's radius."""
+    """Each instance set's uniforms: its three textures' units (3j, 3j + 1, 3j + 2; the runtime
+    binds the textures there), its grid's box, shape and cell size, and its shape's radius."""
     u = {}
     for s in program.instances:
-        j = s.index
-        u.update({f"u_inst{j}Data": 2 * j, f"u_inst{j}Nodes": 2 * j + 1,
-                  f"u_inst{j}Levels": s.bvh.levels, f"u_inst{j}Radius": s.radius})
+        j, g = s.index, s.grid
+        u.update({f"u_inst{j}Data": 3 * j, f"u_inst{j}Cells": 3 * j + 1,
+                  f"u_inst{j}List": 3 * j + 2, f"u_inst{j}Lo": tuple(map(float, g.lo)),
+                  f"u_inst{j}Hi": tuple(map(float, g.hi)), f"u_inst{j}Dims": g.dims,
+                  f"u_inst{j}Cell": g.cell, f"u_inst{j}OuterLo": tuple(map(float, g.outer_lo)),
+                  f"u_inst{j}OuterHi": tuple(map(float, g.outer_hi)),
+                  f"u_inst{j}OuterDims": g.outer_dims, f"u_inst{j}OuterCell": g.outer_cell,
+                  f"u_inst{j}OuterPad": g.outer_pad, f"u_inst{j}OuterFirst": g.outer_first,
+                  f"u_inst{j}Radius": s.radius})
     return u

@@ -19,7 +19,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .bvh import BVH, build_bvh
+from .grid import Grid, build_grid
 from .scene.errors import SceneError
 from .scene.material import DEFAULT_MATERIAL, Material
 from .scene.params import Param
@@ -91,12 +91,12 @@ class Function:
 @dataclass(frozen=True, eq=False)
 class InstanceSet:
     """The copies of one instances node: the shape (in its own frame, as a Function of the vec2
-    algebra) and the BVH that places them, which is data (textures), not code."""
+    algebra) and the grid that places them, which is data (textures), not code."""
 
     index: int          # j of sceneInstances<j>, instanceShape<j>, u_inst<j>...
     shape: Function
     radius: float       # a ball of this radius about the shape's origin holds it
-    bvh: BVH
+    grid: Grid
 
 
 @dataclass(frozen=True)
@@ -358,8 +358,9 @@ class _Lowering:
 
     def instances(self, node: SDF, p: Slot, mat_id: int) -> Slot:
         """The copied shape becomes a Function of its own (lowered with this material table);
-        the copies' arrays become a BVH; per-instance colours become materials. A few copies
-        are faster written out as an ordinary union (measured: README "Large scenes")."""
+        the copies' arrays become a grid of candidate lists; per-instance colours become
+        materials. A few copies are faster written out as an ordinary union (measured: README
+        "Large scenes")."""
         data = node.args["data"]
         inline = node.args.get("inline")
         if inline or (inline is None and len(data) <= INLINE_INSTANCES):
@@ -380,7 +381,10 @@ class _Lowering:
             ids = np.asarray(table, np.float32)[inverse.reshape(-1)]
             used = set(table)
         self.instance_materials |= frozenset(used)
-        bvh = build_bvh(data.positions, data.scales, node.args["radius"], data.rotations, ids)
+        copied = node.children[0]  # a sphere filling its ball (sr.spheres): lists are pruned
+        solid = copied.op == "sphere" and copied.args["radius"] == node.args["radius"]
+        grid = build_grid(data.positions, data.scales, node.args["radius"], data.rotations, ids,
+                          solid=solid)
         j = len(self.instance_sets)
-        self.instance_sets.append(InstanceSet(j, shape, node.args["radius"], bvh))
+        self.instance_sets.append(InstanceSet(j, shape, node.args["radius"], grid))
         return self.step("instances", f"sceneInstances{j}", [p], "d")

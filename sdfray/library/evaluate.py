@@ -107,14 +107,17 @@ def _surface_of_vec2(g: Globals, d) -> Surface:
 
 
 def _instance_sets(program, g: Globals) -> dict[str, Callable]:
-    """sceneInstances<j> of each instance set: the search over its BVH's textures."""
+    """sceneInstances<j> of each instance set: its grid's textures and uniforms."""
     out = {}
     for s in program.instances:
-        data, nodes = s.bvh.textures()
-        shape = _executable(s.shape, g)
-        out[f"sceneInstances{s.index}"] = (
-            lambda p, data=data, nodes=nodes, s=s, shape=shape: nearestInstance(
-                p, data, nodes, s.bvh.levels, s.radius, shape))
+        data, cells, candidates = s.grid.textures()
+        j, shape = s.index, _executable(s.shape, g)
+        box = tuple(getattr(g, f"u_inst{j}{name}") for name in (
+            "Lo", "Hi", "Dims", "Cell", "OuterLo", "OuterHi", "OuterDims", "OuterCell",
+            "OuterPad", "OuterFirst"))  # fmt: skip
+        out[f"sceneInstances{j}"] = (
+            lambda p, data=data, cells=cells, candidates=candidates, box=box, s=s, shape=shape:
+            nearestInstance(p, data, cells, candidates, *box, s.radius, shape))
     return out
 
 

@@ -1,14 +1,20 @@
 // sdfray GLSL shading library -- instanced shapes
 //
-// The copies of an instances node are data: two RGBA float textures per set (layout in
-// sdfray/bvh.py), read with texelFetch, so the shader is the same for ten copies or a million.
-//   data  texel 2i = (position, scale), texel 2i+1 = (rotation quaternion xyz, material id)
-//         for slot i in leaf order; scale 0 marks an empty slot; material -1 = the shape's own
-//   nodes texel 2n = box min, texel 2n+1 = box max of BVH node n (heap order: children 2n+1,
-//         2n+2; leaves from 2^levels - 1)
-// codegen writes sceneInstances<j>(p) for each set: a depth-first search of its BVH with these
-// helpers, nearer child first, skipping nodes farther than the best distance so far.
+// The copies of an instances node are data: three textures per set (layout and the argument
+// for exactness in sdfray/grid.py), read with texelFetch, so the shader is the same for ten
+// copies or a million.
+//   data   RGBA32F: texel 2i = (position, scale), texel 2i+1 = (rotation quaternion xyz,
+//          material id) of slot i; material -1 = the shape's own
+//   cells  RGBA32I: cell x + nx * (y + ny * z) of a uniform grid = (start, count,
+//          floatBitsToInt(bound), 0): its candidates are list[start .. start + count - 1], and
+//          every copy not listed is at least `bound` from every point of the cell
+//   list   R32I: the candidates' slots, one cell after another
+// codegen writes sceneInstances<j>(p) for each set: the cell of p, then the nearest of its
+// candidates, starting from the cell's bound.
 // NumPy twins: instances.py beside this file.
+
+// GLSL ES has no default precision for integer samplers (GLSL 4.30 accepts and ignores this)
+precision highp isampler2D;
 
 // The texel of entry i of a texture filled row by row, 2^INST_TEXTURE_SHIFT texels a row.
 ivec2 texelOf(int i) {
@@ -19,13 +25,24 @@ vec4 fetchTexel(sampler2D t, int i) {
     return texelFetch(t, texelOf(i), 0);
 }
 
+ivec4 fetchCell(isampler2D t, int i) {
+    return texelFetch(t, texelOf(i), 0);
+}
+
+int fetchCandidate(isampler2D t, int i) {
+    return texelFetch(t, texelOf(i), 0).x;
+}
+
+// The cell of a grid with corner lo, cells of edge h and dims cells that holds p (p is in the
+// grid's box; the clamp only guards rounding at its faces).
+int gridCell(vec3 p, vec3 lo, float h, ivec3 dims) {
+    ivec3 c = clamp(ivec3(floor((p - lo) / h)), ivec3(0), dims - 1);
+    return c.x + dims.x * (c.y + dims.y * c.z);
+}
+
 // Distance from p to an axis-aligned box (0 inside). Exact.
 float boxDistance(vec3 p, vec3 lo, vec3 hi) {
     return length(max(max(lo - p, p - hi), 0.0));
-}
-
-float nodeDistance(sampler2D nodes, int n, vec3 p) {
-    return boxDistance(p, fetchTexel(nodes, 2 * n).xyz, fetchTexel(nodes, 2 * n + 1).xyz);
 }
 
 // v turned by the unit quaternion q = (x, y, z, w).

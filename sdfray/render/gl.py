@@ -64,7 +64,7 @@ class GLRenderer:
         self._textures: dict[tuple[int, int], object] = {}
         self._framebuffers: dict[tuple[int, int], object] = {}
         self._vaos: dict[int, object] = {}      # id(program) -> empty vertex array
-        self._instance_textures: list[tuple[object, tuple]] = []  # (bvh, textures), newest first
+        self._instance_textures: list[tuple[object, tuple]] = []  # (grid, textures), newest first
 
     @classmethod
     def shared(cls) -> GLRenderer:
@@ -147,22 +147,24 @@ class GLRenderer:
         return Frame(self, prog, mode, tiles)
 
     def bind_instances(self, program) -> None:
-        """Bind each instance set's two data textures to the units its uniforms name (2j and
-        2j + 1). The textures are uploaded once per BVH and kept for the last few."""
+        """Bind each instance set's three textures (data, grid cells, candidate lists) to the
+        units its uniforms name (3j, 3j + 1, 3j + 2). The textures are uploaded once per grid
+        and kept for the last few."""
         for s in program.instances:
-            data, nodes = self._instance_data(s.bvh)
-            data.use(location=2 * s.index)
-            nodes.use(location=2 * s.index + 1)
+            for unit, texture in enumerate(self._instance_data(s.grid)):
+                texture.use(location=3 * s.index + unit)
 
-    def _instance_data(self, bvh) -> tuple:
+    def _instance_data(self, grid) -> tuple:
         for known, textures in self._instance_textures:
-            if known is bvh:
+            if known is grid:
                 return textures
-        textures = tuple(self.ctx.texture((img.shape[1], img.shape[0]), 4, data=img.tobytes(),
-                                          dtype="f4") for img in bvh.textures())  # fmt: skip
+        textures = tuple(
+            self.ctx.texture((img.shape[1], img.shape[0]), img.shape[2], data=img.tobytes(),
+                             dtype="f4" if img.dtype == np.float32 else "i4")
+            for img in grid.textures())  # data RGBA32F, cells RGBA32I, list R32I
         for t in textures:
             t.filter = (self.moderngl.NEAREST, self.moderngl.NEAREST)
-        self._instance_textures.insert(0, (bvh, textures))
+        self._instance_textures.insert(0, (grid, textures))
         for _, old in self._instance_textures[4:]:
             for t in old:
                 t.release()

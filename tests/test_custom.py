@@ -186,3 +186,16 @@ def test_the_composed_webgl_shader_compiles(tmp_path):
     path = tmp_path / "scene.frag"
     path.write_text(source)
     glslang_check(path, "frag")
+
+
+def test_two_shapes_with_one_helper_name_are_refused():
+    def shape(name, k):
+        glsl = (f"float grow(float d) {{ return d - {k}; }}\n"
+                f"float {name}(vec3 p, float r) {{ return grow(length(p) - r); }}")
+        return sr.custom(glsl=glsl, numpy=lambda p, r: np.linalg.norm(p, axis=-1) - r - k,
+                         params={"r": sr.Param(f"r{name}", 0.5)})
+
+    a, b = shape("sdGrowA", 0.1), shape("sdGrowB", 0.2)
+    with pytest.raises(SceneError, match="custom shapes sdGrowA and sdGrowB both define a "
+                                         "function grow; rename one"):
+        codegen.compile_sdf(a | b.translate(x=2))

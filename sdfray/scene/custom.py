@@ -143,6 +143,10 @@ def twins(sdf: SDF) -> dict:
     return {n.args["name"]: twin(n) for n in sdf.walk() if n.op == "custom"}
 
 
+_DEFINITION = re.compile(r"^\s*(?:float|int|bool|void|[ib]?vec[234]|mat[234])\s+(\w+)\s*\(",
+                         re.MULTILINE)
+
+
 def glsl_of(sdf: SDF) -> str:
     """The GLSL of the custom shapes in a tree, each once (two different functions of one name
     are refused: a shader cannot hold both)."""
@@ -153,6 +157,13 @@ def glsl_of(sdf: SDF) -> str:
         old = sources.setdefault(n.args["name"], n.args["glsl"])
         if old != n.args["glsl"]:
             raise SceneError(f"two different custom shapes are named {n.args['name']}")
+    defined: dict[str, str] = {}
+    for name, text in sources.items():
+        for fn in _DEFINITION.findall(re.sub(r"//[^\n]*", "", text)):
+            other = defined.setdefault(fn, name)
+            if other != name:
+                raise SceneError(f"custom shapes {other} and {name} both define a function "
+                                 f"{fn}; rename one")
     return "".join(f"\n// custom shape {name}\n{text.strip()}\n" for name, text in sources.items())
 
 
@@ -327,7 +338,7 @@ class _gl_renderer:
 
 
 def _check_against_gl(node: SDF, where: str) -> None:
-    from ..render.gl import GLUnavailable
+    from ..render.gl import GLUnavailable, ShaderBuildError
     from ..render.points import gl_scene_sdf
     from .scene import Scene
 
@@ -340,6 +351,10 @@ def _check_against_gl(node: SDF, where: str) -> None:
             gl = gl_scene_sdf(scene, p, renderer=renderer)[:, 0].astype(np.float64)
     except GLUnavailable:
         return
+    except ShaderBuildError as e:  # compiled alone but not with the library around it
+        first = next((ln for ln in str(e).splitlines() if "error" in ln.lower()), str(e))
+        raise SceneError(f"its GLSL does not compile with sdfray's library: {first}",
+                         where) from None
     d = _twin_values(node, p, where)
     err = np.abs(gl - d) / (1.0 + np.abs(d))
     worst = int(np.argmax(err))

@@ -20,6 +20,8 @@ reference is the same for any batch size, on GL and in NumPy.
 
 from __future__ import annotations
 
+import io
+
 import numpy as np
 
 from .. import codegen
@@ -246,8 +248,6 @@ def save_reference(path, scene, width: int, height: int, *, samples: int = 4096,
     ext = check_reference_path(path, layers)
     result = monte_carlo(scene, width, height, samples=samples, layers=layers, backend=backend,
                          batch=batch, progress=progress)
-    import io
-
     if ext in PILLOW_FORMATS:
         data = image_bytes(layer_picture(layers[0], result[layers[0]], result["hit"], scene), ext)
     else:

@@ -132,7 +132,8 @@ def run_fogleman(name: str, grid, tmp: Path) -> dict:
             "workers": os.cpu_count()}
 
 
-def run_dense(shape, grid) -> dict:
+def run_dense(shape, grid, tmp: Path) -> dict:
+    import trimesh
     from skimage.measure import marching_cubes
 
     scene = as_scene(shape)
@@ -146,8 +147,11 @@ def run_dense(shape, grid) -> dict:
     t1 = time.perf_counter()
     verts, faces, _, _ = marching_cubes(values, 0.0)
     t2 = time.perf_counter()
-    return {"seconds": t2 - t0, "evaluate_seconds": t1 - t0, "marching_cubes_seconds": t2 - t1,
-            "triangles": int(len(faces)), "samples": int(values.size)}
+    # the same file sdfray writes, by the same writer
+    trimesh.Trimesh(verts, faces, process=False).export(tmp / "dense.stl")
+    t3 = time.perf_counter()
+    return {"seconds": t3 - t0, "evaluate_seconds": t1 - t0, "marching_cubes_seconds": t2 - t1,
+            "write_seconds": t3 - t2, "triangles": int(len(faces)), "samples": int(values.size)}
 
 
 def sampling_rate(res: int) -> dict:
@@ -226,7 +230,8 @@ def report(results: dict) -> str:
               ".stl written, the checks (watertight, manifold, |sdf| at every vertex, "
               "volume) not counted; × = peer's "
               "time / sdfray's. fogleman: save() to .stl with one thread per core on the same "
-              "grid. dense: the grid evaluated by sdfray's NumPy twin, one marching cubes.", ""]
+              "grid. dense: the grid evaluated by sdfray's NumPy twin, one marching cubes, "
+              "the .stl written by the same writer.", ""]
     return "\n".join(lines)
 
 
@@ -282,7 +287,7 @@ def main(argv=None):
                     row["fogleman"] = run_fogleman(name, grid, tmp)
                     print(f"  fogleman {row['fogleman']['seconds']:.2f} s", flush=True)
                 if res <= args.dense_max:
-                    row["dense"] = run_dense(shape, grid)
+                    row["dense"] = run_dense(shape, grid, tmp)
                     print(f"  dense {row['dense']['seconds']:.2f} s", flush=True)
                 results["rows"].append(row)
     results["sampling"] = sampling_rate(max(sizes))

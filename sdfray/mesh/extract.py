@@ -75,7 +75,8 @@ class MarchingCubes:
         # bricks the surface passes through (off_zero counts 0 as outside)
         crossing = np.nonzero((flat.min(axis=1) < 0) & (flat.max(axis=1) >= 0))[0]
         vols = [(values[i], None if near is None else near[i]) for i in crossing]
-        if self.workers > 1 and len(vols) >= 4 * self.workers:
+        # processes pay for themselves past a hundred-odd bricks (forking costs ~0.1 s)
+        if self.workers > 1 and len(vols) >= max(4 * self.workers, 128):
             results = self._parallel(vols)
         else:
             results = _mc_many(vols, self.grid.voxel)

@@ -9,6 +9,7 @@
 // Names:
 //   sdXxx(p, ...)   primitive distance; p comes first; the object is centred on the origin.
 //   opXxx(...)      combination of distances (vec2 = distance, material id) or domain operator.
+//   sdXxx(vec2 p, ...), op2Xxx  2D shapes and their combinations and transforms (shapes2d.glsl).
 //   sceneSDF(p)     generated from the scene tree: vec2(distance, material id).
 //   sceneMaterial(p) generated: the (blended) material at p.
 //   u_xxx           uniforms set by the runtime; prm_xxx user Params.

@@ -238,3 +238,23 @@ def test_a_long_title_is_cut_in_logarithmic_measurements(monkeypatch):
     font, text = sheet.fit_text("W" * 100_000, 20, 600)
     assert text.endswith("…") and real(font, text) <= 600
     assert len(calls) < 40 and max(calls) <= 602   # never the whole 100,000 characters
+
+
+# ---- the command's last lines of defence ---------------------------------------------------
+
+
+@pytest.mark.parametrize("error", [MemoryError, RecursionError])
+def test_out_of_memory_or_stack_anywhere_is_one_line_and_exit_2(error, capsys, monkeypatch):
+    from sdfray import cli
+
+    def boom(args):
+        raise error()
+
+    monkeypatch.setitem(cli.COMMANDS, "info", (cli.configure_info, boom, "info"))
+    code, _, err = run_cli(["info"], capsys)
+    assert code == 2 and error.__name__ in one_line_error(err)
+
+
+def test_a_message_with_line_breaks_is_one_line():
+    e = sr.SceneError("first\nsecond\n\nthird", "scene.py:3")
+    assert str(e) == "scene.py:3: first / second / third"

@@ -28,8 +28,9 @@ system-deps:
 demo: system-deps $(STAMP)
 	$(VENV)/bin/sdfray render -o out.png --size 1280x720
 
+# --dist loadgroup: the tests of one xdist_group (a module that starts a JupyterLab) share a worker
 test: system-deps $(STAMP)
-	$(PY) -m pytest -n 2 --durations=15
+	$(PY) -m pytest -n 2 --dist loadgroup --durations=15
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check sdfray tests benchmarks docs examples

@@ -23,9 +23,12 @@ import sdfray as sr
 from sdfray.notebook.lab import JupyterLab, evaluate, run_code
 from sdfray.scene.errors import SceneError
 
-pytestmark = pytest.mark.gl  # the pictures are compared with headless GL renders
+# the pictures are compared with headless GL renders; one worker runs the module (make test's
+# --dist loadgroup), so one JupyterLab serves it
+pytestmark = [pytest.mark.gl, pytest.mark.xdist_group("jupyterlab")]
 
 W, H = 160, 90
+FRAME = "iframe.sdfray-widget"   # the widget's view (sdfray/viewer/static/widget.js)
 MIN_PSNR = 40.0
 ROOT = Path(__file__).resolve().parent.parent
 CHAPTER = ROOT / "docs" / "notebooks" / "chapter.ipynb"
@@ -92,8 +95,11 @@ class Notebook:
         kernel = lab.open_notebook(self.page, name)
         self.kc = lab.kernel_client(kernel)
         lab.run_all(self.page)
-        handle = self.page.wait_for_selector("iframe.sdfray-widget", timeout=120_000)
-        self.frame = handle.content_frame()
+        self.page.wait_for_function(f"() => window.jupyterapp.shell.currentWidget.node"
+                                    f".querySelector({FRAME!r})", timeout=120_000)
+        handle = self.page.evaluate_handle(f"() => window.jupyterapp.shell.currentWidget.node"
+                                           f".querySelector({FRAME!r})")
+        self.frame = handle.as_element().content_frame()
         self.wait("() => window.sdfrayWidget && window.sdfrayWidget.frames > 0")
         frame_errors = self.frame.evaluate("() => window.sdfray.error")
         assert frame_errors is None, frame_errors
@@ -282,11 +288,10 @@ def test_orbit_drag_reaches_the_kernel(webgl):
     for i in range(1, 6):
         m.move(x + 12 * i, y + 4 * i)
     m.up()
-    deadline = time.monotonic() + 30
-    while webgl.py("w.settings['camera']['position']") == cam0["position"]:
-        assert time.monotonic() < deadline, "the drag never reached the kernel"
-        time.sleep(0.2)
-    cam = webgl.py("w.settings['camera']")
+    page_cam = webgl.js("() => window.sdfray.state().camera")
+    assert page_cam["position"] != cam0["position"]
+    cam = webgl.until_kernel("w.settings['camera']", page_cam)   # (it may pass through others)
+    assert cam == page_cam, "the drag never reached the kernel"
     assert cam["position"][0] < cam0["position"][0]   # dragged right: the camera went left
     assert cam["target"] == cam0["target"]
     assert_matches("orbited", canvas(webgl), reference(camera={"position": cam["position"]}))
@@ -379,6 +384,21 @@ def test_widget_python_side_without_a_browser():
     assert msg["type"] == "frame" and msg["format"] == "png" and msg["view"] == "v1"
     img = np.asarray(Image.open(io.BytesIO(buffers[0])).convert("RGB"))
     assert np.array_equal(img, w.scene.render(W, H))
+    # live_display: a scene or shape ending a cell shows the widget; off, its PNG again
+    from IPython.core.interactiveshell import InteractiveShell
+
+    from sdfray.notebook import live_display
+
+    shell = InteractiveShell.instance()
+    scene = make_scene()
+    assert "image/png" in shell.display_formatter.format(scene)[0]
+    live_display(True, shell=shell, size=(W, H))
+    try:
+        assert shell.display_formatter.format(scene) == ({}, {})   # the widget was published
+        assert shell.display_formatter.format(sr.sphere(1)) == ({}, {})
+    finally:
+        live_display(False, shell=shell)
+    assert "image/png" in shell.display_formatter.format(scene)[0]
     # a bare shape shows with the default camera and light
     assert sr.sphere(1).show().settings["camera"] == sr.Widget(sr.Scene(sr.sphere(1))).settings[
         "camera"]

@@ -72,7 +72,10 @@ class JupyterLab:
         return self.log_path.read_text()
 
     def notebook_url(self, name: str) -> str:
-        return f"{self.url}/lab/tree/{name}?token={self.token}"
+        """The notebook alone in a workspace of its own, reset: JupyterLab would otherwise
+        reopen every notebook that an earlier page of the same workspace had open."""
+        workspace = Path(name).stem.replace(" ", "-") or "sdfray"
+        return f"{self.url}/lab/workspaces/{workspace}/tree/{name}?reset&token={self.token}"
 
     def open_notebook(self, page, name: str, timeout: float = 120_000) -> str:
         """Open `name` (relative to the root) in a Playwright page; wait until its kernel is

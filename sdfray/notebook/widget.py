@@ -21,6 +21,7 @@ import copy
 import io
 import itertools
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -108,7 +109,8 @@ class Widget(anywidget.AnyWidget):
         self._name = name
         self._version = 0
         self._callbacks = []
-        self._replies: dict[int, tuple[dict, list]] = {}
+        self._replies: dict[str, tuple[dict, list]] = {}
+        self._waiting: dict[str, threading.Event] = {}
         self._ids = itertools.count(1)
         self._views = 0
         self._shown_in = None   # the execution count of the cell whose `show` displayed it
@@ -194,12 +196,16 @@ class Widget(anywidget.AnyWidget):
             self.active_renderer = content.get("renderer", "")
         elif kind == "render":
             self._render_frame(content)
-        elif kind == "captured":
-            self._replies[content["id"]] = (content, buffers)
+        elif kind == "captured":   # the first view's answer (each view of the widget answers)
+            done = self._waiting.get(content.get("id"))
+            if done is not None and not done.is_set():
+                self._replies[content["id"]] = (content, buffers)
+                done.set()
 
-    def _render_frame(self, req: dict) -> None:
-        """Server-rendered mode: one frame of the page's state, as JPEG (a preview while the
-        picture is dragged, at half size) or PNG (the sharp frame)."""
+    def _render_frame(self, req: dict) -> np.ndarray | None:
+        """Server-rendered mode: one frame of the page's state, sent to the page as JPEG (a
+        preview while the picture is dragged, at half size) or PNG (the sharp frame); the
+        picture is returned too."""
         from PIL import Image
 
         t0 = time.perf_counter()
@@ -218,7 +224,7 @@ class Widget(anywidget.AnyWidget):
                 scene.set("camera.fov", cam["fov"])
         except SceneError as e:
             self.send({"type": "frame_error", "view": req.get("view"), "message": str(e)})
-            return
+            return None
         w, h = self.size
         final = bool(req.get("final", True))
         if not final:
@@ -233,19 +239,22 @@ class Widget(anywidget.AnyWidget):
         ms = (time.perf_counter() - t0) * 1000.0
         self.send({"type": "frame", "view": req.get("view"), "id": req.get("id"), "format": fmt,
                    "width": w, "height": h, "final": final, "ms": ms}, [buf.getvalue()])
+        return img
 
     # ---- the browser's frame ----------------------------------------------------------------
     def screenshot(self, timeout: float = 60.0) -> np.ndarray:
         """The frame the browser shows now, as uint8 (height, width, 3), row 0 at the top:
-        the page draws the current state at full size and sends its pixels back. Needs the
-        widget shown in a notebook frontend (the kernel waits for the answer, handling the
-        frontend's messages meanwhile)."""
-        rid = next(self._ids)
-        self.send({"type": "capture", "id": rid})
-        content, buffers = self._wait(lambda: self._replies.pop(rid, None), timeout,
-                                      "a screenshot")
+        the page draws its current state at full size and sends the pixels back (in
+        server-rendered mode: the kernel's sharp frame of the page's state). Needs the widget
+        shown in a notebook frontend; the cell waits for the page's answer."""
+        rid = f"sdfray-capture-{next(self._ids)}-{id(self)}"
+        content, buffers = self._ask({"type": "capture", "request": rid}, rid, timeout,
+                                     "a screenshot")
         if content.get("error"):
             raise RuntimeError(f"sdfray widget: the page could not capture: {content['error']}")
+        if "state" in content:   # server-rendered and the sharp frame is not there yet
+            return self._render_frame({**content["state"], "view": content.get("view"),
+                                       "final": True})
         data = bytes(buffers[0])
         if content["format"] == "rgb":
             return np.frombuffer(data, np.uint8).reshape(content["height"], content["width"], 3)
@@ -253,30 +262,45 @@ class Widget(anywidget.AnyWidget):
 
         return np.asarray(Image.open(io.BytesIO(data)).convert("RGB"))
 
-    def _wait(self, answer, timeout: float, what: str):
-        """Handle the frontend's messages until answer() gives something (a cell that waits
-        for the page would otherwise block the very messages it waits for)."""
-        try:
-            from IPython import get_ipython
-            from jupyter_ui_poll import ui_events
-        except ImportError:   # pragma: no cover - both come with the notebook extra
-            get_ipython = None
-        shell = get_ipython() if get_ipython else None
-        if shell is None or not hasattr(shell, "kernel"):
+    def _ask(self, message: dict, rid: str, timeout: float, what: str):
+        """Send the page a request and wait for its answer (content ``id`` = rid).
+
+        A cell that waits blocks the kernel's main shell, where the answer would be handled.
+        ipykernel 7 routes a comm reply by its request id to a subshell (a thread of its own):
+        the answer is handled there while this cell waits. Older kernels: jupyter_ui_poll
+        handles the frontend's messages while waiting."""
+        from IPython import get_ipython
+
+        shell = get_ipython()
+        kernel = getattr(shell, "kernel", None)
+        if kernel is None or self.comm is None:
             raise RuntimeError(f"sdfray widget: {what} needs the widget shown in a notebook "
                                "(no Jupyter kernel here)")
-        deadline = time.monotonic() + timeout
-        with ui_events() as poll:
-            while True:
-                got = answer()
-                if got is not None:
-                    return got
-                if time.monotonic() > deadline:
-                    shown = "" if self._views else " (no view of it has started: display it)"
-                    raise TimeoutError(f"sdfray widget: no answer from the page for {what} "
-                                       f"within {timeout:g} s{shown}")
-                poll(10)
-                time.sleep(0.01)
+        done = threading.Event()
+        self._waiting[rid] = done
+        subshell = _reply_subshell(kernel) if hasattr(self.comm, "_reply_subshell_ids") else None
+        try:
+            if subshell is not None:
+                with self.comm._reply_subshell_lock:
+                    self.comm._reply_subshell_ids[rid] = subshell
+                self.send(message)
+                done.wait(timeout)
+            else:   # pragma: no cover - ipykernel < 7 (the tests run ipykernel 7)
+                from jupyter_ui_poll import ui_events
+
+                self.send(message)
+                deadline = time.monotonic() + timeout
+                with ui_events() as poll:
+                    while not done.is_set() and time.monotonic() < deadline:
+                        poll(10)
+                        time.sleep(0.01)
+        finally:
+            self._waiting.pop(rid, None)
+        if rid not in self._replies:
+            shown = "" if self._views else " (no view of it has started: display it)"
+            raise TimeoutError(f"sdfray widget: no answer from the page for {what} within "
+                               f"{timeout:g} s{shown}")
+        return self._replies.pop(rid)
 
     def _ipython_display_(self) -> None:
         """Display the widget, except once right after `show` displayed it in this cell (a
@@ -288,13 +312,65 @@ class Widget(anywidget.AnyWidget):
         if self._shown_in is not None and self._shown_in == count:
             self._shown_in = None
             return
-        bundle = self._repr_mimebundle_()
-        data, meta = bundle if isinstance(bundle, tuple) else (bundle, {})
+        data, meta = _bundle(self)
         display(data, metadata=meta, raw=True)
 
     def __repr__(self) -> str:
         w, h = self.size
         return f"<sdfray.Widget {self._name} {w}x{h} renderer={self.renderer}>"
+
+
+_SUBSHELLS: dict[int, str | None] = {}   # kernel -> the subshell that takes page answers
+
+
+def _reply_subshell(kernel) -> str | None:
+    """A kernel subshell (ipykernel 7: a thread with its own loop) for answers from the page,
+    created once per kernel on the shell channel's thread (where ipykernel creates them)."""
+    key = id(kernel)
+    if key not in _SUBSHELLS:
+        thread = getattr(kernel, "shell_channel_thread", None)
+        manager = getattr(thread, "manager", None)
+        if manager is None or not hasattr(manager, "_create_subshell"):
+            _SUBSHELLS[key] = None
+        else:
+            made, box = threading.Event(), []
+
+            def create():
+                try:
+                    box.append(manager._create_subshell())
+                finally:
+                    made.set()
+
+            manager._shell_channel_io_loop.add_callback(create)
+            made.wait(10)
+            _SUBSHELLS[key] = box[0] if box else None
+    return _SUBSHELLS[key]
+
+
+def live_display(on: bool = True, shell=None, **options) -> None:
+    """Make a Scene or bare shape that ends a cell show the live widget (``Widget(thing,
+    **options)``) instead of its PNG; ``live_display(False)`` brings the PNG back. The PNG
+    stays the default: it needs no kernel to look at later (a saved notebook, nbconvert)."""
+    from ..scene.sdf import SDF
+
+    if shell is None:
+        from IPython import get_ipython
+
+        shell = get_ipython()
+    if shell is None:
+        raise RuntimeError("sdfray: live_display needs IPython (a notebook or the IPython shell)")
+    formatter = shell.display_formatter.ipython_display_formatter
+    for cls in (Scene, SDF):
+        if on:
+            formatter.for_type(cls, lambda thing: shell.display_pub.publish(
+                *_bundle(Widget(thing, **options))) or True)
+        else:
+            formatter.pop(cls, None)
+
+
+def _bundle(w: Widget) -> tuple[dict, dict]:
+    bundle = w._repr_mimebundle_()
+    return bundle if isinstance(bundle, tuple) else (bundle, {})
 
 
 def show(scene, **kwargs) -> Widget:
@@ -314,4 +390,4 @@ def show(scene, **kwargs) -> Widget:
     return w
 
 
-__all__ = ["Widget", "show", "viewer_page"]
+__all__ = ["Widget", "live_display", "show", "viewer_page"]

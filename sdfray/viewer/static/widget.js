@@ -48,16 +48,17 @@ function render({ model, el }) {
   el.replaceChildren(frame);
 
   // what tests and benchmarks read, on the iframe's window as `sdfrayWidget`
-  const info = { renderer, viewId, startedAt: t0, firstFrameMs: null, frames: 0, serverFrames: 0, lastServerMs: 0 };
+  const info = { renderer, viewId, startedAt: t0, firstFrameMs: null, sharpFrameMs: null, frames: 0, serverFrames: 0, lastServerMs: 0 };
   let api = null;
   let doc = null;
   let loadedVersion = null;
   let pushTimer = 0;
-  const server = { busy: false, pending: false, img: null, last: null, waiters: [], watch: 0 };
+  const server = { busy: false, pending: false, img: null, last: null, watch: 0 };
   let disposed = false;
 
-  function firstFrame() {
+  function firstFrame(sharp) {   // (ms since render() began: what benchmarks/notebook.py reads)
     if (info.firstFrameMs === null) info.firstFrameMs = performance.now() - t0;
+    if (sharp && info.sharpFrameMs === null) info.sharpFrameMs = performance.now() - t0;
   }
 
   // ---- model -> page ------------------------------------------------------------------------
@@ -126,32 +127,32 @@ function render({ model, el }) {
       info.serverFrames += 1;
       info.frames += 1;
       info.lastServerMs = msg.ms;
-      firstFrame();
+      firstFrame(msg.final);
       doc.getElementById('fps').textContent = `kernel: ${msg.ms.toFixed(0)} ms · ${msg.width}×${msg.height} ${msg.format}`;
       server.busy = false;
       if (server.pending) requestServerFrame();
       else if (!msg.final) watchForRest();
-      else for (const f of server.waiters.splice(0)) f();
     };
     img.src = src;
   }
   // the sharp frame of the current state is on screen
-  function serverSettled() {
-    return new Promise((resolve) => {
-      const done = server.last && server.last.final && !server.busy && !server.pending;
-      if (done) resolve(); else { server.waiters.push(resolve); if (!server.busy) requestServerFrame(); }
-    });
-  }
+  const serverSettled = () => server.last && server.last.final && !server.busy && !server.pending;
 
   // ---- screenshots for the kernel -------------------------------------------------------------
+  // (the kernel waits for the answer, so it cannot render meanwhile: in server-rendered mode
+  // without the sharp frame of the current state, the answer is the state, which it renders)
   async function capture(id) {
     try {
       await loaded;
       applyModel();
       if (renderer === 'server') {
-        await serverSettled();
-        const bytes = await server.last.blob.arrayBuffer();
-        model.send({ type: 'captured', id, format: server.last.format }, undefined, [bytes]);
+        if (serverSettled()) {
+          const bytes = await server.last.blob.arrayBuffer();
+          model.send({ type: 'captured', id, format: server.last.format }, undefined, [bytes]);
+        } else {
+          const s = api.state();
+          model.send({ type: 'captured', id, view: viewId, state: { values: s.values, camera: s.camera } });
+        }
       } else {
         const c = api.capture();
         model.send({ type: 'captured', id, format: 'rgb', width: c.width, height: c.height }, undefined, [bytesOf(c.rgb).buffer]);
@@ -162,7 +163,7 @@ function render({ model, el }) {
   }
 
   function onCustom(msg, buffers) {
-    if (msg.type === 'capture') capture(msg.id);
+    if (msg.type === 'capture') capture(msg.request);
     else if (msg.type === 'frame' && msg.view === viewId) showServerFrame(msg, buffers);
     else if (msg.type === 'frame_error' && msg.view === viewId) { server.busy = false; doc.getElementById('fps').textContent = msg.message; }
   }
@@ -187,7 +188,7 @@ function render({ model, el }) {
       server.busy = false;
       server.last = null;
     } else {
-      api.onFrame = () => { info.frames += 1; firstFrame(); };
+      api.onFrame = (f) => { info.frames += 1; firstFrame(f.scale === api.state().scale); };
     }
     api.onChange = onChange;
     applyModel();

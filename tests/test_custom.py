@@ -199,3 +199,45 @@ def test_two_shapes_with_one_helper_name_are_refused():
     with pytest.raises(SceneError, match="custom shapes sdGrowA and sdGrowB both define a "
                                          "function grow; rename one"):
         codegen.compile_sdf(a | b.translate(x=2))
+
+
+# ---- in the browser: WebGL2 runs the custom and 2D shapes' GLSL, and the slice view ----------
+
+BROWSER_SCENE = '''
+import numpy as np
+import sdfray as sr
+
+ball = sr.custom(glsl="""
+float sdBrowserBall(vec3 p, float r) {
+    return length(p) - r;
+}""", numpy=lambda p, r: np.linalg.norm(p, axis=-1) - r, params={"r": 0.6}, radius=2.0)
+star = [(0.7 * r * np.cos(a * np.pi / 5), 0.7 * r * np.sin(a * np.pi / 5))
+        for a, r in zip(range(10), [1.0, 0.45] * 5)]
+scene = sr.Scene(
+    ball.translate(x=-1.0).material(color="#d9772b")
+    | sr.polygon(star).extrude(0.3, twist=40).translate(x=1.0).material(color="#2a9d8f")
+    | sr.plane(y=-0.8).material(color="#b8b4ac"),
+    camera=sr.Camera(position=(0.0, 1.5, 5.0), target=(0.0, 0.0, 0.0)),
+)
+'''
+
+
+def test_the_viewer_draws_custom_and_2d_shapes_and_the_slice_view(browser, tmp_path):
+    from test_viewer_browser import H, Page, W, assert_matches, new_context
+
+    from sdfray.loader import load_scene
+    from sdfray.viewer.server import Viewer, start_in_thread
+
+    path = tmp_path / "custom_scene.py"
+    path.write_text(BROWSER_SCENE)
+    running = start_in_thread(Viewer(str(path)))
+    page = Page(new_context(browser), running.url + f"#size={W}x{H}")
+    try:
+        scene = load_scene(str(path))
+        for view in ("beauty", "slice"):
+            page.js(f"window.sdfray.setValue('view', '{view}')")
+            assert_matches(f"custom_2d_{view}", page.capture(), scene.render(W, H, view=view))
+        assert page.errors == [], page.errors
+    finally:
+        page.close()
+        running.stop()

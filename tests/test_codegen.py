@@ -384,6 +384,7 @@ def test_compose_orders_the_library_and_sets_the_version():
         "shading",
         "montecarlo",
         "views",
+        "antialias",
         "main_compute",
     ]
     assert compiled.glsl in compute

@@ -112,18 +112,22 @@ def _scalar_march(g, ro, rd):
     forward = g.u_camTarget - g.u_camPos
     forward = forward / np.sqrt(np.float32(forward @ forward))
     tmax = F32(g.u_maxDist / max(F32(rd @ forward), F32(1e-3)))
-    t, steps, omega = F32(0.0), 0, F32(g.u_marchRelax)
-    prev_t, prev_h, h = t, F32(0.0), F32(1e20)
+    full = F32(g.u_marchRelax)
+    t, steps, relax = F32(0.0), 0, full
+    omega, prev_t, prev_h, h = relax, t, F32(0.0), F32(1e20)
     for i in range(g.u_maxSteps):
         steps = i + 1
         h = g.sceneSDF((ro + rd * t)[None])[0, 0]
-        if omega > 1.0 and prev_h > 0.0 and (h < g.u_hitEps or prev_h + h < t - prev_t):
-            t, omega = F32(prev_t + prev_h), F32(1.0)
+        if omega > 1.0 and prev_h > 0.0 and prev_h + h < t - prev_t:
+            t, relax = F32(prev_t + prev_h), F32(1.0 + F32(0.5) * (relax - F32(1.0)))
+            omega, prev_h = F32(1.0), F32(0.0)
             continue
         if h < g.u_hitEps:
             return t, steps
         prev_t, prev_h = t, h
         t = F32(t + omega * h)
+        relax = min(full, F32(relax + F32(0.1) * (full - F32(1.0))))
+        omega = relax
         if t > tmax:
             break
     if t <= tmax and h < t * M.pixelAngle(g):
@@ -147,14 +151,15 @@ def _scalar_soft(g, ro, rd, mint, maxt, k):
 
 
 def _scalar_improved(g, ro, rd, mint, maxt, k):
-    """softShadowImproved written out: y = (h^2 - ph^2 + s^2) / (2 s) where the step s <= ph."""
+    """softShadowImproved written out: y = (h^2 - ph^2 + s^2) / (2 s) where the step s <= ph,
+    counted where 0 < y < min(s, h)."""
     res, t, ph, s = F32(1.0), F32(mint), F32(0.0), F32(0.0)
     for _ in range(g.u_shadowSteps):
         h = g.sceneSDF((ro + rd * t)[None])[0, 0]
         if h < g.u_shadowHitEps:
             return F32(0.0)
         y = F32((h * h - ph * ph + s * s) / (F32(2.0) * s)) if 0.0 < s <= ph else F32(0.0)
-        if y * y > h * h:
+        if y <= 0.0 or y >= min(s, h):
             y = F32(0.0)
         d = np.sqrt(F32(h * h - y * y))
         res = min(res, F32(k * d / max(F32(t - y), F32(1e-6))))

@@ -23,10 +23,11 @@ LSB = 1.0 / 255.0
 
 
 def isolated(**toggles) -> sr.Shading:
-    """Linear output and every feature off except those named."""
+    """Linear output, one ray per pixel (each pixel is the value at its centre's ray) and every
+    feature off except those named."""
     kw = {name: False for name in sr.Shading.TOGGLES}
     kw.update(toggles)
-    return sr.Shading(gamma=1.0, **kw)
+    return sr.Shading(gamma=1.0, aa=1, **kw)
 
 
 def value(img) -> np.ndarray:

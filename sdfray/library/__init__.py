@@ -13,7 +13,8 @@ runtimes, the engine of ``Scene.distance`` / ``Scene.material_at``, and the no-G
     shading.glsl      shading.py      getNormal, softShadow, ambientOcclusion, ...
     montecarlo.glsl   montecarlo.py   referenceSums, visibleTo, sampleLight, ...
     views.glsl        views.py        renderPixel, heatRamp, materialColor, errorRamp
-    main_compute.glsl render_reference below: one renderPixel per pixel, RGBA8 output
+    antialias.glsl    antialias.py    renderAA, pixelCone, pixelHasEdge, aaOffset
+    main_compute.glsl render_reference below: one renderAA per pixel, RGBA8 output
 
 How close to GL (Mesa llvmpipe, measured): llvmpipe does not contract a*b+c into an FMA and
 divides exactly, as NumPy does; its RGBA8 store rounds ties to even (``quantize``). What still
@@ -31,6 +32,7 @@ from collections.abc import Callable
 import numpy as np
 
 from . import (
+    antialias,
     evaluate,
     instances,
     march,
@@ -52,7 +54,7 @@ TILE_RAYS = 65536
 
 #: every twin by its GLSL name (functions defined in the twin modules)
 TWINS: dict[str, Callable] = twins_of(uniforms, primitives, operators, shapes2d, instances,
-                                      evaluate, march, shading, montecarlo, views)
+                                      evaluate, march, shading, montecarlo, views, antialias)
 
 
 def quantize(color) -> np.ndarray:
@@ -83,7 +85,7 @@ def render_reference(scene, width: int, height: int, view: str = "beauty",
         px, py = np.meshgrid(xs, ys)
         # row 0 of the image is the top row; fragCoord counts from the bottom as gl_FragCoord
         fragCoord = np.stack([px + 0.5, g.u_resolution[1] - py - 0.5], axis=-1).reshape(-1, 2)
-        color = views.renderPixel(g, fragCoord)
+        color = antialias.renderAA(g, fragCoord)
         stored = color if floats else quantize(color)
         out[y0 : y0 + len(ys)] = stored.reshape(len(ys), width, 3)
         if progress is not None:

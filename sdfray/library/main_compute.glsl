@@ -11,5 +11,5 @@ void main() {
     ivec2 pixel = u_tileOffset + local;
     // row 0 of the image is the top row; fragCoord counts from the bottom as gl_FragCoord does
     vec2 fragCoord = vec2(float(pixel.x) + 0.5, u_resolution.y - float(pixel.y) - 0.5);
-    imageStore(u_output, local, vec4(renderPixel(fragCoord), 1.0));
+    imageStore(u_output, local, vec4(renderAA(fragCoord), 1.0));
 }

@@ -31,33 +31,39 @@ float farDistance(vec3 rd) {
 float marchStart = 0.0;
 
 // Sphere tracing: step by the distance bound until it falls below u_hitEps.
-// Over-relaxed (Keinert et al. 2014) when u_marchRelax > 1: step omega*h; when the spheres of
-// two samples stop overlapping (h_prev + h < step) or the long step landed on the surface,
-// the step may have passed over a surface, so go back to the plain step h_prev and march plainly
-// from there (the safe fallback). A ray that runs out of steps within a pixel's footprint of a
-// surface hits it (rays grazing a silhouette crawl along it and used to show the sky there).
-// Returns vec2(t, steps taken); t < 0 when the ray passes the far plane or runs out of steps
-// away from any surface.
+// Over-relaxed (Keinert et al. 2014) when u_marchRelax > 1: step omega*h. Where the spheres of
+// two samples stop overlapping (h_prev + h < step) the long step may have passed over a
+// surface: go back to the plain step h_prev from the last sample (the safe fallback) and halve
+// this ray's relaxation, which recovers by a tenth per good step (steep rays toward a plane
+// would otherwise fail every other step). A ray that runs out of steps within a pixel's
+// footprint of a surface hits it (rays grazing a silhouette crawl along it and used to show the
+// sky there). Returns vec2(t, steps taken); t < 0 when the ray passes the far plane or runs out
+// of steps away from any surface.
 vec2 march(vec3 ro, vec3 rd) {
     float tmax = farDistance(rd);
     float t = marchStart;
-    float omega = u_marchRelax;
+    float relax = u_marchRelax;
+    float omega = relax;
     float prevT = t;
-    float prevH = 0.0;  // no previous sample yet
+    float prevH = 0.0;  // no previous sample to check against
     float h = 1e20;
     int steps = 0;
     for (int i = 0; i < u_maxSteps; i++) {
         steps = i + 1;
         h = sceneSDF(ro + rd * t).x;
-        if (omega > 1.0 && prevH > 0.0 && (h < u_hitEps || prevH + h < t - prevT)) {
-            t = prevT + prevH;  // the plain step from the last safe sample
+        if (omega > 1.0 && prevH > 0.0 && prevH + h < t - prevT) {
+            t = prevT + prevH;
+            relax = 1.0 + 0.5 * (relax - 1.0);
             omega = 1.0;
+            prevH = 0.0;
             continue;
         }
         if (h < u_hitEps) return vec2(t, float(steps));
         prevT = t;
         prevH = h;
         t += omega * h;
+        relax = min(u_marchRelax, relax + 0.1 * (u_marchRelax - 1.0));
+        omega = relax;
         if (t > tmax) break;
     }
     if (t <= tmax && h < t * pixelAngle()) return vec2(t, float(steps));

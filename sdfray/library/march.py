@@ -59,8 +59,9 @@ def farDistance(g: Globals, rd) -> np.ndarray:
 
 def march(g: Globals, ro, rd) -> np.ndarray:
     """Sphere tracing: step by the distance bound until it falls below u_hitEps; over-relaxed
-    (step omega*h, back to the plain step where two samples' spheres stop overlapping) when
-    u_marchRelax > 1; a ray that runs out of steps within a pixel's footprint of a surface hits.
+    when u_marchRelax > 1 (step omega*h; where two samples' spheres stop overlapping, back to
+    the plain step and halve the ray's relaxation, which recovers a tenth per good step); a ray
+    that runs out of steps within a pixel's footprint of a surface hits.
     Returns vec2(t, steps taken) per ray, (N, 2); t < 0 when the ray passes the far plane or
     runs out of steps away from any surface. ``ro`` is one origin (3,) or one per ray (N, 3).
     ``g.marchStart`` (GLSL: the global marchStart) is 0 or one start t per ray."""
@@ -68,14 +69,15 @@ def march(g: Globals, ro, rd) -> np.ndarray:
     n = rdT.shape[1]
     tmax = farDistance(g, rdT.T)  # float tmax = farDistance(rd);
     t = np.array(np.broadcast_to(_f(getattr(g, "marchStart", 0.0)), (n,)))  # t = marchStart
-    omega = np.full(n, F32(g.u_marchRelax))
+    full = F32(g.u_marchRelax)
+    relax = np.full(n, full)  # float relax = u_marchRelax;
+    omega = relax.copy()  # float omega = relax;
     prevT = t.copy()
     prevH = np.zeros(n, F32)
     h = np.full(n, F32(1e20))
     steps = np.zeros(n, np.int32)  # int steps = 0;
     result = np.full(n, F32(-1.0))  # what `return` gives each ray
     active = np.arange(n)  # the rays still in the loop
-    ran_out = np.zeros(n, bool)  # left the loop by its bound, not by a return or break
     for i in range(g.u_maxSteps):
         if active.size == 0:
             break
@@ -83,13 +85,14 @@ def march(g: Globals, ro, rd) -> np.ndarray:
         ta = t[active]
         ha = g.sceneSDF(_along(roT, rdT, active, ta))[:, 0]
         h[active] = ha
-        # relaxed step that may have passed a surface: back to the plain step; continue
+        # the relaxed step may have passed over a surface: back to the plain step; continue
         back = (omega[active] > 1.0) & (prevH[active] > 0.0) & (
-            (ha < g.u_hitEps) | (prevH[active] + ha < ta - prevT[active]))
-        if back.any():
-            b = active[back]
-            t[b] = prevT[b] + prevH[b]
-            omega[b] = F32(1.0)
+            prevH[active] + ha < ta - prevT[active])
+        b = active[back]
+        t[b] = prevT[b] + prevH[b]
+        relax[b] = F32(1.0) + F32(0.5) * (relax[b] - F32(1.0))
+        omega[b] = F32(1.0)
+        prevH[b] = F32(0.0)
         go = ~back
         a, ta, ha = active[go], ta[go], ha[go]
         hit = ha < g.u_hitEps  # if (h < u_hitEps) return vec2(t, steps);
@@ -99,8 +102,11 @@ def march(g: Globals, ro, rd) -> np.ndarray:
         prevH[a] = ha
         ta = ta + omega[a] * ha  # t += omega * h;
         t[a] = ta
+        relax[a] = np.minimum(full, relax[a] + F32(0.1) * (full - F32(1.0)))
+        omega[a] = relax[a]
         stay = ~(ta > tmax[a])  # if (t > tmax) break;
-        active = np.concatenate([active[back], a[stay]]) if back.any() else a[stay]
+        active = np.concatenate([b, a[stay]])
+    ran_out = np.zeros(n, bool)  # left the loop by its bound, not by a return or break
     ran_out[active] = True
     # if (t <= tmax && h < t * pixelAngle()) return vec2(t, steps);
     graze = ran_out & (t <= tmax) & (h < t * pixelAngle(g))

@@ -102,9 +102,11 @@ float softShadow(vec3 ro, vec3 rd, float mint, float maxt, float k) {
 // res = min(res, d / (w (t - y))), w = 1/k. With the step s = ph this is iq's (2018)
 // y = h^2/(2 ph); the steps here are clamped (s != ph near surfaces and in open space), where
 // h^2/(2 ph) puts the circle outside both spheres and shadows lit points, so the general form is
-// used. Where the step was longer than ph (the min step) the spheres may barely touch and the
-// circle shrinks to a point although nothing is near (dark dots on lit spheres), and where they
-// do not meet (y^2 > h^2) there is no circle: such a sample counts as the chapter's k*h/t.
+// used. The circle counts only where it lies between the two samples (0 < y < s, and y < h):
+// where the step was longer than ph (the min step) the spheres may barely touch and the circle
+// shrinks to a point although nothing is near (dark dots on lit spheres), and on a ray moving
+// straight away from a surface (h = ph + s) the spheres touch behind the previous sample, d = 0
+// (single shadowed pixels on lit faces). Such a sample counts as the chapter's k*h/t.
 // A hit is full shadow (the chapter's k*h/t leaves k*h_hit/t, a few 1/255 that the output
 // curve lifts into visible dots in contact shadows).
 float softShadowImproved(vec3 ro, vec3 rd, float mint, float maxt, float k) {
@@ -116,7 +118,7 @@ float softShadowImproved(vec3 ro, vec3 rd, float mint, float maxt, float k) {
         float h = sceneSDF(ro + rd * t).x;
         if (h < u_shadowHitEps) return 0.0;
         float y = s > 0.0 && s <= ph ? (h * h - ph * ph + s * s) / (2.0 * s) : 0.0;
-        if (y * y > h * h) y = 0.0;
+        if (y <= 0.0 || y >= min(s, h)) y = 0.0;
         float d = sqrt(h * h - y * y);
         res = min(res, k * d / max(t - y, 1e-6));
         ph = h;

@@ -133,7 +133,8 @@ def softShadowImproved(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
     """Improved soft shadow: the closest approach between two samples, where the spheres of
     the previous sample (radius ph, a step s back) and this one meet, y = (h^2 - ph^2 + s^2) /
     (2 s) back (iq's h^2/(2 ph) when s = ph), d = sqrt(h^2 - y^2): res = min(res, k d / (t - y));
-    a sample whose spheres do not meet counts as k*h/t; a hit is full shadow."""
+    a sample whose circle is not between the two samples (0 < y < min(s, h)) counts as k*h/t;
+    a hit is full shadow."""
     roT, rdT = _rays(ro), _rays(rd)
     n = rdT.shape[1]
     maxt = np.broadcast_to(_f(maxt), (n,))
@@ -155,7 +156,7 @@ def softShadowImproved(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
         with np.errstate(divide="ignore", invalid="ignore"):
             y = np.where((sa > 0.0) & (sa <= pa), (h * h - pa * pa + sa * sa) / (F32(2.0) * sa),
                          F32(0.0))
-        y = np.where(y * y > h * h, F32(0.0), y)
+        y = np.where((y <= 0.0) | (y >= np.minimum(sa, h)), F32(0.0), y)
         d = np.sqrt(h * h - y * y)
         res[active] = np.minimum(res[active], k * d / np.maximum(ta - y, F32(1e-6)))
         ph[active] = h

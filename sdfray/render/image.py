@@ -320,9 +320,23 @@ def _write_exr(path: str, layers: dict) -> None:
 SPECKLE_THRESHOLD = 24
 
 
-def speckle_mask(image: np.ndarray, threshold: int = SPECKLE_THRESHOLD) -> np.ndarray:
+def _neighbour_range(a: np.ndarray) -> np.ndarray:
+    """max - min over each pixel's 3x3 neighbourhood (the most varying channel), int16 (h-2,
+    w-2): how far from smooth the picture is there."""
+    h, w = a.shape[:2]
+    windows = [a[1 + dy : h - 1 + dy, 1 + dx : w - 1 + dx] for dy in (-1, 0, 1)
+               for dx in (-1, 0, 1)]  # fmt: skip
+    return (np.max(windows, axis=0) - np.min(windows, axis=0)).max(axis=-1)
+
+
+def speckle_mask(image: np.ndarray, threshold: int = SPECKLE_THRESHOLD,
+                 reference: np.ndarray | None = None) -> np.ndarray:
     """Where the isolated pixels are: True at each pixel (not on the border) that differs from
     all 8 of its neighbours by more than `threshold` (of 255) in its most different channel.
+    With a `reference` picture of the same view (a better-sampled render), only where the
+    reference is smooth there (its 3x3 neighbourhood varies by at most 2 * threshold): an
+    anti-aliased high-contrast edge or a hard shadow edge changes by more than the threshold
+    from pixel to pixel along its length, but it is an edge, not a speckle.
     `image` is uint8 (height, width, 3) or (height, width)."""
     a = np.asarray(image).astype(np.int16)
     if a.ndim == 2:
@@ -338,13 +352,19 @@ def speckle_mask(image: np.ndarray, threshold: int = SPECKLE_THRESHOLD) -> np.nd
             if dy or dx:
                 neighbour = a[1 + dy : h - 1 + dy, 1 + dx : w - 1 + dx]
                 isolated &= np.abs(centre - neighbour).max(axis=-1) > threshold
+    if reference is not None:
+        ref = np.asarray(reference).astype(np.int16)
+        if ref.shape[:2] != (h, w):
+            raise ValueError(f"reference is {ref.shape[:2]}, the image {(h, w)}")
+        isolated &= _neighbour_range(ref if ref.ndim == 3 else ref[..., None]) <= 2 * threshold
     mask[1:-1, 1:-1] = isolated
     return mask
 
 
-def speckle_count(image: np.ndarray, threshold: int = SPECKLE_THRESHOLD) -> int:
+def speckle_count(image: np.ndarray, threshold: int = SPECKLE_THRESHOLD,
+                  reference: np.ndarray | None = None) -> int:
     """The number of isolated pixels (see speckle_mask)."""
-    return int(speckle_mask(image, threshold).sum())
+    return int(speckle_mask(image, threshold, reference).sum())
 
 
 # ---- reading -------------------------------------------------------------------------------

@@ -89,7 +89,7 @@ class Shading:
                               help="rays stop (miss) beyond this distance", **_MARCH)
     hit_eps: float = setting(0.001, "u_hitEps", "hit epsilon", lo=1e-5, hi=0.05, log=True,
                              help="|d| below this is a hit", **_MARCH)
-    march_relax: float = setting(1.0, "u_marchRelax", "over-relaxation", lo=1.0, hi=1.9,
+    march_relax: float = setting(1.6, "u_marchRelax", "over-relaxation", lo=1.0, hi=1.9,
                                  help="step omega*h, back to h where the spheres stop "
                                       "overlapping (1: plain sphere tracing)", **_MARCH)
     # normals: central differences
@@ -149,7 +149,7 @@ class Shading:
     tone_map: int = setting(0, "u_toneMap", "tone mapping", lo=0, hi=2, group="Output",
                             help="0 none (clip at 1), 1 Reinhard c/(1+c), 2 ACES (Narkowicz's "
                                  "fit)")
-    aa: int = setting(1, "u_aa", "anti-aliasing", lo=1, hi=4, group="Output", positive=True,
+    aa: int = setting(2, "u_aa", "anti-aliasing", lo=1, hi=4, group="Output", positive=True,
                       help="n x n samples per pixel (rotated grid); 1 = one ray per pixel")
     depth_max: float = setting(20.0, "u_depthMax", "depth white at", lo=1.0, hi=200.0, log=True,
                                help="the distance the depth view shows as white", **_OUTPUT)
@@ -212,13 +212,20 @@ class Shading:
     @classmethod
     def chapter(cls, **overrides) -> Shading:
         """The chapter's code, literally: six-tap normals, the k*h/t soft shadow marched from
-        ro = p with t += clamp(h, 0.02, 0.1) for 64 steps, 5-sample AO, pow(1/2.2) output, one
-        ray per pixel. The library's defaults differ where a measurement showed the chapter's
-        choice speckles, cuts shadows short or aliases (README "Picture quality")."""
-        chapter = dict(improved_shadows=False, tetra_normals=False, cone_ao=False, srgb=False,
-                       aa_edges=False, march_relax=1.0, shadow_offset=0.0,
-                       shadow_step_growth=0.0, tone_map=0, aa=1)
-        return cls(**{**chapter, **overrides})
+        ro = p with t += clamp(h, 0.02, 0.1) for 64 steps, 5-sample AO, plain sphere tracing,
+        pow(1/2.2) output, one ray per pixel. The library's defaults differ where a measurement
+        showed the chapter's choice speckles, cuts shadows short or aliases (README "Picture
+        quality")."""
+        return cls(**{**PRESETS["chapter"], **overrides})
+
+    def use_preset(self, name: str) -> None:
+        """Set the fields a preset names (``"chapter"``: the chapter's code; ``"library"``: the
+        library's defaults for the same fields), keeping every other field."""
+        if name not in PRESETS:
+            raise SceneError(f"unknown preset {name!r} (choose from {', '.join(PRESETS)})",
+                             "preset")
+        for field_name, value in PRESETS[name].items():
+            setattr(self, field_name, value)
 
     @property
     def features(self) -> int:
@@ -227,6 +234,14 @@ class Shading:
 
 
 Shading.TOGGLES = tuple(f.name for f, _ in toggles_of(Shading))
+
+#: named sets of shading values: the chapter's code literally, and the library's defaults for
+#: the same fields (what `--preset` and the viewer's preset control apply)
+PRESETS = {"chapter": dict(improved_shadows=False, tetra_normals=False, cone_ao=False,
+                           srgb=False, aa_edges=False, march_relax=1.0, shadow_offset=0.0,
+                           shadow_step_growth=0.0, tone_map=0, aa=1)}
+PRESETS["library"] = {name: next(f.default for f in dataclasses.fields(Shading)
+                                 if f.name == name) for name in PRESETS["chapter"]}
 
 
 @dataclass

@@ -215,3 +215,35 @@ def test_the_approximations_benchmark_runs_and_writes_its_table(monkeypatch):
         assert all(0.0 <= v["rmse"] <= 1.0 for v in row["shadow"].values())
     assert set(res["k_fit"]["chapter"]["k_best"].values()) <= {8.0, 64.0}
     assert "| chapter |" in text and "| **mean** |" in text and "k = " in text
+
+
+@pytest.mark.browser
+def test_the_live_viewer_draws_the_error_views_as_gl_does(browser):
+    """The error views in the viewer's WebGL2 (SwiftShader) match the GL compute render: the
+    same samples, the same colour map and bar."""
+    import base64
+
+    from _util import psnr
+
+    from sdfray.default_scene import default_scene
+    from sdfray.viewer.server import Viewer, start_in_thread
+
+    w, h = 96, 54
+    running = start_in_thread(Viewer(None))
+    context = browser.new_context(viewport={"width": 1100, "height": 720},
+                                  device_scale_factor=1)
+    try:
+        page = context.new_page()
+        errors = []
+        page.on("pageerror", lambda e: errors.append(str(e)))
+        page.goto(running.url + f"#size={w}x{h}")
+        page.wait_for_function("() => window.sdfray && window.sdfray.frames > 0", timeout=60_000)
+        for view in ("shadow-error", "ao-error"):
+            page.evaluate(f"window.sdfray.setValue('view', '{view}')")
+            c = page.evaluate("window.sdfray.capture()")
+            shown = np.frombuffer(base64.b64decode(c["rgb"]), np.uint8).reshape(h, w, 3)
+            assert psnr(shown, default_scene().render(w, h, view=view)) > 40, view
+        assert errors == []
+    finally:
+        context.close()
+        running.stop()

@@ -101,7 +101,8 @@ def measure(r: GLRenderer, scene, compiled, size, repeats, bvh=None) -> dict:
     return {"ms": ms, "compile_s": compile_s, "image": image}
 
 
-def run(ns, size, inline_max, brute_max, bvh_max, repeats) -> dict:
+def run(ns, size, inline_max, brute_max, bvh_max, repeats, save=None) -> dict:
+    """save(results) is called after each N: a run cut short keeps what it measured."""
     r = GLRenderer.shared()
     out = {"renderer": r.info["renderer"], "version": r.info["version"], "size": list(size),
            "runs": []}  # fmt: skip
@@ -146,6 +147,8 @@ def run(ns, size, inline_max, brute_max, bvh_max, repeats) -> dict:
                   flush=True)  # fmt: skip
         if n == ns[-1] or n == 10_000:
             out.setdefault("pictures", {})[n] = images["pruned"]
+        if save is not None:
+            save(out)
     return out
 
 
@@ -211,8 +214,8 @@ def plot(results, name) -> None:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cpu", action="store_true",
-                    help="llvmpipe sizes: 640x360, N <= 10^4 (BVH <= 10^3, brute and inline "
-                         "<= 100)")
+                    help="llvmpipe sizes: 640x360, N <= 10^4 (BVH <= 10^3, inline <= 100, brute "
+                         "<= 10)")
     ap.add_argument("--repeats", type=int, default=None,
                     help="frames timed per cell (default 5 on a GPU, 2 with --cpu)")
     ap.add_argument("--report", metavar="JSON", help="rewrite the table and plot of a results file")
@@ -225,24 +228,32 @@ def main(argv=None) -> int:
         print(table(results))
         return 0
     if args.cpu:
-        results = run([10, 100, 1000, 10_000], (640, 360), 100, 100, 1000,
-                      args.repeats or 2)  # fmt: skip
+        results = run([10, 100, 1000, 10_000], (640, 360), 100, 10, 1000,
+                      args.repeats or 2, save)  # fmt: skip
     else:
         results = run([10, 100, 1000, 10_000, 100_000, 1_000_000], (1920, 1080), 1000, 10_000,
-                      1_000_000, args.repeats or 5)  # fmt: skip
-    name = re.sub(r"[^a-z0-9]+", "-", results["renderer"].lower().split("/")[0]).strip("-")
-    if "llvmpipe" in name:
-        name = "cpu-llvmpipe-2core"
-    RESULTS.mkdir(parents=True, exist_ok=True)
-    from PIL import Image
-
-    for n, picture in results.pop("pictures", {}).items():
-        Image.fromarray(picture).save(RESULTS / f"{name}-instances-{n}.png")
-    (RESULTS / f"{name}-instances.json").write_text(json.dumps(results, indent=1))
-    (RESULTS / f"{name}-instances.md").write_text(table(results))
-    plot(results, name)
+                      1_000_000, args.repeats or 5, save)  # fmt: skip
+    plot(results, machine(results))
     print(table(results))
     return 0
+
+
+def machine(results) -> str:
+    name = re.sub(r"[^a-z0-9]+", "-", results["renderer"].lower().split("/")[0]).strip("-")
+    return "cpu-llvmpipe-2core" if "llvmpipe" in name else name
+
+
+def save(results) -> None:
+    """Write the results so far: json, table, the pictures of the pruned path."""
+    from PIL import Image
+
+    name = machine(results)
+    RESULTS.mkdir(parents=True, exist_ok=True)
+    for n, picture in results.get("pictures", {}).items():
+        Image.fromarray(picture).save(RESULTS / f"{name}-instances-{n}.png")
+    plain = {k: v for k, v in results.items() if k != "pictures"}
+    (RESULTS / f"{name}-instances.json").write_text(json.dumps(plain, indent=1))
+    (RESULTS / f"{name}-instances.md").write_text(table(results))
 
 
 if __name__ == "__main__":

@@ -64,9 +64,9 @@ MAX_CANDIDATES = 255  # longest list: 256 march steps * 255 < 65535 (llvmpipe's 
 TARGET_CANDIDATES = 12.0  # the mean list length the cell size aims below
 REACH = 20.0  # the outer grid reaches this far (or the set's size) beyond the balls: a
 #               shadow ray (20 long by default) reads exact distances all the way
-OUTER_CELLS = 48  # cells along the outer grid's longest side
+OUTER_CELLS = 32  # cells along the outer grid's longest side
 EXACT_LIST = 16  # a cell whose possible nearest copies are this few lists just them
-EXACT_CELLS = 1 << 19  # grids of at most this many cells look for such cells (a k-d tree)
+EXACT_CELLS = 1 << 16  # grids of at most this many cells look for such cells (a k-d tree)
 EXACT = np.float32(1e30)  # the bound of a cell whose list is exact
 LONG = 2 * TARGET_CANDIDATES  # solid balls: the lists longer than this are pruned
 MAX_ENTRIES = 1 << 26  # list entries: 16384 rows of 4096 texels (a GL texture's height limit)
@@ -257,7 +257,7 @@ def _nearest_lists(pos, ball, lo, h, dims, solid):
     nx, ny, nz = dims
     cells = np.arange(nx * ny * nz)
     centre = lo + (np.stack([cells % nx, cells // nx % ny, cells // (nx * ny)], 1) + 0.5) * h
-    dist, idx = cKDTree(pos).query(centre, k=k)
+    dist, idx = cKDTree(pos).query(centre, k=k, workers=-1)  # all cores
     dist, idx = dist.reshape(len(cells), k), idx.reshape(len(cells), k)
     half = math.sqrt(3.0) / 2 * h
     r = ball[idx]

@@ -252,8 +252,10 @@ def check_mesh(mesh, scene=None, voxel: float = math.nan, distances=None,
 def volume(mesh) -> float:
     """The enclosed volume: the signed tetrahedra from the origin to each triangle (what
     trimesh's mass properties give, without the inertia it also computes)."""
-    v = mesh.vertices[mesh.faces]
-    return float(np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2])).sum() / 6.0)
+    a, b, c = (mesh.vertices[mesh.faces[:, i]].T for i in range(3))   # (3, F) each
+    det = (a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2])
+           + a[2] * (b[0] * c[1] - b[1] * c[0]))   # written out: np.cross copies its input
+    return float(det.sum() / 6.0)
 
 
 def _manifold(mesh) -> bool | None:

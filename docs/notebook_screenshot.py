@@ -21,7 +21,7 @@ from sdfray.viewer import headless
 HERE = Path(__file__).parent
 OUT = HERE / "images" / "notebook.png"
 CHAPTER = HERE / "notebooks" / "chapter.ipynb"
-VIEWPORT = {"width": 1320, "height": 760}
+VIEWPORT = {"width": 1320, "height": 880}
 SHARP = """() => {
     const f = document.querySelector('iframe.sdfray-widget');
     const info = f && f.contentWindow && f.contentWindow.sdfrayWidget;

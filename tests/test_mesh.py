@@ -98,6 +98,23 @@ def test_a_2048_grid_costs_what_its_surface_costs(gl):
     assert mesh.volume == pytest.approx(4 / 3 * math.pi * 0.03**3, rel=0.01)
 
 
+def test_marching_cubes_in_processes_is_the_same_mesh(gl):
+    scene, box, _ = meshable(as_scene(sr.torus(0.7, 0.25)))
+    grid = plan_grid(box, resolution=64, brick=16)
+    sampler = Sampler(scene, "gl")
+    active = active_bricks(sampler, grid)
+    values, near = sampler.bricks(grid, active)
+    meshes = []
+    for workers in (1, 2):
+        mc = MarchingCubes(grid, workers)
+        mc.parallel_from = 1
+        mc.add(values, active, near)
+        assert (mc._pool is not None) == (workers == 2)
+        meshes.append(mc.mesh())
+    (v1, f1), (v2, f2) = meshes
+    assert np.array_equal(v1, v2) and np.array_equal(f1, f2)
+
+
 def test_gpu_brick_sampling_matches_the_numpy_twin(gl):
     shape = sr.box(0.8).rotate(30, "y") - sr.cylinder(0.3, 2.0)
     scene, box, _ = meshable(as_scene(shape))

@@ -129,9 +129,13 @@ def _gradient(sampler: Sampler, grid: Grid):
 
 
 def _workers(requested) -> int:
+    """Processes for marching cubes: one per core up to 16; one on a machine of two cores or
+    fewer, where forking and copying the bricks cost more than the second core gives back
+    (measured: the sphere at 256^3 took 2.7 s with two processes, 1.25 s with one)."""
     if requested is not None:
         return max(1, int(requested))
-    return max(1, min(16, (os.cpu_count() or 1)))
+    cores = os.cpu_count() or 1
+    return 1 if cores <= 2 else min(16, cores)
 
 
 def to_mesh(thing, *, resolution: int | None = None, voxel: float | None = None,

@@ -64,6 +64,10 @@ class MarchingCubes:
     """Accumulates the triangles of brick after brick (scikit-image's marching cubes, in
     `workers` processes when there are many bricks); mesh() welds them."""
 
+    #: processes pay for themselves past a few hundred bricks (forking and copying the bricks
+    #: cost ~0.1-0.5 s)
+    parallel_from = 256
+
     def __init__(self, grid: Grid, workers: int = 1):
         self.grid = grid
         self.workers = workers
@@ -75,8 +79,7 @@ class MarchingCubes:
         # bricks the surface passes through (off_zero counts 0 as outside)
         crossing = np.nonzero((flat.min(axis=1) < 0) & (flat.max(axis=1) >= 0))[0]
         vols = [(values[i], None if near is None else near[i]) for i in crossing]
-        # processes pay for themselves past a hundred-odd bricks (forking costs ~0.1 s)
-        if self.workers > 1 and len(vols) >= max(4 * self.workers, 128):
+        if self.workers > 1 and len(vols) >= max(4 * self.workers, self.parallel_from):
             results = self._parallel(vols)
         else:
             results = _mc_many(vols, self.grid.voxel)

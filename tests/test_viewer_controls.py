@@ -117,8 +117,8 @@ def _perturbed(c):
         return [x + 0.5 for x in v]
     if v is None:  # a light k that follows shading.shadow_k
         return 21.0
-    if c["kind"] == "int":
-        return int(v) + 3
+    if c["kind"] == "int":  # within the slider (a setting may take only a few values)
+        return min(int(v) + 3, c["max"]) if int(v) < c["max"] else int(v) - 1
     return v * 1.5 + 0.01
 
 
@@ -395,7 +395,8 @@ def test_exported_glsl_and_shadertoy_compile(param_scene_file, tmp_path, capsys)
     assert "#version" not in st and "void mainImage(out vec4 fragColor, in vec2 fragCoord)" in st
     code = "\n".join(line.split("//")[0] for line in st.splitlines())
     assert not re.search(r"\buniform\b", code)
-    assert "const float prm_radius = 1.0;" in st and "const int u_features = 55;" in st
+    features = f"const int u_features = {sr.Shading().features};"  # every default toggle
+    assert "const float prm_radius = 1.0;" in st and features in st
     for name in ("iResolution", "iMouse", "iTime"):
         assert name in code
     wrapped = tmp_path / "shadertoy.frag"

@@ -38,4 +38,5 @@ scene = sr.Scene(
     ball | block | ring | floor,
     camera=sr.Camera(position=(0.0, 2.2, 7.0), target=(0.0, 0.8, 0.0), fov=40),
     lights=[sr.PointLight(position=(3.0, 5.0, 4.0))],
+    shading=sr.Shading.chapter(),  # the chapter's code, literally
 )

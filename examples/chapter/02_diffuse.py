@@ -25,5 +25,5 @@ scene = sr.Scene(
     lights=[sr.PointLight(position=(-4.0, 3.0, 3.0), intensity=1.0)],
     ambient=0.0,
     background="#2b2f38",
-    shading=sr.Shading(specular=False, shadows=False, ao=False, fog=False),
+    shading=sr.Shading.chapter(specular=False, shadows=False, ao=False, fog=False),
 )

@@ -33,5 +33,5 @@ scene = sr.Scene(
     lights=[sr.PointLight(position=(0.0, 3.0, 5.0), intensity=1.0)],
     ambient=0.05,
     background="#2b2f38",
-    shading=sr.Shading(shadows=False, ao=False, fog=False),
+    shading=sr.Shading.chapter(shadows=False, ao=False, fog=False),
 )

@@ -33,5 +33,5 @@ scene = sr.Scene(
     lights=[sr.PointLight(position=(-5.5, 3.6, 0.0), intensity=1.0)],
     ambient=0.2,
     background="#cfd8e3",
-    shading=sr.Shading(ao=False, fog=False, shadow_k=8),
+    shading=sr.Shading.chapter(ao=False, fog=False, shadow_k=8),
 )

@@ -47,5 +47,5 @@ scene = sr.Scene(
     lights=[sr.PointLight(position=(3.0 * S, 5.0 * S, 4.0 * S), intensity=0.4)],
     ambient=0.55,
     background="#c9d3de",
-    shading=sr.Shading(fog=False, shadow_k=6),
+    shading=sr.Shading.chapter(fog=False, shadow_k=6),
 )

@@ -29,4 +29,5 @@ scene = sr.Scene(
     lights=[sr.DirectionalLight(direction=(-0.4, -1.0, -0.5), intensity=1.0, shadow_k=16)],
     fog=sr.Fog(density=0.06, color="#b8c4d2"),
     ambient=0.25,
+    shading=sr.Shading.chapter(),  # the chapter's code, literally
 )

@@ -54,4 +54,5 @@ scene = sr.Scene(
     ],
     fog=sr.Fog(density=0.025, color=(0.72, 0.77, 0.84)),
     ambient=(0.12, 0.13, 0.15),
+    shading=sr.Shading.chapter(),  # the chapter's code, literally
 )

@@ -22,11 +22,12 @@ The viewer's Save, ``<scene>.view.json``, is read and written by `sdfray.viewfil
 
 from __future__ import annotations
 
+import copy
 import math
 
 from ..codegen import CompiledScene, compile_sdf
 from ..scene.color import linear_to_srgb_hex
-from ..scene.scene import Scene, Shading, declared_settings
+from ..scene.scene import PRESETS, Scene, Shading, declared_settings
 from ..scene.sdf import SDF
 from ..scene.settings import (
     MAX_LIGHTS,
@@ -115,8 +116,36 @@ def _view_controls(scene: Scene, compiled: CompiledScene, section: str) -> list[
             "bind": [{"op": "index", "u": "u_view", "options": list(VIEWS)}],
             "scene": False,
             "help": f"keys {' '.join(k for k in keys if k)} pick a view mode",
-        }
+        },
+        _preset_control(scene),
     ]
+
+
+def _preset_control(scene: Scene) -> dict:
+    """Shading presets: choosing one sets every value it names (its controls follow); the
+    first option, the scene's own values for those settings."""
+    def values(shading) -> dict:
+        return {f"shading.{name}": getattr(shading, name) for name in PRESETS["chapter"]}
+
+    presets = {"scene": values(scene.shading)}
+    for name in PRESETS:
+        trial = copy.copy(scene.shading)
+        trial.use_preset(name)
+        presets[name] = values(trial)
+    return {
+        "path": "preset",
+        "label": "preset",
+        "kind": "select",
+        "value": "scene",
+        "options": list(presets),
+        "labels": ["the scene's settings", "the chapter's code", "the library's defaults"],
+        "presets": presets,
+        "bind": [],
+        "scene": False,
+        "help": "chapter: six-tap normals, k*h/t shadow, 5-sample AO, pow(1/gamma), one ray "
+                "per pixel, literally; library: the improved techniques (README \"Picture "
+                "quality\")",
+    }
 
 
 def _toggle_controls(scene: Scene, compiled: CompiledScene, section: str) -> list[dict]:

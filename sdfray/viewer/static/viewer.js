@@ -450,7 +450,11 @@ function buildControl(c) {
   if (c.kind === 'select') {
     const sel = el('select', { 'aria-label': c.label });
     c.options.forEach((o, i) => sel.append(el('option', { value: o, text: `${c.keys && c.keys[i] ? c.keys[i] + '  ' : ''}${c.labels ? c.labels[i] : o}` })));
-    sel.addEventListener('change', () => setValue(path, sel.value, 'input'));
+    sel.addEventListener('change', () => {
+      // a preset sets every value it names; their controls follow
+      if (c.presets) for (const [p, v] of Object.entries(c.presets[sel.value])) if (S.controls.has(p)) setValue(p, v, 'preset');
+      setValue(path, sel.value, 'input');
+    });
     const row = el('div', { class: 'row select', 'data-path': path, title }, el('label', { text: c.label }), sel);
     rows.set(path, { sync: () => { sel.value = S.values[path]; } });
     rows.get(path).sync();
@@ -799,11 +803,11 @@ function applyTime(t) {
 }
 
 function askValues(t) {   // one request in flight; the newest time waits for its answer
-  if (!ws || ws.readyState !== WebSocket.OPEN) return;
+  if (host ? !api.onAsk : !ws || ws.readyState !== WebSocket.OPEN) return;   // host: the kernel
   if (T.waiting) { T.next = t; return; }
   T.waiting = true;
   T.asked = t;
-  ws.send(JSON.stringify({ type: 'time', t }));
+  if (host) api.onAsk({ type: 'time', t }); else ws.send(JSON.stringify({ type: 'time', t }));
 }
 
 function onAnimated(m) {
@@ -934,6 +938,7 @@ const api = {
   host,             // the notebook widget's options, else null
   receive: (m) => onMessage(m),   // a server message ({type: 'scene', ...}) from the host
   onChange: null,   // called on every change of the state (a drag, a slider, setValue, ...)
+  onAsk: null,      // host: takes what the page would ask the server ({type: 'time', t})
   setCamera(cam) {  // any of position, target, up, fov
     S.camera = { ...S.camera, ...clone(cam) };
     requestRender();

@@ -92,7 +92,7 @@ def measure(r: GLRenderer, scene, compiled, size, repeats, bvh=None) -> dict:
     frame.draw(0)
     r.ctx.finish()
     compile_s = time.perf_counter() - t0
-    times = [time_gl(r.ctx, lambda: frame.draw(0)) for _ in range(repeats)]
+    times = [time_gl(r.ctx, lambda: frame.draw(0)) for _ in range(repeats)] or [1.0]
     # a frame of several seconds can make the driver's timer query read 0: no number then
     ms = statistics.median(times) if min(times) > 0 else None
     image = frame.read(0)[:, :, :3].copy()

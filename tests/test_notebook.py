@@ -21,6 +21,7 @@ from _util import psnr, save_failure
 
 import sdfray as sr
 from sdfray.notebook.lab import JupyterLab, evaluate, run_code
+from sdfray.scene.animation import tracks
 from sdfray.scene.errors import SceneError
 
 # the pictures are compared with headless GL renders; one worker runs the module (make test's
@@ -384,6 +385,19 @@ def test_widget_python_side_without_a_browser():
     assert msg["type"] == "frame" and msg["format"] == "png" and msg["view"] == "v1"
     img = np.asarray(Image.open(io.BytesIO(buffers[0])).convert("RGB"))
     assert np.array_equal(img, w.scene.render(W, H))
+    # an animated scene: the page asks the kernel for the values of Python functions of t
+    # (keyframes it plays itself), and a slider of an animated path leaves the animation be
+    moving = sr.Scene(sr.sphere(1), lights=[sr.PointLight(position=(lambda t: t, 5, 2))],
+                      fog=sr.Fog(density=sr.Keyframes({0: 0.0, 2: 0.2})))
+    m = sr.Widget(moving, size=(W, H))
+    sent.clear()
+    m.send = lambda content, buffers=None: sent.append((content, buffers))
+    m._on_custom(m, {"type": "time", "t": 1.5, "view": "v2"}, [])
+    assert sent[-1][0] == {"type": "animated", "t": 1.5, "view": "v2",
+                           "values": {"lights[0].position": [1.5, 5.0, 2.0]}}
+    m._values = {**m._values, "fog.density": 0.15, "time": 1.0}   # the page playing
+    assert "fog.density" in tracks(m.scene)
+    assert m.scene.fog.density == pytest.approx(0.1)   # the keyframes at t = 1, not 0.15
     # live_display: a scene or shape ending a cell shows the widget; off, its PNG again
     from IPython.core.interactiveshell import InteractiveShell
 

@@ -33,7 +33,7 @@ from .. import codegen
 from ..scene.errors import SceneError
 from ..scene.scene import Scene, as_scene
 from ..scene.settings import VIEWS
-from ..viewer.controls import build_controls, control_values
+from ..viewer.controls import build_controls, iter_controls
 from ..viewer.payload import scene_payload, static_text
 from ..viewfile import apply_values, camera_dict
 
@@ -98,6 +98,9 @@ class Widget(anywidget.AnyWidget):
     panel = traitlets.Bool(True).tag(sync=True)
     #: the renderer the last view started with ("webgl" or "server"; "" before one started)
     active_renderer = traitlets.Unicode("").tag(sync=True)
+    # a screenshot's request id: a state update, so the page applies the changes sent before it
+    # first (a custom message can overtake them)
+    _capture = traitlets.Unicode("").tag(sync=True)
 
     def __init__(self, scene, *, size=(640, 360), renderer: str = "auto", panel: bool = True,
                  name: str = "scene"):
@@ -131,8 +134,7 @@ class Widget(anywidget.AnyWidget):
         compiled = codegen.compile_sdf(scene.sdf)
         self._version += 1
         payload = scene_payload(scene, self._name, self._version, compiled)
-        values = dict(control_values(payload["controls"]))
-        values["view"] = self._values.get("view", "beauty")
+        values = self._panel_values(payload["controls"])
         self._scene, self._compiled = scene, compiled
         with self.hold_sync():
             self._payload = payload
@@ -154,8 +156,17 @@ class Widget(anywidget.AnyWidget):
         if path.startswith("camera."):
             self._camera = camera_dict(self._scene.camera)
             return
-        values = control_values(build_controls(self._scene, self._compiled))
-        self._values = {**values, "view": self._values.get("view", "beauty")}
+        self._values = self._panel_values(build_controls(self._scene, self._compiled))
+
+    def _panel_values(self, controls: dict) -> dict:
+        """{path: value} of every control of the panel, as the page's state holds them: the
+        scene's values, and the page's own controls (view mode, preset) as they are now (the
+        same keys as the page's, so the page sends only real changes)."""
+        values = {c["path"]: copy.deepcopy(c["value"]) for c in iter_controls(controls)}
+        for c in iter_controls(controls):
+            if c.get("scene") is False and c["path"] in self._values:
+                values[c["path"]] = self._values[c["path"]]
+        return values
 
     @property
     def settings(self) -> dict:
@@ -168,12 +179,21 @@ class Widget(anywidget.AnyWidget):
         page (a slider, a drag) or from Python."""
         self._callbacks.append(callback)
 
+    def _kept(self) -> set[str]:
+        """The panel's paths that the scene does not take from the page: the page's own
+        controls (the view mode, a preset's choice) and the animated paths (the page plays
+        them; the scene keeps the animation)."""
+        own = {c["path"] for c in iter_controls(self._payload.get("controls") or {"sections": []})
+               if c.get("scene") is False}
+        return own | {"view"} | {tr["path"] for tr in
+                                 (self._payload.get("animation") or {}).get("tracks", [])}
+
     @traitlets.observe("_values", "_camera")
     def _state_changed(self, change) -> None:
         if change["name"] == "_values":
             old, new = change["old"], change["new"]
-            diff = {p: v for p, v in new.items()
-                    if p != "view" and p in old and old.get(p) != v}
+            kept = self._kept()
+            diff = {p: v for p, v in new.items() if p not in kept and p in old and old.get(p) != v}
             try:
                 apply_values(self._scene, diff)
             except SceneError as e:   # the page clamps its values; say so if one slips by
@@ -195,14 +215,22 @@ class Widget(anywidget.AnyWidget):
             self._views += 1
             self.active_renderer = content.get("renderer", "")
         elif kind == "render":
-            self._render_frame(content)
+            try:
+                self._render_frame(content)
+            except Exception as e:   # the page must hear of it, or it waits for the frame
+                self.send({"type": "frame_error", "view": content.get("view"),
+                           "message": f"the kernel could not render: {e}"})
+                raise
+        elif kind == "time":   # the values of the scene's Python functions of t, at t
+            self.send({**_animated_at(self._scene, content.get("t")),
+                       "view": content.get("view")})
         elif kind == "captured":   # the first view's answer (each view of the widget answers)
             done = self._waiting.get(content.get("id"))
             if done is not None and not done.is_set():
                 self._replies[content["id"]] = (content, buffers)
                 done.set()
 
-    def _render_frame(self, req: dict) -> np.ndarray | None:
+    def _render_frame(self, req: dict, raise_errors: bool = False) -> np.ndarray | None:
         """Server-rendered mode: one frame of the page's state, sent to the page as JPEG (a
         preview while the picture is dragged, at half size) or PNG (the sharp frame); the
         picture is returned too."""
@@ -212,10 +240,10 @@ class Widget(anywidget.AnyWidget):
         scene = copy.deepcopy(self._scene)
         values = req.get("values", {})
         view = values.get("view", "beauty")
-        current = self._values
+        current, kept = self._values, self._kept()
         try:
             apply_values(scene, {p: v for p, v in values.items()
-                                 if p != "view" and current.get(p) != v})
+                                 if p not in kept and current.get(p) != v})
             cam = req.get("camera") or {}
             for key in ("position", "target", "up"):
                 if key in cam:
@@ -223,6 +251,8 @@ class Widget(anywidget.AnyWidget):
             if "fov" in cam:
                 scene.set("camera.fov", cam["fov"])
         except SceneError as e:
+            if raise_errors:
+                raise
             self.send({"type": "frame_error", "view": req.get("view"), "message": str(e)})
             return None
         w, h = self.size
@@ -248,13 +278,13 @@ class Widget(anywidget.AnyWidget):
         server-rendered mode: the kernel's sharp frame of the page's state). Needs the widget
         shown in a notebook frontend; the cell waits for the page's answer."""
         rid = f"sdfray-capture-{next(self._ids)}-{id(self)}"
-        content, buffers = self._ask({"type": "capture", "request": rid}, rid, timeout,
+        content, buffers = self._ask(lambda: setattr(self, "_capture", rid), rid, timeout,
                                      "a screenshot")
         if content.get("error"):
             raise RuntimeError(f"sdfray widget: the page could not capture: {content['error']}")
         if "state" in content:   # server-rendered and the sharp frame is not there yet
             return self._render_frame({**content["state"], "view": content.get("view"),
-                                       "final": True})
+                                       "final": True}, raise_errors=True)
         data = bytes(buffers[0])
         if content["format"] == "rgb":
             return np.frombuffer(data, np.uint8).reshape(content["height"], content["width"], 3)
@@ -262,8 +292,8 @@ class Widget(anywidget.AnyWidget):
 
         return np.asarray(Image.open(io.BytesIO(data)).convert("RGB"))
 
-    def _ask(self, message: dict, rid: str, timeout: float, what: str):
-        """Send the page a request and wait for its answer (content ``id`` = rid).
+    def _ask(self, send, rid: str, timeout: float, what: str):
+        """Ask the page (`send`) and wait for its answer (content ``id`` = rid).
 
         A cell that waits blocks the kernel's main shell, where the answer would be handled.
         ipykernel 7 routes a comm reply by its request id to a subshell (a thread of its own):
@@ -283,12 +313,12 @@ class Widget(anywidget.AnyWidget):
             if subshell is not None:
                 with self.comm._reply_subshell_lock:
                     self.comm._reply_subshell_ids[rid] = subshell
-                self.send(message)
+                send()
                 done.wait(timeout)
             else:   # pragma: no cover - ipykernel < 7 (the tests run ipykernel 7)
                 from jupyter_ui_poll import ui_events
 
-                self.send(message)
+                send()
                 deadline = time.monotonic() + timeout
                 with ui_events() as poll:
                     while not done.is_set() and time.monotonic() < deadline:
@@ -318,6 +348,17 @@ class Widget(anywidget.AnyWidget):
     def __repr__(self) -> str:
         w, h = self.size
         return f"<sdfray.Widget {self._name} {w}x{h} renderer={self.renderer}>"
+
+
+def _animated_at(scene: Scene, t) -> dict:
+    """The answer to the page's {"type": "time"}: as `sdfray view`'s server gives it."""
+    from ..scene.animation import values_at
+
+    try:
+        t = float(t)
+        return {"type": "animated", "t": t, "values": values_at(scene, t)}
+    except (TypeError, ValueError, SceneError) as e:
+        return {"type": "animated", "t": t, "values": {}, "error": f"time: {e}"}
 
 
 _SUBSHELLS: dict[int, str | None] = {}   # kernel -> the subshell that takes page answers

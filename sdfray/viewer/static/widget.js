@@ -133,6 +133,10 @@ function render({ model, el }) {
       if (server.pending) requestServerFrame();
       else if (!msg.final) watchForRest();
     };
+    img.onerror = () => {
+      server.busy = false;
+      doc.getElementById('fps').textContent = `kernel frame unreadable (${msg.format})`;
+    };
     img.src = src;
   }
   // the sharp frame of the current state is on screen
@@ -162,9 +166,10 @@ function render({ model, el }) {
     }
   }
 
+  const onCapture = () => capture(model.get('_capture'));
   function onCustom(msg, buffers) {
-    if (msg.type === 'capture') capture(msg.request);
-    else if (msg.type === 'frame' && msg.view === viewId) showServerFrame(msg, buffers);
+    if (msg.type === 'frame' && msg.view === viewId) showServerFrame(msg, buffers);
+    else if (msg.type === 'animated' && msg.view === viewId) api.receive(msg);
     else if (msg.type === 'frame_error' && msg.view === viewId) { server.busy = false; doc.getElementById('fps').textContent = msg.message; }
   }
 
@@ -191,6 +196,7 @@ function render({ model, el }) {
       api.onFrame = (f) => { info.frames += 1; firstFrame(f.scale === api.state().scale); };
     }
     api.onChange = onChange;
+    api.onAsk = (m) => model.send({ ...m, view: viewId });   // Python functions of t
     applyModel();
     model.send({ type: 'ready', renderer });
     resolveLoaded();
@@ -200,6 +206,7 @@ function render({ model, el }) {
   model.on('change:_values', queueApply);
   model.on('change:_camera', queueApply);
   model.on('msg:custom', onCustom);
+  model.on('change:_capture', onCapture);
   return () => {
     disposed = true;
     clearTimeout(pushTimer);
@@ -208,6 +215,7 @@ function render({ model, el }) {
     model.off('change:_values', queueApply);
     model.off('change:_camera', queueApply);
     model.off('msg:custom', onCustom);
+    model.off('change:_capture', onCapture);
     URL.revokeObjectURL(url);
   };
 }

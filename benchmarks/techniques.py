@@ -20,7 +20,8 @@ Frame time is the least of N frames, each frame and its peer drawn in turn (GL t
 NVIDIA, the wall clock around glFinish on llvmpipe, where other work on the machine only adds).
 Speckle: pixels differing from all 8 neighbours by more than 24/255 where a 16-sample render
 (aa=4 on every pixel) of the same frame is smooth, at 1280x720 with each example's own settings
-(the chapter's examples use Shading.chapter()); the raw count without that mask too.
+(the chapter's examples, and the animated ones built on them, use Shading.chapter()); the raw
+count without that mask too.
 Writes benchmarks/results/<machine>-techniques.{json,md}.
 """
 
@@ -41,6 +42,7 @@ from sdfray.library import march as M
 from sdfray.loader import load_scene
 from sdfray.render.gl import GLRenderer
 from sdfray.render.image import speckle_count
+from sdfray.scene.scene import PRESETS
 
 from .__main__ import machine_name, psnr
 
@@ -102,30 +104,34 @@ def march_steps(relax: float, size=(480, 270)) -> tuple[float, np.ndarray]:
     return float(hit[:, 1].mean()), hit[:, 0]
 
 
-def examples(quick: bool) -> list[tuple[str, bool]]:
-    """(scene, is a chapter example) for the default scene and every example file."""
+def examples(quick: bool) -> list[str]:
+    """The default scene and every example file."""
     files = sorted((ROOT / "examples").rglob("*.py"))
     if quick:
         files = [f for f in files if f.parent.name in ("examples", "chapter")][:5]
-    return [("default", False)] + [(str(f.relative_to(ROOT)), f.parent.name == "chapter")
-                                   for f in files]  # fmt: skip
+    return ["default"] + [str(f.relative_to(ROOT)) for f in files]
 
 
-def speckles(name: str, chapter: bool, size) -> dict:
+def uses_chapter_preset(shading) -> bool:
+    """Whether a scene's shading has the chapter preset's values (examples/chapter/ and the
+    scenes built on them)."""
+    return all(getattr(shading, k) == v for k, v in PRESETS["chapter"].items())
+
+
+def speckles(name: str, size) -> dict:
     def load():
-        s = default_scene() if name == "default" else load_scene(str(ROOT / name))
-        if chapter:
-            s.shading.use_preset("chapter")  # (they already use it: kept explicit)
-        return s
+        return default_scene() if name == "default" else load_scene(str(ROOT / name))
 
     t0 = time.perf_counter()
-    img = load().render(*size)
+    scene = load()
+    img = scene.render(*size)
     seconds = time.perf_counter() - t0
     ref_scene = load()
     ref_scene.shading.aa, ref_scene.shading.aa_edges = 4, False
     ref = ref_scene.render(*size)
-    return {"scene": name, "chapter_preset": chapter, "speckles": speckle_count(img, reference=ref),
-            "raw": speckle_count(img), "render_s": seconds}
+    return {"scene": name, "chapter_preset": uses_chapter_preset(scene.shading),
+            "speckles": speckle_count(img, reference=ref), "raw": speckle_count(img),
+            "render_s": seconds}
 
 
 def run(size, repeats, quick, save) -> dict:
@@ -153,8 +159,8 @@ def run(size, repeats, quick, save) -> dict:
     save(out)
     out["speckle_size"] = [1280, 720] if not quick else [640, 360]
     out["speckle"] = []
-    for name, chapter in examples(quick):
-        row = speckles(name, chapter, tuple(out["speckle_size"]))
+    for name in examples(quick):
+        row = speckles(name, tuple(out["speckle_size"]))
         out["speckle"].append(row)
         print(f"  speckle {name:<42} {row['speckles']:>4} (raw {row['raw']})", flush=True)
         save(out)

@@ -66,6 +66,11 @@ def test_contact_sheet_has_every_view_then_every_toggle(still_life_sheet):
         "beauty: hard shadows",
         "beauty: no AO",
         "beauty: no fog",
+        "beauty: chapter shadow",
+        "beauty: central normals",
+        "beauty: chapter AO",
+        "beauty: pow(1/gamma) output",
+        "beauty: AA every pixel",
     ]
     toggled = ["beauty"] * len(sr.Shading.TOGGLES)
     assert [c.view for c in still_life_sheet.cells] == list(VIEWS) + toggled
@@ -106,7 +111,8 @@ def test_contact_sheet_tiles_are_the_renders_and_labels_are_drawn(gl, still_life
         assert np.array_equal(s.tile_image(i), expected)
     no_fog = default_scene()
     no_fog.shading.fog = False
-    assert np.array_equal(s.tile_image(len(s.cells) - 1), gl.render(no_fog, *TILE))
+    fog_tile = [c.label for c in s.cells].index("beauty: no fog")
+    assert np.array_equal(s.tile_image(fog_tile), gl.render(no_fog, *TILE))
     for c in s.cells:
         assert caption_ink(s, c) > 40, c.label
     # the steps legend carries the heat ramp: saturated colour in its caption

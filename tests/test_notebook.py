@@ -398,21 +398,35 @@ def test_widget_python_side_without_a_browser():
     m._values = {**m._values, "fog.density": 0.15, "time": 1.0}   # the page playing
     assert "fog.density" in tracks(m.scene)
     assert m.scene.fog.density == pytest.approx(0.1)   # the keyframes at t = 1, not 0.15
-    # live_display: a scene or shape ending a cell shows the widget; off, its PNG again
-    from IPython.core.interactiveshell import InteractiveShell
-
-    from sdfray.notebook import live_display
-
-    shell = InteractiveShell.instance()
-    scene = make_scene()
-    assert "image/png" in shell.display_formatter.format(scene)[0]
-    live_display(True, shell=shell, size=(W, H))
-    try:
-        assert shell.display_formatter.format(scene) == ({}, {})   # the widget was published
-        assert shell.display_formatter.format(sr.sphere(1)) == ({}, {})
-    finally:
-        live_display(False, shell=shell)
-    assert "image/png" in shell.display_formatter.format(scene)[0]
     # a bare shape shows with the default camera and light
     assert sr.sphere(1).show().settings["camera"] == sr.Widget(sr.Scene(sr.sphere(1))).settings[
         "camera"]
+
+
+LIVE_DISPLAY = f"""
+from IPython.core.interactiveshell import InteractiveShell
+import sdfray as sr
+from sdfray.notebook import live_display
+
+shell = InteractiveShell.instance()
+scene = sr.Scene(sr.sphere(1))
+assert "image/png" in shell.display_formatter.format(scene)[0]
+live_display(True, shell=shell, size=({W}, {H}))
+assert shell.display_formatter.format(scene) == ({{}}, {{}})   # the widget was published
+assert shell.display_formatter.format(sr.sphere(1)) == ({{}}, {{}})
+live_display(False, shell=shell)
+assert "image/png" in shell.display_formatter.format(scene)[0]
+print("ok")
+"""
+
+
+def test_live_display_shows_the_widget_instead_of_the_png():
+    """(in a process of its own: an IPython shell stays for the life of its process)"""
+    import subprocess
+    import sys
+
+    res = subprocess.run([sys.executable, "-c", LIVE_DISPLAY], capture_output=True, text=True,
+                         timeout=120)
+    assert res.returncode == 0, res.stderr
+    assert "<sdfray.Widget scene 160x90 renderer=auto>" in res.stdout   # what it published
+    assert res.stdout.strip().endswith("ok")

@@ -149,7 +149,10 @@ def test_each_toggle_changes_the_image(folder, capsys, gl, flag):
     assert run(["render", "-o", "toggled.png", flag, *size], capsys)[0] == 0
     base, toggled = read_png(folder / "base.png"), read_png(folder / "toggled.png")
     changed = np.any(base != toggled, axis=-1).mean()
-    assert changed > 0.02, f"{flag} changed only {changed:.1%} of the pixels"
+    # tetrahedral and central normals are two estimates of one gradient (67 dB apart in
+    # benchmarks/techniques.py): they differ in the last bit of a few pixels only
+    least = 0.002 if flag == "--no-tetra-normals" else 0.02
+    assert changed > least, f"{flag} changed only {changed:.1%} of the pixels"
 
 
 def test_toggle_flags_map_to_shading():

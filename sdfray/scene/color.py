@@ -1,6 +1,7 @@
 """Colours: '#rrggbb' / '#rgb' strings are sRGB, as colour pickers give them, and are turned
 into linear values; three numbers are taken as linear already (the shader works in linear light
-and applies gamma at the end)."""
+and encodes at the end with the exact sRGB curve, linearToSrgb, the inverse of srgb_to_linear
+here; Shading.chapter() uses the chapter's pow(c, 1/gamma) instead)."""
 
 from __future__ import annotations
 

@@ -22,7 +22,7 @@ from sdfray.render.output import render_layers
 
 W, H = 48, 27
 SMALL = ["--size", f"{W}x{H}"]
-GAMMA = sr.Shading().gamma   # what the PNG is encoded with
+GAMMA = sr.Shading().gamma   # the chapter's pow(1/gamma), used when sRGB is off
 
 
 run, one_line = run_cli, one_line_error
@@ -79,15 +79,19 @@ def test_scene_save_writes_the_format_of_its_extension(tmp_path, gl):
 
 
 def test_exr_holds_linear_rgb(folder, capsys, gl):
-    assert run(["render", "-o", "a.exr", *SMALL], capsys)[0] == 0
-    assert run(["render", "-o", "a.png", *SMALL], capsys)[0] == 0
+    # one ray per pixel: anti-aliasing averages encoded samples (a simplification, documented
+    # in docs/architecture.md), so at edges the encoded mean is not the mean's encoding
+    assert run(["render", "-o", "a.exr", "--aa", "1", *SMALL], capsys)[0] == 0
+    assert run(["render", "-o", "a.png", "--aa", "1", *SMALL], capsys)[0] == 0
     channels = read_exr(folder / "a.exr")
     assert sorted(channels) == ["B", "G", "R"]
     rgb = rgb_of(channels)
     assert rgb.dtype == np.float32 and rgb.shape == (H, W, 3)
     png = read_png(folder / "a.png") / 255.0
-    # the PNG is the linear value gamma-encoded, then rounded to 8 bits
-    assert np.abs(rgb ** (1 / GAMMA) - png).max() <= 1.01 / 255
+    # the PNG is the linear value encoded with the sRGB curve (on by default), then rounded
+    assert sr.Shading().srgb
+    encoded = np.where(rgb <= 0.0031308, 12.92 * rgb, 1.055 * rgb ** (1 / 2.4) - 0.055)
+    assert np.abs(encoded - png).max() <= 1.01 / 255
     # and the linear values are not the PNG's: mid-tones sit well below their encoded value
     assert np.mean(png - rgb) > 0.1
 

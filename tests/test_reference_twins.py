@@ -345,7 +345,10 @@ def test_a_long_union_chain_evaluates():
     for i in range(1, 1500):
         shapes = shapes | sr.sphere(0.1).translate(x=0.3 * i)
     d = sr.Scene(shapes).distance([[0.3 * 1499, 0.5, 0.0], [-1.0, 0.0, 0.0]])
-    np.testing.assert_allclose(d, [0.4, 0.9], atol=1e-5)
+    # so many moved copies of one shape become an instance set: exact near a copy, and a lower
+    # bound (never more than the truth) farther than its grid cell's bound
+    np.testing.assert_allclose(d[0], 0.4, atol=1e-5)
+    assert 0.0 < d[1] <= 0.9 + 1e-5
 
 
 def test_both_getNormal_forms_give_the_same_bits():

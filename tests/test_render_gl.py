@@ -119,12 +119,13 @@ def test_tiles_cover_the_image_once(monkeypatch):
 def test_8k_render(gl):
     """7680x4320 works (several tiles of TILE=4096, the last ones partial). The scene is
     mirror-symmetric in x, and the tile boundaries are not, so a misplaced tile would show;
-    an 8x8 box filter of it matches a 960x540 render."""
+    an 8x8 box filter of it matches a 960x540 render. One ray per pixel: a rotated grid of AA
+    samples is not mirror-symmetric, nor are tetrahedral normals' four taps."""
     scene = sr.Scene(
         sr.sphere(1.0).material(color="#cc8040"),
         camera=sr.Camera(position=(0, 0, 4), target=(0, 0, 0), fov=45),
         lights=[sr.PointLight(position=(0, 4, 4))],
-        shading=sr.Shading(shadows=False, ao=False),
+        shading=sr.Shading(shadows=False, ao=False, aa=1, tetra_normals=False),
     )
     t0 = time.perf_counter()
     img = scene.render(7680, 4320)
@@ -172,7 +173,9 @@ def test_uniform_changes_do_not_recompile(gl):
         ("camera.position", "1,2,4"),
         ("shading.shadow_k", "2"),
         ("shading.hard_shadows", "true"),
+        ("shading.cone_ao", "false"),   # ao_strength is the chapter's AO's knob
         ("shading.ao_strength", "1"),
+        ("shading.srgb", "false"),   # gamma is the chapter's pow, used when sRGB is off
         ("shading.gamma", "1.5"),
         ("fog.density", "0.2"),
         ("fog.color", "1,0,0"),
@@ -209,6 +212,7 @@ def test_a_new_tree_compiles_once(gl):
 
 def test_every_view_renders_something_different(gl):
     s = default_scene()
+    s.shading.slice_offset = 0.5   # through the objects, not along the floor (y = 0)
     images = {view: gl.render(s, 64, 36, view=view) for view in sr.VIEWS}
     for view, img in images.items():
         assert img.shape == (36, 64, 3) and img.std() > 1.0, f"{view} is flat"

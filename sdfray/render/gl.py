@@ -1,7 +1,10 @@
-"""Headless OpenGL runtime: one EGL context per process, a program cache keyed by source hash,
-compute dispatch (GL 4.3) with a fragment fallback, tiled rendering and RGBA8 readback."""
+"""Headless OpenGL runtime: one shared EGL context per process (and one per EGL device or
+thread where asked for), a program cache keyed by source hash, compute dispatch (GL 4.3) with a
+fragment fallback, tiled rendering and RGBA8 readback."""
 
 from __future__ import annotations
+
+import threading
 
 import numpy as np
 
@@ -32,6 +35,9 @@ class ShaderBuildError(RuntimeError):
     """A generated shader failed to compile: a bug in sdfray, with the driver's log."""
 
 
+_current = threading.local()   # .renderer: the renderer whose context this thread has current
+
+
 class GLRenderer:
     """Renders scenes with one standalone EGL context, created once and reused."""
 
@@ -57,6 +63,7 @@ class GLRenderer:
             except Exception as e:
                 first = str(e).splitlines()[0] if str(e) else repr(e)
                 raise GLUnavailable(NO_GL_HELP.format(first)) from None
+        _current.renderer = self   # a new context is made current on the thread that made it
         self.moderngl = moderngl
         self.has_compute = self.ctx.version_code >= 430
         self.programs: dict[str, object] = {}   # source hash -> program
@@ -70,7 +77,16 @@ class GLRenderer:
     def shared(cls) -> GLRenderer:
         if cls._shared is None:
             cls._shared = cls()
+        cls._shared.make_current()
         return cls._shared
+
+    def make_current(self) -> None:
+        """Make this context the calling thread's current one. GL calls go to whichever context
+        is current, and a process may hold several (an animation worker's on another EGL
+        device, a check's own on a loader thread): each entry point calls this first."""
+        if getattr(_current, "renderer", None) is not self:
+            self.ctx.__enter__()   # eglMakeCurrent; the matching __exit__ is never needed
+            _current.renderer = self
 
     @property
     def info(self) -> dict:
@@ -80,6 +96,7 @@ class GLRenderer:
 
     # ---- programs ------------------------------------------------------------------------
     def program(self, compiled: codegen.CompiledScene, mode: str, constants: dict | None = None):
+        self.make_current()
         entry = "compute" if mode == "compute" else "fragment"
         source = codegen.compose(compiled, entry, constants)
         key = codegen.source_hash(source + entry)
@@ -135,6 +152,7 @@ class GLRenderer:
         """Compile (or fetch from the cache) and set every uniform; drawing comes after.
         specialize=True bakes every scalar setting into the program (one compile per set of
         values; faster frames, see README "Performance")."""
+        self.make_current()
         mode = self.resolve_mode(mode)
         compiled = compiled or codegen.compile_sdf(scene.sdf)
         uniforms = codegen.scene_uniforms(scene, compiled, width, height, view)
@@ -218,6 +236,7 @@ class Frame:
 
     def draw(self, i: int = 0) -> None:
         r, prog = self.renderer, self.prog
+        r.make_current()
         x0, y0, w, h = self.tiles[i]
         if "u_tileOffset" in prog:
             prog["u_tileOffset"].value = (x0, y0)
@@ -237,6 +256,7 @@ class Frame:
 
     def read(self, i: int = 0) -> np.ndarray:
         r = self.renderer
+        r.make_current()
         _, _, w, h = self.tiles[i]
         rgba = np.empty((h, w, 4), np.float32 if self.dtype == "f4" else np.uint8)
         # glReadPixels through a framebuffer, for both paths: on an H100 it took 0.87 ms at

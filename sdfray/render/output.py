@@ -1,11 +1,12 @@
 """What an image file holds, rendered for its format.
 
-8-bit formats (.png, .jpg, ...) hold the picture as the renderer stores it: gamma-encoded,
-rounded to 8 bits. Float formats (.exr, .npy, .npz) hold float32 layers for compositing:
+8-bit formats (.png, .jpg, ...) hold the picture as the renderer stores it: encoded (the sRGB
+curve, or the chapter's pow(1/gamma) with sRGB off), rounded to 8 bits. Float formats (.exr,
+.npy, .npz) hold float32 layers for compositing:
 
-    rgb      the view's colour, linear: rendered with gamma 1 (``Shading.gamma`` is the only
-             encoding step; 1.0 = linear output) and never rounded, so rgb ** (1 / gamma) is
-             the PNG's picture. Clamped to 0..1, as the PNG is (the shader clamps before gamma).
+    rgb      the view's colour, linear: rendered with no output encoding (sRGB off, gamma 1;
+             tone mapping, when on, stays) and never rounded, so the encoding of rgb is the
+             PNG's picture. Clamped to 0..1, as the PNG is (the shader clamps before encoding).
     depth    distance along the ray from the camera to the surface, in scene units (the depth
              view with its white point at shading.max_dist); rays that hit nothing: max_dist.
     normals  the world-space unit normal (x, y, z) of the surface (the normals view, n*0.5+0.5,
@@ -23,9 +24,10 @@ from .image import check_format, is_float_format
 
 
 def linear_variant(scene):
-    """A copy of `scene` that renders linear colour (gamma 1); it shares the SDF tree, so it
-    compiles to the same program."""
+    """A copy of `scene` that renders linear colour (sRGB off, gamma 1); it shares the SDF
+    tree, so it compiles to the same program."""
     s = copy.deepcopy(scene, memo={id(scene.sdf): scene.sdf})
+    s.shading.srgb = False
     s.shading.gamma = 1.0
     return s
 

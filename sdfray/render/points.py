@@ -19,6 +19,7 @@ def points_program(renderer: GLRenderer, compiled: codegen.CompiledScene,
                    entry: str = "points"):
     """The compiled compute program of a point-query entry: "points" (main_points.glsl) or
     "bricks" (main_bricks.glsl, the grid sampling of mesh export)."""
+    renderer.make_current()
     if not renderer.has_compute:
         raise GLUnavailable(
             f"point queries need compute shaders (GL 4.3); this context is "
@@ -56,6 +57,7 @@ def gl_scene_sdf(
     flat = p.reshape(-1, 3)
     prog = points_program(renderer, compiled)
     renderer.set_uniforms(prog, codegen.scene_uniforms(scene, compiled, 1, 1))
+    renderer.bind_instances(compiled.program)
     ctx = renderer.ctx
     out = np.empty((flat.shape[0], 2), np.float32)
     for start in range(0, flat.shape[0], CHUNK):

@@ -154,7 +154,7 @@ class Shading:
     depth_max: float = setting(20.0, "u_depthMax", "depth white at", lo=1.0, hi=200.0, log=True,
                                help="the distance the depth view shows as white", **_OUTPUT)
     # the Monte Carlo reference (sdfray reference) and the error views that compare with it
-    reference_samples: int = setting(16, "u_refSamples", "samples per frame", lo=1, hi=256,
+    reference_samples: int = setting(16, "u_refSamples", "samples/frame", lo=1, hi=256,
                                      help="reference samples per pixel and light in the error "
                                           "views (sdfray reference --samples: many more)",
                                      **_REFERENCE)
@@ -171,7 +171,7 @@ class Shading:
     reference_seed: int = setting(0, "u_refSeed", "seed", lo=0, hi=1000, step=1,
                                   help="the reference's random numbers: same seed, same samples",
                                   group="Monte Carlo reference")
-    error_range: float = setting(0.5, "u_errorRange", "error at full colour", lo=0.01, hi=1.0,
+    error_range: float = setting(0.5, "u_errorRange", "full-colour error", lo=0.01, hi=1.0,
                                  log=True, help="the shadow-error and ao-error views saturate "
                                                 "at this signed difference", **_REFERENCE)
     # the slice view: the distance field on a plane, as contour lines

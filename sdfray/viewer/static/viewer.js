@@ -30,7 +30,7 @@ const S = {
 let P = null;           // {prog, uniforms}
 let ws = null;
 const embedded = document.getElementById('sdfray-embed');
-// Inside a notebook widget (sdfray/viewer/static/widget.js) the host page drives the scene
+// Inside a notebook widget (widget.js beside this file) the host page drives the scene
 // through `window.sdfray` (receive, setCamera, onChange); with renderer "server" this page
 // draws no GL: the host shows the kernel's frames over the canvas.
 const hostEl = document.getElementById('sdfray-host');

@@ -291,7 +291,7 @@ def _frame_to(axis):
     axis = unit(axis)
     v = np.cross([0.0, 1.0, 0.0], axis)
     c = float(axis[1])
-    if np.linalg.norm(v) < 1e-9:
+    if np.linalg.norm(v) < 1e-9 or 1.0 + c < 1e-6:  # (anti)parallel: 1 + c would divide by ~0
         return np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
     k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
     return np.eye(3) + k + k @ k / (1.0 + c)

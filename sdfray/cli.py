@@ -152,15 +152,20 @@ def parse_seconds(text: str) -> float:
     return v
 
 
+def layer_list(text: str, choices, *, empty_ok: bool) -> tuple[str, ...]:
+    """Comma-separated layer names, each one of choices, repeats dropped."""
+    names = tuple(dict.fromkeys(a.strip() for a in text.split(",") if a.strip()))
+    for a in names or (() if empty_ok else ("",)):
+        if a not in choices:
+            raise argparse.ArgumentTypeError(f"unknown layer {a!r} (choose from "
+                                             f"{', '.join(choices)})")
+    return names
+
+
 def parse_aovs(text: str) -> tuple[str, ...]:
     from .render.image import AOVS
 
-    names = tuple(dict.fromkeys(a.strip() for a in text.split(",") if a.strip()))
-    for a in names:
-        if a not in AOVS:
-            raise argparse.ArgumentTypeError(f"unknown layer {a!r} (choose from "
-                                             f"{', '.join(AOVS)})")
-    return names
+    return layer_list(text, AOVS, empty_ok=True)
 
 
 # ---- render ------------------------------------------------------------------------------
@@ -573,12 +578,7 @@ def run_animate(args):
 def parse_reference_layers(text: str) -> tuple[str, ...]:
     from .render.montecarlo import LAYERS
 
-    names = tuple(dict.fromkeys(a.strip() for a in text.split(",") if a.strip()))
-    for a in names or ("",):
-        if a not in LAYERS:
-            raise argparse.ArgumentTypeError(f"unknown layer {a!r} (choose from "
-                                             f"{', '.join(LAYERS)})")
-    return names
+    return layer_list(text, LAYERS, empty_ok=False)
 
 
 def configure_reference(p):

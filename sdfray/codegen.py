@@ -17,7 +17,7 @@ from importlib import resources
 
 import jinja2
 
-from .grid import CHUNK, TEXTURE_SHIFT
+from .grid import TEXTURE_SHIFT
 from .program import Algebra, Function, Program, Slot, Step, check_shader_budget, lower
 from .scene.custom import glsl_of as custom_glsl
 from .scene.errors import SceneError
@@ -89,44 +89,72 @@ vec2 sceneInstances{j}(vec3 p) {{
     // the result is a lower bound everywhere and exact below the cell's bound). Outside the
     // grid's box, a coarse outer grid's (its cells follow); outside that every copy is at least
     // its padding farther than its box.
-    int c;
-    if (boxDistance(p, u_inst{j}Lo, u_inst{j}Hi) <= 0.0) {{
-        c = gridCell(p, u_inst{j}Lo, u_inst{j}Cell, u_inst{j}Dims);
-    }} else {{
+    vec3 lo = u_inst{j}Lo;
+    float h = u_inst{j}Cell;
+    ivec3 dims = u_inst{j}Dims;
+    int first = 0;
+    if (boxDistance(p, u_inst{j}Lo, u_inst{j}Hi) > 0.0) {{
         float outside = boxDistance(p, u_inst{j}OuterLo, u_inst{j}OuterHi);
         if (outside > 0.0) return vec2(outside + u_inst{j}OuterPad, 0.0);
-        c = u_inst{j}OuterFirst + gridCell(p, u_inst{j}OuterLo, u_inst{j}OuterCell,
-                                           u_inst{j}OuterDims);
+        lo = u_inst{j}OuterLo;
+        h = u_inst{j}OuterCell;
+        dims = u_inst{j}OuterDims;
+        first = u_inst{j}OuterFirst;
     }}
-    ivec4 cell = fetchCell(u_inst{j}Cells, c);
+    ivec3 g = gridCoord(p, lo, h, dims);
+    ivec4 cell = fetchCell(u_inst{j}Cells, first + g.x + dims.x * (g.y + dims.y * g.z));
+    // the list is sorted by key = |x - c| - R from the cell's centre x, and a copy is at least
+    // key - |p - x| from p: the first copy too far for that ends the search (tol: rounding)
+    vec3 x = lo + (vec3(g) + 0.5) * h;
+    float sep = length(p - x);
+    float tol = 1e-5 * (abs(x.x) + abs(x.y) + abs(x.z) + h);
     vec2 best = vec2(intBitsToFloat(cell.z), 0.0);  // every copy not listed is this far
     int bestSlot = 1 << 30;  // ties: the lower slot, whatever order the lists keep
     int end = cell.x + cell.y;
-    for (int base = cell.x; base < end; base += INST_CHUNK) {{
-        // a constant bound: unrolled, so Mesa's llvmpipe counts one iteration per chunk
-        // against its cap on loop iterations per outermost loop (65535)
-        for (int k = 0; k < INST_CHUNK; k++) {{
-            int e = base + k;
-            if (e < end) {{
-                int slot = fetchCandidate(u_inst{j}List, e);
-                vec4 a = fetchTexel(u_inst{j}Data, 2 * slot);
-                float ball = length(p - a.xyz) - a.w * u_inst{j}Radius;
-                // a copy counts at least its ball's distance: one beyond the best cannot win
-                if (ball <= best.x) {{
-                    vec4 b = fetchTexel(u_inst{j}Data, 2 * slot + 1);
-                    vec2 d = instanceShape{j}(instanceLocal(a, b, p));
-                    float dist = max(d.x * a.w, ball);
-                    if (dist < best.x || (dist == best.x && slot < bestSlot)) {{
-                        best = vec2(dist, b.w < 0.0 ? d.y : b.w);
-                        bestSlot = slot;
-                    }}
-                }}
-            }}
-        }}
-    }}
-    return best;
+    for (int e = cell.x; e < end; e++) {{
+        int slot = fetchCandidate(u_inst{j}List, e);
+        vec4 a = fetchTexel(u_inst{j}Data, 2 * slot);
+        float reach = a.w * u_inst{j}Radius;
+        float key = length(x - a.xyz) - reach;
+        if (key - sep > best.x + tol + 1e-5 * (abs(key) + abs(best.x))) break;
+        float ball = length(p - a.xyz) - reach;
+{candidate}    }}
+{after}    return best;
 }}
 """
+
+#: a copy of any shape counts at least its ball's distance: one beyond the best cannot win
+INSTANCE_SHAPE = """\
+        if (ball <= best.x) {{
+            vec4 b = fetchTexel(u_inst{j}Data, 2 * slot + 1);
+            vec2 d = instanceShape{j}(instanceLocal(a, b, p));
+            float dist = max(d.x * a.w, ball);
+            if (dist < best.x || (dist == best.x && slot < bestSlot)) {{
+                best = vec2(dist, b.w < 0.0 ? d.y : b.w);
+                bestSlot = slot;
+            }}
+        }}
+"""
+
+#: a solid ball (sr.spheres) is its ball: no turn, no shape; the winner's material read once
+INSTANCE_BALL = """\
+        if (ball < best.x || (ball == best.x && slot < bestSlot)) {{
+            best.x = ball;
+            bestSlot = slot;
+        }}
+"""
+INSTANCE_BALL_MATERIAL = """\
+    if (bestSlot < (1 << 30)) {{
+        float m = fetchTexel(u_inst{j}Data, 2 * bestSlot + 1).w;
+        best.y = m < 0.0 ? instanceShape{j}(vec3(0.0)).y : m;
+    }}
+"""
+
+
+def instance_search(j: int, solid: bool) -> str:
+    """The GLSL of sceneInstances<j>: the generic search, or the solid balls' one."""
+    candidate, after = (INSTANCE_BALL, INSTANCE_BALL_MATERIAL) if solid else (INSTANCE_SHAPE, "")
+    return INSTANCE_SEARCH.format(j=j, candidate=candidate.format(j=j), after=after.format(j=j))
 
 
 def _instance_sets_glsl(program: Program) -> str:
@@ -152,7 +180,7 @@ def _instance_sets_glsl(program: Program) -> str:
             f"uniform int u_inst{j}OuterFirst;    // its first cell in the cells texture\n"
             f"uniform float u_inst{j}Radius;      // a ball this large holds the shape\n\n"
             f"vec2 instanceShape{j}(vec3 p) {{\n{_body(s.shape)}}}\n\n"
-            + INSTANCE_SEARCH.format(j=j) + "\n")
+            + instance_search(j, s.solid) + "\n")
     return "".join(out)
 
 
@@ -280,7 +308,6 @@ def settings_glsl() -> str:
     VIEW_<NAME> per view mode, and a uniform per declared knob (its setting path as comment)."""
     lines = ["// generated by sdfray.codegen from the declared settings, toggles and view modes",
              f"#define MAX_LIGHTS {MAX_LIGHTS}",
-             f"#define INST_CHUNK {CHUNK}",  # candidates per unrolled loop (sdfray/grid.py)
              f"#define INST_TEXTURE_SHIFT {TEXTURE_SHIFT}"]  # instance textures: 2^n wide
     lines += [f"#define FEATURE_{name.upper()} {bit}"
               for name, bit in feature_bits(Shading).items()]

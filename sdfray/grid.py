@@ -37,12 +37,13 @@ build starts at h = 2 * median R, tries m = MARGINS * h (widest first) and then 
 and takes the first whose lists average at most TARGET_CANDIDATES over the cells that list
 something and never exceed MAX_CANDIDATES (a trial surely too long is not built: its entries
 over a generous count of listing cells). Cells are capped at max_cells(N): sparse scenes take
-larger cells. The loop over a list is chunked by CHUNK with a constant inner bound; Mesa
-llvmpipe ends a loop after 65535 iterations of it and the loops inside it: a ray's candidates
-over all its steps count, at most 256 steps times MAX_CANDIDATES at the default step cap (more
-steps only where a ray's lists average more than 64).
+larger cells. Mesa llvmpipe ends a loop after 65535 iterations of it and the loops inside it: a
+ray's candidates over all its steps count, at most 256 steps times MAX_CANDIDATES at the
+default step cap (more steps only where a ray's lists average more than 64).
 
 The copies' slots are in Morton order, so the copies of one cell are near in the data texture.
+Each list is sorted nearest first from its cell's centre, so the search can stop early: most
+evaluations read one or two candidates however long the list.
 """
 
 from __future__ import annotations
@@ -58,8 +59,6 @@ from .scene.errors import SceneError
 
 TEXTURE_SHIFT = 12  # the data textures are 2^12 = 4096 texels wide: entry i is at
 TEXTURE_WIDTH = 1 << TEXTURE_SHIFT  # (i & 4095, i >> 12), no integer division in the shader
-CHUNK = 1  # candidates per unrolled inner loop (INST_CHUNK in the shader): 1 was fastest on
-#           llvmpipe (2.5 s against 5.3 s for 8 at 1,000 copies, 160x90)
 MAX_CANDIDATES = 255  # longest list: 256 march steps * 255 < 65535 (llvmpipe's loop cap)
 TARGET_CANDIDATES = 12.0  # the mean list length the cell size aims below
 REACH = 20.0  # the outer grid reaches this far (or the set's size) beyond the balls: a
@@ -87,7 +86,8 @@ class Grid:
     the instance slots in Morton order: positions (N, 3), scales (N,), rotations (N, 4) unit
     quaternions with w >= 0, materials (N,) (-1: the shape's own), index (N,) the instance each
     slot holds; per cell (x + nx * (y + ny * z)): start, count into candidates, bound;
-    candidates: the slots of each cell's list, in slot order, one cell after another."""
+    candidates: the slots of each cell's list, one cell after another, nearest first
+    (_nearest_first)."""
 
     lo: np.ndarray
     dims: tuple[int, int, int]
@@ -272,6 +272,24 @@ def _nearest_lists(pos, ball, lo, h, dims, solid):
     return bound, np.repeat(cells, listed.sum(axis=1)), idx[listed].astype(np.int64)
 
 
+def _nearest_first(cell_of, slot, pos, ball, lo, h, dims) -> np.ndarray:
+    """The slots of each cell's list (entries sorted by cell) reordered by key = |x - c| - R,
+    the distance from the cell's centre x to the copy's ball, nearest first. A point p of the
+    cell is at least key - |p - x| from a copy, so the shader stops at the first entry where
+    that exceeds the best distance found: every later entry is at least as far. Keys are
+    compared as float32 (the shader's tolerance covers the rounding)."""
+    if len(slot) == 0:
+        return slot
+    nx, ny = dims[0], dims[1]
+    coords = np.stack([cell_of % nx, cell_of // nx % ny, cell_of // (nx * ny)], axis=1)
+    centre = lo + (coords + 0.5) * h
+    d = centre - pos[slot]
+    key = (np.sqrt((d * d).sum(axis=1)) - ball[slot]).astype(np.float32).view(np.uint32)
+    # float32 bits to an unsigned integer of the same order (negatives: all bits flipped)
+    order_bits = np.where(key >> 31, ~key, key | np.uint32(1 << 31)).astype(np.int64)
+    return slot[np.argsort((cell_of.astype(np.int64) << 32) | order_bits)]
+
+
 def _empty_space(listed: np.ndarray) -> np.ndarray:
     """Per cell (flat), a lower bound, in cells, on the distance from its points to any point
     of a cell that lists something: max(0, edt - sqrt 3) with edt the distance between cell
@@ -381,6 +399,7 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
         cell_of, slot = keys >> shift, keys & ((1 << shift) - 1)
         count = np.bincount(cell_of, minlength=math.prod(dims))
         bound = np.where(better, np.minimum(near_bound, EXACT), bound).astype(np.float32)
+    slot = _nearest_first(cell_of, slot, pos, ball, lo, h, dims)
     # the outer grid: coarse cells around the inner one, out to REACH, after its cells
     reach = max(REACH, float(span.max()))
     span_o = span + 2 * reach
@@ -397,6 +416,7 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
     gap = np.maximum(np.maximum(box_lo - (low + h_o), low - box_hi), 0.0)
     bound_o = np.maximum(bound_o, np.maximum(np.sqrt((gap * gap).sum(axis=1)),
                                              _pad(h, m) * h) * (1 - 1e-6))  # fmt: skip
+    slot_o = _nearest_first(cell_o, slot_o, pos, ball, lo_o, h_o, dims_o)
     count_o = np.bincount(cell_o, minlength=math.prod(dims_o))
     count = np.concatenate([count, count_o])
     candidates = np.concatenate([slot, slot_o]).astype(np.int32)

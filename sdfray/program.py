@@ -97,6 +97,7 @@ class InstanceSet:
     shape: Function
     radius: float       # a ball of this radius about the shape's origin holds it
     grid: Grid
+    solid: bool = False  # the shape is that ball (sr.spheres): a copy's distance is its ball's
 
 
 @dataclass(frozen=True)
@@ -386,5 +387,5 @@ class _Lowering:
         grid = build_grid(data.positions, data.scales, node.args["radius"], data.rotations, ids,
                           solid=solid)
         j = len(self.instance_sets)
-        self.instance_sets.append(InstanceSet(j, shape, node.args["radius"], grid))
+        self.instance_sets.append(InstanceSet(j, shape, node.args["radius"], grid, solid))
         return self.step("instances", f"sceneInstances{j}", [p], "d")

@@ -117,7 +117,7 @@ def _instance_sets(program, g: Globals) -> dict[str, Callable]:
             "OuterPad", "OuterFirst"))  # fmt: skip
         out[f"sceneInstances{j}"] = (
             lambda p, data=data, cells=cells, candidates=candidates, box=box, s=s, shape=shape:
-            nearestInstance(p, data, cells, candidates, *box, s.radius, shape))
+            nearestInstance(p, data, cells, candidates, *box, s.radius, shape, s.solid))
     return out
 
 

@@ -8,7 +8,8 @@
 //   cells  RGBA32I: cell x + nx * (y + ny * z) of a uniform grid = (start, count,
 //          floatBitsToInt(bound), 0): its candidates are list[start .. start + count - 1], and
 //          every copy not listed is at least `bound` from every point of the cell
-//   list   R32I: the candidates' slots, one cell after another
+//   list   R32I: the candidates' slots, one cell after another, each cell's sorted by the
+//          distance from its centre to the copy's ball
 // codegen writes sceneInstances<j>(p) for each set: the cell of p, then the nearest of its
 // candidates, starting from the cell's bound.
 // NumPy twins: instances.py beside this file.
@@ -35,9 +36,8 @@ int fetchCandidate(isampler2D t, int i) {
 
 // The cell of a grid with corner lo, cells of edge h and dims cells that holds p (p is in the
 // grid's box; the clamp only guards rounding at its faces).
-int gridCell(vec3 p, vec3 lo, float h, ivec3 dims) {
-    ivec3 c = clamp(ivec3(floor((p - lo) / h)), ivec3(0), dims - 1);
-    return c.x + dims.x * (c.y + dims.y * c.z);
+ivec3 gridCoord(vec3 p, vec3 lo, float h, ivec3 dims) {
+    return clamp(ivec3(floor((p - lo) / h)), ivec3(0), dims - 1);
 }
 
 // Distance from p to an axis-aligned box (0 inside). Exact.

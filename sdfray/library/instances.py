@@ -2,8 +2,9 @@
 
 A texture is an (rows, width, channels) array, as uploaded (float32 data, int32 cells and
 lists). nearestInstance follows the generated GLSL line by line, over many points at once: a
-point's cell, its bound, then the chunks of its candidates, each step under the mask of the
-points it still applies to (the shader's `if`s), with the same tie rule (the lower slot wins).
+point's cell, its bound, then its candidates, nearest first, each step under the mask of the
+points it still applies to (the shader's `if`s and `break`), with the same tie rule (the lower
+slot wins).
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..grid import CHUNK, TEXTURE_SHIFT, TEXTURE_WIDTH
+from ..grid import TEXTURE_SHIFT, TEXTURE_WIDTH
 from .operators import cross
 from .primitives import _f, dot, length
 
@@ -37,10 +38,9 @@ def fetchCandidate(t: np.ndarray, i) -> np.ndarray:
     return t.reshape(-1)[i]
 
 
-def gridCell(p, lo, h, dims) -> np.ndarray:
+def gridCoord(p, lo, h, dims) -> np.ndarray:
     dims = np.asarray(dims).astype(np.int64)
-    c = np.clip(np.floor((_f(p) - _f(lo)) / F32(h)).astype(np.int64), 0, dims - 1)
-    return c[..., 0] + dims[0] * (c[..., 1] + dims[1] * c[..., 2])
+    return np.clip(np.floor((_f(p) - _f(lo)) / _f(h)).astype(np.int64), 0, dims - 1)
 
 
 def boxDistance(p, lo, hi) -> np.ndarray:
@@ -63,46 +63,68 @@ def instanceLocal(a, b, p) -> np.ndarray:
 def nearestInstance(p, data: np.ndarray, cells: np.ndarray, candidates: np.ndarray, lo, hi,
                     dims, h: float, outer_lo, outer_hi, outer_dims, outer_h: float,
                     outer_pad: float, outer_first: int, radius: float,
-                    shape: Callable) -> np.ndarray:
+                    shape: Callable, solid: bool = False) -> np.ndarray:
     """vec2(distance, material id) of the nearest copy at points p (..., 3): the twin of the
-    generated sceneInstances<j>; shape(q) is the copied shape's vec2 function."""
+    generated sceneInstances<j>; shape(q) is the copied shape's vec2 function; solid: the
+    shape is its ball (the search codegen writes for sr.spheres)."""
     p = _f(p)
     flat = p.reshape(-1, 3)
-    h, outer_h, radius = F32(h), F32(outer_h), F32(radius)
-    c = np.zeros(len(flat), np.int64)
+    radius = F32(radius)
     inner = boxDistance(flat, lo, hi) <= F32(0.0)
-    c[inner] = gridCell(flat[inner], lo, h, dims)
     outside = np.where(inner, F32(-1.0), boxDistance(flat, outer_lo, outer_hi))
     best = np.stack([outside + F32(outer_pad), np.zeros_like(outside)], axis=-1)
-    mid = ~inner & ~(outside > F32(0.0))
-    c[mid] = int(outer_first) + gridCell(flat[mid], outer_lo, outer_h, outer_dims)
     inside = np.flatnonzero(~(outside > F32(0.0)))
-    q = flat[inside]
-    cell = fetchCell(cells, c[inside])
+    q, at_inner = flat[inside], inner[inside]
+    # the grid of each point: the inner one in its box, else the outer one
+    g_lo = np.where(at_inner[:, None], _f(lo), _f(outer_lo))
+    g_h = np.where(at_inner, F32(h), F32(outer_h))[:, None]
+    g_dims = np.where(at_inner[:, None], np.asarray(dims), np.asarray(outer_dims)).astype(np.int64)
+    g = gridCoord(q, g_lo, g_h, g_dims)
+    first = np.where(at_inner, 0, int(outer_first))
+    cell = fetchCell(cells, first + g[:, 0] + g_dims[:, 0] * (g[:, 1] + g_dims[:, 1] * g[:, 2]))
+    x = g_lo + (g.astype(F32) + F32(0.5)) * g_h
+    sep = length(q - x)
+    tol = F32(1e-5) * (np.abs(x).sum(axis=1, dtype=F32) + g_h[:, 0])
     b_in = np.stack([cell[:, 2].astype(np.int32).view(F32), np.zeros(len(q), F32)], axis=-1)
     best_slot = np.full(len(q), 1 << 30, np.int64)
     end = cell[:, 0].astype(np.int64) + cell[:, 1]
-    longest = int(cell[:, 1].max(initial=0))
-    for offset in range(0, longest, CHUNK):  # base = cell.x + offset, while base < end
-        for k in range(CHUNK):
-            e = cell[:, 0] + offset + k
-            live = np.flatnonzero(e < end)  # if (e < end)
-            if len(live) == 0:
-                continue
-            slot = fetchCandidate(candidates, e[live]).astype(np.int64)
-            a = fetchTexel(data, 2 * slot)
-            ball = length(q[live] - a[:, :3]) - a[:, 3] * radius
-            near = ball <= b_in[live, 0]  # if (ball <= best.x)
-            live, slot, a, ball = live[near], slot[near], a[near], ball[near]
-            if len(live) == 0:
-                continue
-            b = fetchTexel(data, 2 * slot + 1)
-            d = shape(instanceLocal(a, b, q[live]))
-            dist = np.maximum(d[:, 0] * a[:, 3], ball)
-            win = (dist < b_in[live, 0]) | ((dist == b_in[live, 0]) & (slot < best_slot[live]))
-            live = live[win]
-            b_in[live, 0] = dist[win]
-            b_in[live, 1] = np.where(b[win, 3] < F32(0.0), d[win, 1], b[win, 3])
-            best_slot[live] = slot[win]
+    searching = np.ones(len(q), bool)  # not yet ended by the break
+    for k in range(int(cell[:, 1].max(initial=0))):
+        e = cell[:, 0] + k
+        live = np.flatnonzero(searching & (e < end))  # for (e = cell.x; e < end; e++)
+        if len(live) == 0:
+            break
+        slot = fetchCandidate(candidates, e[live]).astype(np.int64)
+        a = fetchTexel(data, 2 * slot)
+        reach = a[:, 3] * radius
+        key = length(x[live] - a[:, :3]) - reach
+        stop = key - sep[live] > b_in[live, 0] + tol[live] + F32(1e-5) * (
+            np.abs(key) + np.abs(b_in[live, 0]))
+        searching[live[stop]] = False  # break
+        keep = ~stop
+        live, slot, a, reach = live[keep], slot[keep], a[keep], reach[keep]
+        ball = length(q[live] - a[:, :3]) - reach
+        if solid:
+            win = (ball < b_in[live, 0]) | ((ball == b_in[live, 0]) & (slot < best_slot[live]))
+            b_in[live[win], 0] = ball[win]
+            best_slot[live[win]] = slot[win]
+            continue
+        near = ball <= b_in[live, 0]  # if (ball <= best.x)
+        live, slot, a, ball = live[near], slot[near], a[near], ball[near]
+        if len(live) == 0:
+            continue
+        b = fetchTexel(data, 2 * slot + 1)
+        d = shape(instanceLocal(a, b, q[live]))
+        dist = np.maximum(d[:, 0] * a[:, 3], ball)
+        win = (dist < b_in[live, 0]) | ((dist == b_in[live, 0]) & (slot < best_slot[live]))
+        live = live[win]
+        b_in[live, 0] = dist[win]
+        b_in[live, 1] = np.where(b[win, 3] < F32(0.0), d[win, 1], b[win, 3])
+        best_slot[live] = slot[win]
+    if solid:  # the winner's material
+        won = np.flatnonzero(best_slot < 1 << 30)
+        m = fetchTexel(data, 2 * best_slot[won] + 1)[:, 3]
+        own = shape(np.zeros((1, 3), F32))[0, 1]
+        b_in[won, 1] = np.where(m < F32(0.0), own, m)
     best[inside] = b_in
     return best.reshape(p.shape[:-1] + (2,))

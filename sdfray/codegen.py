@@ -108,7 +108,9 @@ vec2 sceneInstances{j}(vec3 p) {{
     vec3 x = lo + (vec3(g) + 0.5) * h;
     float sep = length(p - x);
     float tol = 1e-5 * (abs(x.x) + abs(x.y) + abs(x.z) + h);
-    vec2 best = vec2(intBitsToFloat(cell.z), 0.0);  // every copy not listed is this far
+    // every copy not listed is at least the cell's bound from p, and every copy at least
+    // near - |p - x| (near: cell.w, from the centre)
+    vec2 best = vec2(max(intBitsToFloat(cell.z), intBitsToFloat(cell.w) - sep - tol), 0.0);
     int bestSlot = 1 << 30;  // ties: the lower slot, whatever order the lists keep
     int end = cell.x + cell.y;
     for (int e = cell.x; e < end; e++) {{

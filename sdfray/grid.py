@@ -22,6 +22,14 @@ one of two kinds, whichever gives the cell the higher bound:
     ones whose least distance is above U are dropped: the list is exact in the whole cell
     (bound EXACT). Sparse sets get exact lists almost everywhere.
 
+A bound per point, too. Each cell also stores near, a lower bound on |x - c_j| - R_j over all
+copies from its centre x; a point p of the cell is then at least near - |p - x| from every copy
+(the triangle inequality). The shader starts from the larger of the two bounds, so that far
+from the listed copies, where soft shadows read the field as a penumbra, it reads nearly the
+true distance rather than the cell's margin. near comes from the k-d tree's nearest centres
+where the nearest lists are looked for (the outer grid, small inner grids), and otherwise from
+the list itself (its nearest key, and m + h/2 for any copy it does not hold).
+
 Around the grid a coarse outer grid (OUTER_CELLS along its longest side, nearest lists, bound at
 least its distance to the balls' box) reaches REACH beyond the balls, so that shadow rays read
 the same distances far from the copies; its cells follow the inner grid's in the textures.
@@ -85,7 +93,8 @@ class Grid:
     of the outer grid, whose cells follow the inner's from outer_first on;
     the instance slots in Morton order: positions (N, 3), scales (N,), rotations (N, 4) unit
     quaternions with w >= 0, materials (N,) (-1: the shape's own), index (N,) the instance each
-    slot holds; per cell (x + nx * (y + ny * z)): start, count into candidates, bound;
+    slot holds; per cell (x + nx * (y + ny * z)): start, count into candidates, bound, and
+    near (a lower bound on every copy's distance from the cell's centre);
     candidates: the slots of each cell's list, one cell after another, nearest first
     (_nearest_first)."""
 
@@ -108,6 +117,7 @@ class Grid:
     count: np.ndarray
     bound: np.ndarray
     candidates: np.ndarray
+    near: np.ndarray
 
     @property
     def hi(self) -> np.ndarray:
@@ -121,11 +131,11 @@ class Grid:
     def textures(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(data, cells, list) as images of TEXTURE_WIDTH texels a row: data RGBA float32,
         slot i = texels 2i (position, scale) and 2i+1 (rotation xyz, material); cells RGBA int32
-        (start, count, bound's float bits, 0); list R int32, the candidates' slots."""
+        (start, count, bound's and near's float bits); list R int32, the candidates' slots."""
         slots = np.concatenate([self.positions, self.scales[:, None], self.rotations[:, :3],
                                 self.materials[:, None]], axis=1)  # fmt: skip
         cells = np.stack([self.start, self.count, self.bound.view(np.int32),
-                          np.zeros_like(self.start)], axis=1)  # fmt: skip
+                          self.near.view(np.int32)], axis=1)  # fmt: skip
         return (_image(slots.reshape(-1, 4)), _image(cells),
                 _image(self.candidates.reshape(-1, 1)))  # fmt: skip
 
@@ -245,10 +255,11 @@ def _prune(cell_of, slot, pos, ball, lo, h, dims):
 
 def _nearest_lists(pos, ball, lo, h, dims, solid):
     """Per cell, the EXACT_LIST copies with the nearest centres and the bound of the rest:
-    (bound (cells,), cell, slot). For a cell of centre x and half diagonal s, copy j is at
-    least |x - c_j| - s - R_j from every point of the cell and at most |x - c_j| + s + R_j
-    (|x - c_j| + s - R_j for a solid ball). The copies not found are farther than the last
-    found, so at least its centre distance - s - (the largest R) away: their bound. And U,
+    (bound (cells,), cell, slot, near (cells,)). For a cell of centre x and half diagonal s,
+    copy j is at least |x - c_j| - s - R_j from every point of the cell and at most
+    |x - c_j| + s + R_j (|x - c_j| + s - R_j for a solid ball). The copies not found are
+    farther than the last found, so at least its centre distance - s - (the largest R) away:
+    their bound. And U,
     the least upper bound of the found, bounds the distance to the nearest copy: where the
     bound of the rest is above U, no other copy can be nearest, and a copy found whose least
     distance is above U cannot either (dropped); the list is then exact in the whole cell."""
@@ -269,25 +280,41 @@ def _nearest_lists(pos, ball, lo, h, dims, solid):
     upper = (dist + half + (-r if solid else r)).min(axis=1) + 1e-5 * h
     listed = (dist - half - r <= upper[:, None]) | (rest <= upper)[:, None]
     bound = np.where(rest > upper, np.inf, rest * (1 - 1e-6) - 1e-6 * h)
-    return bound, np.repeat(cells, listed.sum(axis=1)), idx[listed].astype(np.int64)
+    # every copy from the centre: the found ones at their distance, the rest beyond the last
+    near = np.minimum((dist - r).min(axis=1), rest + half)
+    return bound, np.repeat(cells, listed.sum(axis=1)), idx[listed].astype(np.int64), near
 
 
-def _nearest_first(cell_of, slot, pos, ball, lo, h, dims) -> np.ndarray:
-    """The slots of each cell's list (entries sorted by cell) reordered by key = |x - c| - R,
+def _nearest_first(cell_of, slot, pos, ball, lo, h, dims) -> tuple[np.ndarray, np.ndarray]:
+    """(slots, keys): the slots of each cell's list (entries sorted by cell) reordered by
+    key = |x - c| - R,
     the distance from the cell's centre x to the copy's ball, nearest first. A point p of the
     cell is at least key - |p - x| from a copy, so the shader stops at the first entry where
     that exceeds the best distance found: every later entry is at least as far. Keys are
     compared as float32 (the shader's tolerance covers the rounding)."""
     if len(slot) == 0:
-        return slot
+        return slot, np.zeros(0, np.float32)
     nx, ny = dims[0], dims[1]
     coords = np.stack([cell_of % nx, cell_of // nx % ny, cell_of // (nx * ny)], axis=1)
     centre = lo + (coords + 0.5) * h
     d = centre - pos[slot]
-    key = (np.sqrt((d * d).sum(axis=1)) - ball[slot]).astype(np.float32).view(np.uint32)
+    key = (np.sqrt((d * d).sum(axis=1)) - ball[slot]).astype(np.float32)
+    bits = key.view(np.uint32)
     # float32 bits to an unsigned integer of the same order (negatives: all bits flipped)
-    order_bits = np.where(key >> 31, ~key, key | np.uint32(1 << 31)).astype(np.int64)
-    return slot[np.argsort((cell_of.astype(np.int64) << 32) | order_bits)]
+    order_bits = np.where(bits >> 31, ~bits, bits | np.uint32(1 << 31)).astype(np.int64)
+    order = np.argsort((cell_of.astype(np.int64) << 32) | order_bits)
+    return slot[order], key[order]
+
+
+def _listed_near(count, keys, unlisted) -> np.ndarray:
+    """near from the lists alone, per cell: the nearest key of its list, or unlisted, how far
+    from the cell's centre every copy it does not hold is."""
+    near = np.asarray(unlisted, np.float64).copy()
+    listing = np.flatnonzero(count)
+    if len(listing):
+        first = np.cumsum(count) - count
+        near[listing] = np.minimum(keys[first[listing]], near[listing])
+    return near
 
 
 def _empty_space(listed: np.ndarray) -> np.ndarray:
@@ -388,8 +415,12 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
                          f"{MAX_CANDIDATES}); spread them out or merge them",
                          "instances")  # fmt: skip
     bound = (m + _empty_space(count.reshape(dims[::-1]) > 0) * h).astype(np.float32)
+    near = np.full(math.prod(dims), -np.inf)
+    # how far from a cell's centre the copies it does not list are: a margin list's at least
+    # m from the cell, so m + h/2 from its centre; a nearest list's (below) its bound
+    unlisted = np.where(count > 0, m + h / 2, bound)
     if math.prod(dims) <= EXACT_CELLS:  # the nearest copies, where their bound is better
-        near_bound, cell_x, slot_x = _nearest_lists(pos, ball, lo, h, dims, solid)
+        near_bound, cell_x, slot_x, near = _nearest_lists(pos, ball, lo, h, dims, solid)
         better = near_bound > bound
         keep, take = ~better[cell_of], better[cell_x]
         shift = max(1, int(n - 1).bit_length())
@@ -399,14 +430,16 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
         cell_of, slot = keys >> shift, keys & ((1 << shift) - 1)
         count = np.bincount(cell_of, minlength=math.prod(dims))
         bound = np.where(better, np.minimum(near_bound, EXACT), bound).astype(np.float32)
-    slot = _nearest_first(cell_of, slot, pos, ball, lo, h, dims)
+        unlisted = np.where(better, bound, unlisted)
+    slot, keys = _nearest_first(cell_of, slot, pos, ball, lo, h, dims)
+    near = np.maximum(near, _listed_near(count, keys, unlisted))
     # the outer grid: coarse cells around the inner one, out to REACH, after its cells
     reach = max(REACH, float(span.max()))
     span_o = span + 2 * reach
     h_o = float(np.float32(span_o.max() / OUTER_CELLS))
     dims_o = tuple(int(d) for d in np.ceil(span_o / h_o).astype(np.int64) + 2)
     lo_o = (box_lo - reach - h_o).astype(np.float32).astype(np.float64)
-    bound_o, cell_o, slot_o = _nearest_lists(pos, ball, lo_o, h_o, dims_o, solid)
+    bound_o, cell_o, slot_o, near_o = _nearest_lists(pos, ball, lo_o, h_o, dims_o, solid)
     # the outer grid serves points outside the inner box: at least the inner padding from every
     # ball, and at least a cell's distance from the balls' box (the nearest-copy bound of a
     # large cell can be below zero: it must not read as a surface)
@@ -416,12 +449,16 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
     gap = np.maximum(np.maximum(box_lo - (low + h_o), low - box_hi), 0.0)
     bound_o = np.maximum(bound_o, np.maximum(np.sqrt((gap * gap).sum(axis=1)),
                                              _pad(h, m) * h) * (1 - 1e-6))  # fmt: skip
-    slot_o = _nearest_first(cell_o, slot_o, pos, ball, lo_o, h_o, dims_o)
+    slot_o, _ = _nearest_first(cell_o, slot_o, pos, ball, lo_o, h_o, dims_o)
     count_o = np.bincount(cell_o, minlength=math.prod(dims_o))
     count = np.concatenate([count, count_o])
     candidates = np.concatenate([slot, slot_o]).astype(np.int32)
     start = (np.cumsum(count) - count).astype(np.int32)
     bound = np.concatenate([bound, np.minimum(bound_o, EXACT)]).astype(np.float32)
+    # a little under, so that rounding to float32 cannot raise it past the true bound
+    near = np.concatenate([near, near_o])
+    near = (near - 1e-6 * np.abs(near) - 1e-6 * h).astype(np.float32)
     return Grid(lo.astype(np.float32), dims, float(h), float(m), _pad(h, m) * h,
                 lo_o.astype(np.float32), dims_o, h_o, reach + h_o, math.prod(dims), pos, scale, rot,
-                mats, order.astype(np.int64), start, count.astype(np.int32), bound, candidates)
+                mats, order.astype(np.int64), start, count.astype(np.int32), bound, candidates,
+                near)

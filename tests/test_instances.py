@@ -253,10 +253,9 @@ def test_instances_draw_the_inline_unions_picture(gl, n):
     a0 = gl.render(replace(inst, shading=no_shadows), 160, 90)
     b0 = gl.render(replace(inline, shading=no_shadows), 160, 90)
     assert psnr(a0, b0) >= 45.0, psnr(a0, b0)
-    # soft shadows read it far from them too, where it is a lower bound (outside the outer
-    # grid, and in cells whose nearest copies are too many to list): penumbrae differ there.
-    # Unfinished: 45 dB is the goal; this floor is what the grid reaches today
-    assert psnr(a, b) >= 33.0, psnr(a, b)
+    # soft shadows read it far from them too, where it is a lower bound (the larger of the
+    # cell's bound and near - |p - x|): their penumbrae stay within the same picture
+    assert psnr(a, b) >= 45.0, psnr(a, b)
 
 
 @pytest.mark.gl

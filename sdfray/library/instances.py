@@ -85,7 +85,9 @@ def nearestInstance(p, data: np.ndarray, cells: np.ndarray, candidates: np.ndarr
     x = g_lo + (g.astype(F32) + F32(0.5)) * g_h
     sep = length(q - x)
     tol = F32(1e-5) * (np.abs(x).sum(axis=1, dtype=F32) + g_h[:, 0])
-    b_in = np.stack([cell[:, 2].astype(np.int32).view(F32), np.zeros(len(q), F32)], axis=-1)
+    start_at = np.maximum(cell[:, 2].astype(np.int32).view(F32),
+                          cell[:, 3].astype(np.int32).view(F32) - sep - tol)
+    b_in = np.stack([start_at, np.zeros(len(q), F32)], axis=-1)
     best_slot = np.full(len(q), 1 << 30, np.int64)
     end = cell[:, 0].astype(np.int64) + cell[:, 1]
     searching = np.ones(len(q), bool)  # not yet ended by the break

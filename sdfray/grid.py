@@ -291,18 +291,20 @@ def _nearest_first(cell_of, slot, pos, ball, lo, h, dims) -> tuple[np.ndarray, n
     the distance from the cell's centre x to the copy's ball, nearest first. A point p of the
     cell is at least key - |p - x| from a copy, so the shader stops at the first entry where
     that exceeds the best distance found: every later entry is at least as far. Keys are
-    compared as float32 (the shader's tolerance covers the rounding)."""
+    computed and compared in float32 (the shader's tolerance covers the rounding)."""
     if len(slot) == 0:
         return slot, np.zeros(0, np.float32)
-    nx, ny = dims[0], dims[1]
-    coords = np.stack([cell_of % nx, cell_of // nx % ny, cell_of // (nx * ny)], axis=1)
-    centre = lo + (coords + 0.5) * h
-    d = centre - pos[slot]
-    key = (np.sqrt((d * d).sum(axis=1)) - ball[slot]).astype(np.float32)
+    nx, ny, nz = dims
+    cells = np.arange(nx * ny * nz)  # centres per cell, then per entry: fewer divisions
+    centre = (lo + (np.stack([cells % nx, cells // nx % ny, cells // (nx * ny)], 1) + 0.5)
+              * h).astype(np.float32)  # fmt: skip
+    d = centre[cell_of] - pos[slot]
+    key = np.sqrt(np.einsum("ij,ij->i", d, d)) - ball[slot].astype(np.float32)
     bits = key.view(np.uint32)
     # float32 bits to an unsigned integer of the same order (negatives: all bits flipped)
     order_bits = np.where(bits >> 31, ~bits, bits | np.uint32(1 << 31)).astype(np.int64)
-    order = np.argsort((cell_of.astype(np.int64) << 32) | order_bits)
+    # entries come sorted by cell: a stable sort (timsort) of nearly sorted keys is quick
+    order = np.argsort((cell_of.astype(np.int64) << 32) | order_bits, kind="stable")
     return slot[order], key[order]
 
 

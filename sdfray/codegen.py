@@ -364,13 +364,13 @@ def scene_uniforms(scene: Scene, compiled: CompiledScene, width: int, height: in
     return u
 
 
-def require_no_instances(compiled: CompiledScene, what: str) -> None:
-    """Instance data reaches the headless renderers only, for now: the browser and the exported
-    shaders would need the textures too (not built yet). One clear line instead of a wrong
-    picture."""
+def require_no_instances(compiled: CompiledScene, what: str, why: str = "") -> None:
+    """Instance data reaches the headless renderers and the browser (the viewer and the HTML
+    export upload the textures); a shader on its own (Shadertoy, GLSL) cannot carry it. One
+    clear line saying why, instead of a wrong picture."""
     if compiled.program.instances:
-        raise SceneError(f"{what} cannot show instanced shapes yet; render the scene with "
-                         "`sdfray render` (or Scene.render)")
+        raise SceneError(f"{what} cannot show instanced shapes{': ' + why if why else ''}; "
+                         "export --html or render with `sdfray render` instead")
 
 
 def instance_uniforms(program: Program) -> dict:

@@ -2,7 +2,7 @@
 
 All three come from the same GLSL library as the headless and browser runtimes:
 - HTML: the viewer page with its script, style and the scene payload (WebGL2 shader, controls,
-  uniforms) inlined; opens from file://, no server.
+  uniforms, instance textures as base64) inlined; opens from file://, no server.
 - Shadertoy: no #version and no uniform declarations; every ``u_*``/``prm_*`` uniform becomes a
   ``const`` with the scene's current value, except the camera, which `mainImage` orbits with
   iMouse (and iTime, when AUTO_ORBIT is not 0). With the mouse untouched the picture is the
@@ -87,7 +87,9 @@ def shadertoy_source(
 ) -> str:
     """A Shadertoy image shader: paste it as is."""
     compiled = compiled or compile_sdf(scene.sdf)
-    codegen.require_no_instances(compiled, "a Shadertoy export")
+    codegen.require_no_instances(
+        compiled, "a Shadertoy export", "Shadertoy gives a shader no way to upload data "
+        "textures, so the copies' arrays would have to be baked into the code")
     uniforms = scene_uniforms(scene, compiled, 1, 1, view)
     moving, how, clock = _animated_uniforms(scene, uniforms)
     out = [
@@ -140,7 +142,9 @@ def glsl_source(
 ) -> str:
     """A GLSL 4.30 fragment shader; its uniforms and the scene's values in a header comment."""
     compiled = compiled or compile_sdf(scene.sdf)
-    codegen.require_no_instances(compiled, "a GLSL export")
+    codegen.require_no_instances(
+        compiled, "a GLSL export", "it is one shader file, and the copies' arrays are "
+        "textures it cannot carry")
     source = codegen.compose(compiled, "fragment")
     uniforms = scene_uniforms(scene, compiled, width, height, view)
     uniforms.update({"u_tileOffset": (0, 0), "u_tileSize": (width, height)})

@@ -3,7 +3,9 @@
 - GET /             the page (static/index.html)
 - GET /static/NAME  the page's own files, from a fixed list (anything else, traversal included: 404)
 - GET /api/scene    the current scene payload (shader, controls, uniforms) as JSON
-- WS  /ws           pushes {"type": "scene"} on connect and on every reload, {"type": "error"}
+- WS  /ws           pushes {"type": "scene"} on connect and on every reload, followed by one
+                    binary frame per instance texture the payload lists (payload.py
+                    instance_frame: a 32-byte header, then the texels), {"type": "error"}
                     when the scene file is broken; takes {"type": "save"}, {"type": "ping"}
                     and {"type": "time", "t": seconds} (answered with {"type": "animated",
                     "values": {path: value}}: the scene's Python functions of t at t).
@@ -45,7 +47,7 @@ from ..render.image import atomic_write_bytes
 from ..scene.errors import SceneError
 from ..scene.scene import Scene
 from ..scene.settings import VIEWS
-from .payload import scene_payload, static_text
+from .payload import payload_and_frames, static_text
 
 log = logging.getLogger("sdfray.viewer")
 
@@ -83,6 +85,7 @@ class Viewer:
         self.version = 0
         self.scene: Scene | None = None
         self.payload: dict | None = None
+        self.frames: list[bytes] = []   # the payload's instance textures, as binary frames
         self.error: str | None = None
         self.clients: set = set()
         self.watched: set[str] = set()
@@ -102,7 +105,8 @@ class Viewer:
             try:
                 scene = self._load()
                 compiled = codegen.compile_sdf(scene.sdf)
-                payload = scene_payload(scene, self.name, self.version + 1, compiled)
+                payload, frames = payload_and_frames(scene, self.name, self.version + 1,
+                                                     compiled)
             except SceneError as e:
                 self.error = str(e)
                 log.warning("%s", self.error)  # file:line: message
@@ -119,7 +123,7 @@ class Viewer:
             self.reloads += 1
             payload["version"] = self.version
             payload["watching"] = self.scene_path is not None
-            self.scene, self.payload, self.error = scene, payload, None
+            self.scene, self.payload, self.frames, self.error = scene, payload, frames, None
             return True
 
     def values_at(self, t: float) -> dict:
@@ -160,21 +164,24 @@ class Viewer:
                 sys.modules.pop(mod, None)
             self._local_modules.clear()
 
-    def current_messages(self) -> list[dict]:
-        msgs = []
-        if self.payload:
-            msgs.append(self.payload)
+    def scene_messages(self) -> list:
+        """The payload and its binary frames, together (a reload swaps both at once)."""
+        payload, frames = self.payload, self.frames
+        return [payload, *frames] if payload else []
+
+    def current_messages(self) -> list:
+        msgs = self.scene_messages()
         if self.error:
             msgs.append({"type": "error", "message": self.error})
         return msgs
 
     # ---- pushing -------------------------------------------------------------------------
-    async def broadcast(self, messages: list[dict]) -> None:
-        texts = [json.dumps(m) for m in messages]
+    async def broadcast(self, messages: list) -> None:
+        """Send to every page: dicts as JSON text frames, bytes as binary frames."""
+        texts = [m if isinstance(m, bytes) else json.dumps(m) for m in messages]
         for ws in list(self.clients):
             try:
-                for t in texts:
-                    await ws.send_text(t)
+                await send_all(ws, texts)
             except Exception:
                 self.clients.discard(ws)
 
@@ -182,7 +189,7 @@ class Viewer:
         ok = await off_loop(self.load)
         if ok:
             log.info("reloaded %s (version %d)", self.name, self.version)
-            await self.broadcast([self.payload, {"type": "ok"}])
+            await self.broadcast([*self.scene_messages(), {"type": "ok"}])
         else:
             await self.broadcast([{"type": "error", "message": self.error}])
 
@@ -230,6 +237,14 @@ class Viewer:
         out = viewfile.view_file_for(self.scene_path)
         atomic_write_bytes(out, viewfile.view_json(doc).encode())
         return out
+
+
+async def send_all(ws, messages) -> None:
+    for m in messages:
+        if isinstance(m, bytes):
+            await ws.send_bytes(m)
+        else:
+            await ws.send_text(m)
 
 
 async def off_loop(fn):
@@ -454,8 +469,8 @@ class _Handlers:
         page = _client_name(ws)
         log.info("page %s connected (%d open)", page, len(self.viewer.clients))
         try:
-            for m in self.viewer.current_messages():
-                await ws.send_text(json.dumps(m))
+            await send_all(ws, [m if isinstance(m, bytes) else json.dumps(m)
+                                for m in self.viewer.current_messages()])
             while True:
                 message = await ws.receive()
                 if message["type"] == "websocket.disconnect":

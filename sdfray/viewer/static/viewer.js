@@ -149,8 +149,114 @@ function setUniform(info, value) {
     case gl.FLOAT_VEC4: gl.uniform4fv(info.loc, f(4)); break;
     case gl.INT: case gl.BOOL: gl.uniform1iv(info.loc, i(1)); break;
     case gl.INT_VEC2: gl.uniform2iv(info.loc, i(2)); break;
+    case gl.INT_VEC3: gl.uniform3iv(info.loc, i(3)); break;
+    case gl.INT_VEC4: gl.uniform4iv(info.loc, i(4)); break;
+    case gl.SAMPLER_2D: case gl.INT_SAMPLER_2D: gl.uniform1iv(info.loc, i(1)); break;   // a unit
     default: break;
   }
+}
+
+// ---- instance data ------------------------------------------------------------------------
+// An instance set's copies are three textures (sdfray/grid.py): data RGBA32F, grid cells
+// RGBA32I, candidate lists R32I, on the units the payload names (its u_inst<j>* samplers). The
+// payload lists them; their bytes come inline as base64 (export, notebook) or, from the server,
+// as one binary websocket frame each right after the payload: a 32-byte header ("SDFI", then
+// little-endian uint32 version, set, texture, width, height, format code, byte length) and the
+// texels. Frames wait until every texture of the payload's version has arrived.
+const INST_FORMATS = {
+  rgba32f: { internal: 'RGBA32F', format: 'RGBA', type: 'FLOAT', Array: Float32Array, channels: 4 },
+  rgba32i: { internal: 'RGBA32I', format: 'RGBA_INTEGER', type: 'INT', Array: Int32Array, channels: 4 },
+  r32i: { internal: 'R32I', format: 'RED_INTEGER', type: 'INT', Array: Int32Array, channels: 1 },
+};
+const INST_CODES = ['rgba32f', 'rgba32i', 'r32i'];
+const FRAME_HEADER = 32;
+const I = {
+  textures: new Map(),   // "set:texture" -> {tex, unit, digest}: uploaded
+  pending: new Map(),    // "set:texture" -> its description: still to arrive
+  version: null,         // the payload version the pending textures belong to
+};
+const instKey = (d) => `${d.set}:${d.texture}`;
+
+// The payload's textures: kept where the bytes are the same (digest), else waited for (or
+// decoded, when inline). An error string when this machine's WebGL2 cannot hold them.
+function expectInstances(payload) {
+  const list = payload.instances || [];
+  const maxSize = gl.getParameter(gl.MAX_TEXTURE_SIZE);
+  const units = gl.getParameter(gl.MAX_TEXTURE_IMAGE_UNITS);
+  for (const d of list) {
+    if (!INST_FORMATS[d.format]) return `instance texture ${instKey(d)}: unknown format ${d.format}`;
+    if (d.width > maxSize || d.height > maxSize) {
+      return `instance set ${d.set} needs a ${d.width}×${d.height} texture; this WebGL2 allows ${maxSize}`;
+    }
+    if (d.unit >= units) return `instance set ${d.set} needs texture unit ${d.unit}; this WebGL2 has ${units}`;
+  }
+  I.pending.clear();
+  I.version = payload.version;
+  const wanted = new Set(list.map(instKey));
+  for (const [key, t] of I.textures) if (!wanted.has(key)) { gl.deleteTexture(t.tex); I.textures.delete(key); }
+  for (const d of list) {
+    const have = I.textures.get(instKey(d));
+    if (have && have.digest === d.digest) { have.unit = d.unit; continue; }
+    if (d.base64) uploadInstance(d, fromBase64(d.base64).buffer, 0);
+    else I.pending.set(instKey(d), d);
+  }
+  return null;
+}
+
+function fromBase64(text) {
+  const s = atob(text);
+  const out = new Uint8Array(s.length);
+  for (let i = 0; i < s.length; i++) out[i] = s.charCodeAt(i);
+  return out;
+}
+
+function uploadInstance(d, buffer, offset) {
+  const f = INST_FORMATS[d.format];
+  const texels = new f.Array(buffer, offset, d.width * d.height * f.channels);
+  let t = I.textures.get(instKey(d));
+  if (!t) { t = { tex: gl.createTexture() }; I.textures.set(instKey(d), t); }
+  gl.activeTexture(gl.TEXTURE0 + d.unit);
+  gl.bindTexture(gl.TEXTURE_2D, t.tex);
+  gl.pixelStorei(gl.UNPACK_ALIGNMENT, 4);
+  gl.texImage2D(gl.TEXTURE_2D, 0, gl[f.internal], d.width, d.height, 0, gl[f.format], gl[f.type], texels);
+  // read with texelFetch: no filtering, no mipmaps (integer textures allow no other)
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+  gl.activeTexture(gl.TEXTURE0);
+  Object.assign(t, { unit: d.unit, digest: d.digest });
+  api.instanceUploads += 1;
+}
+
+// One binary frame from the server: a texture of the payload just loaded (or a stale one,
+// of a version already replaced: ignored).
+function onInstanceFrame(buffer) {
+  api.binaryFrames += 1;
+  if (!gl) return;
+  const v = new DataView(buffer);
+  const magic = String.fromCharCode(...new Uint8Array(buffer, 0, Math.min(4, buffer.byteLength)));
+  if (buffer.byteLength < FRAME_HEADER || magic !== 'SDFI') { console.warn('sdfray: bad binary frame'); return; }
+  const [version, set, texture, width, height, code, bytes] = [0, 1, 2, 3, 4, 5, 6].map((i) => v.getUint32(4 + 4 * i, true));
+  if (version !== I.version) return;
+  const d = I.pending.get(`${set}:${texture}`);
+  if (!d) return;
+  if (d.width !== width || d.height !== height || d.format !== INST_CODES[code] || d.bytes !== bytes
+      || buffer.byteLength !== FRAME_HEADER + bytes) {
+    console.warn(`sdfray: instance texture ${set}:${texture} does not match the scene's description`);
+    return;
+  }
+  uploadInstance(d, buffer, FRAME_HEADER);
+  I.pending.delete(`${set}:${texture}`);
+  if (!I.pending.size) requestRender();
+}
+
+function bindInstances() {
+  for (const t of I.textures.values()) {
+    gl.activeTexture(gl.TEXTURE0 + t.unit);
+    gl.bindTexture(gl.TEXTURE_2D, t.tex);
+  }
+  gl.activeTexture(gl.TEXTURE0);
 }
 
 // The uniforms for the current state: the scene's own values, then every control's binding
@@ -247,14 +353,14 @@ function requestRender() {
 }
 
 function scheduleFrame() {
-  if (!P || F.scheduled || F.inFlight || !nextScale()) return;
+  if (!P || I.pending.size || F.scheduled || F.inFlight || !nextScale()) return;
   F.scheduled = true;
   requestAnimationFrame(beginFrame);
 }
 
 function beginFrame() {
   F.scheduled = false;
-  const scale = P && !F.inFlight ? nextScale() : 0;
+  const scale = P && !F.inFlight && !I.pending.size ? nextScale() : 0;
   if (!scale) return;
   F.dirty = false;
   const frame = submit(scale);
@@ -279,6 +385,7 @@ function submit(scale) {
   gl.useProgram(P.prog);
   const u = computeUniforms(w, h);
   for (const [name, info] of Object.entries(P.uniforms)) if (name in u) setUniform(info, u[name]);
+  bindInstances();
   const t0 = performance.now();
   gl.drawArrays(gl.TRIANGLES, 0, 3);
   F.started += 1;
@@ -302,6 +409,7 @@ function finishFrame() {
 // Draw now at the chosen scale and wait for it (capture): the in-flight frame finishes first.
 const px1 = new Uint8Array(4);
 function drawNow() {
+  if (I.pending.size) throw new Error('the instance data is still arriving');
   if (F.inFlight) { gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px1); finishFrame(); }
   F.dirty = false;
   F.inFlight = submit(S.scale);
@@ -333,6 +441,13 @@ function loadScene(payload) {
     F.last = null;
   }
   P = program;
+  const instError = gl ? expectInstances(payload) : null;
+  if (instError) {   // nothing to draw: the program without its data would show a wrong picture
+    gl.deleteProgram(P.prog);
+    P = null;
+    showOverlay('Scene too large for this browser', instError);
+    return;
+  }
   const controls = new Map();
   for (const s of payload.controls.sections) for (const c of s.controls) controls.set(c.path, c);
   const defaults = {};
@@ -895,8 +1010,9 @@ let backoff = 250;
 function connect() {
   const proto = location.protocol === 'https:' ? 'wss' : 'ws';
   ws = new WebSocket(`${proto}://${location.host}/ws`);
+  ws.binaryType = 'arraybuffer';   // instance textures (onInstanceFrame)
   ws.addEventListener('open', () => { backoff = 250; setStatus('live', 'live'); });
-  ws.addEventListener('message', (ev) => { try { onMessage(JSON.parse(ev.data)); } catch (err) { console.warn('sdfray: bad message', err); } });
+  ws.addEventListener('message', (ev) => { try { if (ev.data instanceof ArrayBuffer) onInstanceFrame(ev.data); else onMessage(JSON.parse(ev.data)); } catch (err) { console.warn('sdfray: bad message', err); } });
   ws.addEventListener('close', () => {
     setStatus('disconnected · retrying', 'bad');
     setTimeout(connect, backoff);
@@ -934,6 +1050,9 @@ const api = {
   saveMessage,
   downloadMesh,
   setValue: (path, v) => setValue(path, v, 'api'),
+  binaryFrames: 0,  // binary websocket frames received (instance textures)
+  instanceUploads: 0,   // instance textures uploaded to the GPU
+  get instancesPending() { return I.pending.size; },
   compiles: 0,      // shaders built (a scene whose shader is unchanged keeps its program)
   host,             // the notebook widget's options, else null
   receive: (m) => onMessage(m),   // a server message ({type: 'scene', ...}) from the host

@@ -6,6 +6,7 @@ carries them as base64 and draws from file://; Shadertoy and GLSL exports refuse
 from __future__ import annotations
 
 import base64
+import json
 import struct
 
 import numpy as np
@@ -71,7 +72,7 @@ def assert_matches(name, browser_img, reference, min_psnr=MIN_PSNR):
 class Page:
     """A Playwright page with the console and the websocket's frames watched."""
 
-    def __init__(self, browser, url):
+    def __init__(self, browser, url, ready="() => window.sdfray && window.sdfray.frames > 0"):
         self.context = browser.new_context(viewport={"width": 900, "height": 600},
                                            device_scale_factor=1)
         self.page = self.context.new_page()
@@ -81,7 +82,7 @@ class Page:
         self.page.on("pageerror", lambda e: self.errors.append(f"page error: {e}"))
         self.page.on("websocket", lambda ws: ws.on("framereceived", self.frames.append))
         self.page.goto(url)
-        self.wait("() => window.sdfray && window.sdfray.frames > 0")
+        self.wait(ready)
 
     def wait(self, predicate, arg=None, timeout=60_000):
         return self.page.wait_for_function(predicate, arg=arg, timeout=timeout)
@@ -202,6 +203,38 @@ def test_exported_html_draws_the_spheres_from_file_url(browser, scenes, referenc
         assert_matches("export_html", exported, references[0])
         assert psnr(exported, references[1]) < 25
         assert p.frames == [] and p.js("window.sdfray.instanceUploads") == 3
+        assert p.errors == []
+    finally:
+        p.close()
+
+
+# ---- the notebook widget's page --------------------------------------------------------------
+
+
+def test_widget_page_draws_the_spheres_and_a_new_scene_of_moved_spheres_keeps_the_shader(
+    browser, scenes, references, tmp_path
+):
+    """The widget's own page (viewer_page, as widget.js fills it) with the widget's payload, as
+    widget.js hands it over: the bytes come inline; moved copies keep the program."""
+    from sdfray.notebook.widget import HOST_PLACEHOLDER, Widget, viewer_page
+
+    widget = Widget(load_scene(str(scenes[0])), size=(W, H))
+    page = tmp_path / "widget.html"
+    page.write_text(viewer_page().replace(HOST_PLACEHOLDER, json.dumps({"renderer": "webgl"})))
+    p = Page(browser, page.as_uri() + f"#size={W}x{H}", ready="() => window.sdfray")
+    try:
+        give = "m => window.sdfray.receive({...m, type: 'scene'})"
+        p.js(give, widget._payload)
+        p.wait("() => window.sdfray.frames > 0")
+        assert_matches("widget", p.capture(), references[0])
+        compiles = p.js("window.sdfray.compiles")
+        moved = tmp_path / "moved.py"
+        write(moved, WITH_BALLS.replace("SHIFT = 0.0", "SHIFT = -0.8"))
+        widget.scene = load_scene(str(moved))
+        p.js(give, widget._payload)
+        p.wait("() => window.sdfray.version === 2")
+        assert p.js("window.sdfray.compiles") == compiles
+        assert_matches("widget_moved", p.capture(), headless(moved))
         assert p.errors == []
     finally:
         p.close()

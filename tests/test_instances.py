@@ -313,17 +313,17 @@ def test_bad_arrays_get_one_clear_line(kwargs, where, message):
     assert "\n" not in str(e.value)
 
 
-def test_unbounded_shapes_need_a_radius_and_json_and_viewer_refuse():
+def test_unbounded_shapes_need_a_radius_and_json_and_shader_exports_refuse():
     with pytest.raises(sr.SceneError, match="give radius="):
         sr.instances(sr.plane(), [[0, 0, 0]])
     sr.instances(sr.sphere(1).repeat(3), [[0, 0, 0]], radius=10.0)  # given: accepted
     scene = sr.Scene(sr.spheres([[0, 0, 0]], 1.0, inline=False))
     with pytest.raises(sr.SceneError, match="cannot be saved as JSON yet"):
         scene.to_json()
-    from sdfray.viewer.payload import scene_payload
+    from sdfray.export import shadertoy_source
 
-    with pytest.raises(sr.SceneError, match="the viewer cannot show instanced shapes yet"):
-        scene_payload(scene, "x")
+    with pytest.raises(sr.SceneError, match="a Shadertoy export cannot show instanced shapes"):
+        shadertoy_source(scene)
 
 
 def test_cli_reports_a_bad_array_in_one_line(tmp_path):

@@ -5,9 +5,11 @@
 
 The scene is a sphere field over a floor with one point light and every technique of the
 chapter on (normals, diffuse, specular, soft shadows, AO, fog), at constant density: the spheres
-fill the same slab whatever N is, their radius shrinking as N^(-1/3).
+fill the same slab whatever N is, their radius shrinking as N^(-1/3). Anti-aliasing, which is
+not one of the six, is off but for the pruned_aa peer.
   pruned   sdfray's instances: the uniform grid of candidate lists (sdfray/grid.py), one cell's
-           list visited per distance evaluation
+           list visited per distance evaluation, nearest first, until no copy can win
+  pruned_aa  the same with the library's default anti-aliasing (aa 2: 2x2 samples at edges)
   bvh      the BVH that instance sets used before the grid (benchmarks/instances_bvh.py),
            searched per distance evaluation
   brute    the same data texture, every copy visited (no pruning)
@@ -54,11 +56,13 @@ def field(n: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
     return pos, np.full(n, r)
 
 
-def scene_of(tree) -> sr.Scene:
+def scene_of(tree, aa: int = 1) -> sr.Scene:
+    """The benchmark's scene: the six techniques of the chapter on, anti-aliasing off (aa 1)
+    unless asked for (the library's default is aa 2 at edges: the pruned_aa peer)."""
     return sr.Scene(tree | sr.plane(y=0).material(color="#b0b0b0"),
                     camera=sr.Camera(position=(0, 7, 13), target=(0, 0.5, 0), fov=50),
                     lights=[sr.PointLight(position=(6, 10, 6), intensity=1.2)],
-                    fog=sr.Fog(0.02, (0.7, 0.75, 0.8)))  # fmt: skip
+                    fog=sr.Fog(0.02, (0.7, 0.75, 0.8)), shading=sr.Shading(aa=aa))  # fmt: skip
 
 
 BRUTE_SEARCH = """vec2 sceneInstances0(vec3 p) {
@@ -114,7 +118,8 @@ def run(ns, size, inline_max, brute_max, bvh_max, repeats, save=None) -> dict:
         compiled = codegen.compile_sdf(scene.sdf)
         build_s = time.perf_counter() - t0
         (grid,) = [s.grid for s in compiled.program.instances]
-        peers = {"pruned": (scene, compiled, None)}
+        peers = {"pruned": (scene, compiled, None),
+                 "pruned_aa": (scene_of(sr.spheres(pos, rad, inline=False), aa=2), None, None)}
         bvh_build = None
         if n <= bvh_max:
             t0 = time.perf_counter()
@@ -160,14 +165,15 @@ def _psnr(a, b) -> float:
 def table(results) -> str:
     lines = [f"# Instances: {results['renderer']}", "",
              f"{results['version']}; {results['size'][0]}x{results['size'][1]}, sphere field, "
-             "all six techniques on; ms of GPU time per frame (compile s)", "",
-             "| N | pruned (grid) | BVH | brute force | inline | grid build + lowering | "
-             "BVH build | PSNR of inline against pruned |",
-             "|---|---|---|---|---|---|---|---|"]
+             "all six techniques on, no anti-aliasing (pruned, aa 2: the library's default "
+             "anti-aliasing too); ms of GPU time per frame (compile s)", "",
+             "| N | pruned (grid) | pruned, aa 2 | BVH | brute force | inline | "
+             "grid build + lowering | BVH build | PSNR of inline against pruned |",
+             "|---|---|---|---|---|---|---|---|---|"]
     by = {(x["n"], x["peer"]): x for x in results["runs"]}
     for n in sorted({x["n"] for x in results["runs"]}):
         cells = []
-        for peer in ("pruned", "bvh", "brute", "inline"):
+        for peer in ("pruned", "pruned_aa", "bvh", "brute", "inline"):
             x = by.get((n, peer))
             if x is None:
                 cells.append("–")
@@ -192,7 +198,7 @@ def plot(results, name) -> None:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
-    for peer in ("pruned", "bvh", "brute", "inline"):
+    for peer in ("pruned", "pruned_aa", "bvh", "brute", "inline"):
         pts = [(x["n"], x["ms"], x["compile_s"]) for x in results["runs"]
                if x["peer"] == peer and x["ms"] is not None]  # fmt: skip
         if pts:

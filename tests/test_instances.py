@@ -318,8 +318,7 @@ def test_unbounded_shapes_need_a_radius_and_json_and_shader_exports_refuse():
         sr.instances(sr.plane(), [[0, 0, 0]])
     sr.instances(sr.sphere(1).repeat(3), [[0, 0, 0]], radius=10.0)  # given: accepted
     scene = sr.Scene(sr.spheres([[0, 0, 0]], 1.0, inline=False))
-    with pytest.raises(sr.SceneError, match="cannot be saved as JSON yet"):
-        scene.to_json()
+    assert sr.Scene.from_json(scene.to_json()).sdf == scene.sdf  # JSON: test_instances_json.py
     from sdfray.export import shadertoy_source
 
     with pytest.raises(sr.SceneError, match="a Shadertoy export cannot show instanced shapes"):

@@ -39,8 +39,8 @@ def test_every_operation_is_in_the_round_trip_scene():
     ops = {node.op for node in everything().walk() if node.dim == 3}
     flat = {node.op for node in everything().walk() if node.dim == 2}  # the 2D shapes' ops
     assert flat == set(OPS2), sorted(set(OPS2) - flat)
-    # instances are not saved as JSON yet (test_instances.py checks the one-line refusal), nor
-    # are custom shapes (test_custom.py)
+    # instances round-trip with their arrays in test_instances_json.py; custom shapes are not
+    # saved as JSON (test_custom.py)
     registered = {name for name, spec in sr.OPS.items()
                   if spec.kind not in ("method", "instances", "custom")}
     # orient and rotate(euler=...) are conveniences that build rotate nodes

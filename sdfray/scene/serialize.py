@@ -1,11 +1,22 @@
 """Scene <-> JSON, a versioned schema. Nodes are stored as the factory call that rebuilds them,
-so loading validates exactly as building in Python does."""
+so loading validates exactly as building in Python does.
+
+An instances node keeps its copied shape as its one child and its arrays inline as
+``{"dtype": "float32", "shape": [N, 3], "base64": ...}`` (little-endian bytes, C order): a
+million rows are a few tens of MB of text, written and read without a loop per row. A
+hand-written file may give an array as plain JSON numbers instead. Either way the arrays go
+through sr.instances, so a bad one gets the same one line as in Python."""
 
 from __future__ import annotations
 
+import base64
+import binascii
 import dataclasses
 import json
+import math
 import sys
+
+import numpy as np
 
 from .camera import Camera
 from .errors import SceneError
@@ -69,7 +80,7 @@ def _check_node_shape(d, where: str) -> None:
         raise SceneError(f"expected the name of an operation, got {_clip(d['op'])}",
                          f"{where}.op")
     spec = _spec_of(d["op"])
-    if spec is None or spec.kind in ("method", "instances", "custom"):
+    if spec is None or spec.kind in ("method", "custom"):
         raise SceneError(f"unknown operation {_clip(d['op'])}", where)
     if not isinstance(d.get("args", {}), dict):
         raise SceneError(f"args must be an object, got {_clip(d['args'])}", where)
@@ -108,19 +119,109 @@ def _spec_of(op: str):
 
 def _build_node(d: dict, kids: list, where: str) -> SDF:
     spec = _spec_of(d["op"])
-    args = {k: _value_from_json(v, f"{where}.{k}") for k, v in d.get("args", {}).items()}
-    expected = {"primitive": 0, "domain": 1, "material": 1, "combine": 2,
+    expected = {"primitive": 0, "domain": 1, "material": 1, "combine": 2, "instances": 1,
                 "sweep": 2 if d["op"] == "extrude_to" else 1}[spec.kind]
     if len(kids) != expected:
         raise SceneError(f"{d['op']} takes {expected} children, got {len(kids)}", where)
+    if spec.kind == "instances":
+        args = _instances_args(d.get("args", {}), where)
+        return _keep_unit_rotations(_call(d["op"], spec, kids, args, where), args)
+    args = {k: _value_from_json(v, f"{where}.{k}") for k, v in d.get("args", {}).items()}
+    return _call(d["op"], spec, kids, args, where)
+
+
+def _call(op: str, spec, kids: list, args: dict, where: str) -> SDF:
+    """spec.factory(*kids, **args), its SceneErrors named by the JSON path."""
     try:
         return spec.factory(*kids, **args)
     except TypeError as e:   # an argument the factory does not take, or one missing
-        raise SceneError(f"{d['op']}: {e}", where) from None
+        raise SceneError(f"{op}: {e}", where) from None
     except SceneError as e:   # the factory names "sphere.radius": the JSON path is more use
         field = (e.where or "").partition(".")[2]
         message = str(e)[len(e.where) + 2:] if e.where else str(e)
         raise SceneError(message, f"{where}.{field}" if field else where) from None
+
+
+#: the arrays of an instances node, and its other arguments
+INSTANCE_ARRAYS = ("positions", "rotations", "scales", "colors")
+INSTANCE_KEYS = INSTANCE_ARRAYS + ("radius", "inline")
+ARRAY_KEYS = {"dtype", "shape", "base64"}
+
+
+def encode_array(a: np.ndarray) -> dict:
+    """{"dtype", "shape", "base64"} of a float32 array: its little-endian bytes, C order."""
+    a = np.ascontiguousarray(a, dtype="<f4")
+    return {"dtype": "float32", "shape": list(a.shape),
+            "base64": base64.b64encode(a.tobytes()).decode("ascii")}
+
+
+def decode_array(v, where: str) -> np.ndarray:
+    """The float32 array of {"dtype", "shape", "base64"}, or SceneError naming what is wrong.
+    Only its form is checked here (sr.instances checks the values: finite, in range, rows)."""
+    unknown = sorted(set(v) - ARRAY_KEYS)
+    if unknown:
+        raise SceneError(f"unknown field {unknown[0]!r} of an array (known: "
+                         f"{', '.join(sorted(ARRAY_KEYS))})", where)
+    missing = sorted(ARRAY_KEYS - set(v))
+    if missing:
+        raise SceneError(f'an array needs {missing[0]!r} ({{"dtype": "float32", "shape": '
+                         f'[N, 3], "base64": ...}})', where)
+    if v["dtype"] != "float32":
+        raise SceneError(f'dtype must be "float32" (little-endian), got {_clip(v["dtype"])}',
+                         f"{where}.dtype")
+    shape = v["shape"]
+    if (not isinstance(shape, list) or len(shape) not in (1, 2)
+            or not all(type(x) is int and x >= 0 for x in shape)):
+        raise SceneError(f"expected [rows] or [rows, columns] (whole numbers >= 0), got "
+                         f"{_clip(shape)}", f"{where}.shape")
+    if not isinstance(v["base64"], str):
+        raise SceneError(f"expected a base64 string, got {_clip(v['base64'])}",
+                         f"{where}.base64")
+    try:
+        raw = base64.b64decode(v["base64"], validate=True)
+    except (binascii.Error, ValueError):   # a stray character, bad padding, non-ASCII text
+        raise SceneError("is not valid base64", f"{where}.base64") from None
+    count = math.prod(shape)
+    if len(raw) != 4 * count:
+        raise SceneError(f"holds {len(raw)} bytes, but shape {shape} of float32 needs "
+                         f"{4 * count}", where)
+    return np.frombuffer(raw, dtype="<f4").reshape(shape)
+
+
+def _instances_args(args: dict, where: str) -> dict:
+    """sr.instances' keywords from an instances node's JSON args."""
+    unknown = sorted(set(args) - set(INSTANCE_KEYS))
+    if unknown:
+        raise SceneError(f"unknown field {unknown[0]!r} of instances (known: "
+                         f"{', '.join(INSTANCE_KEYS)})", where)
+    if "positions" not in args:
+        raise SceneError('instances needs "positions" (an array of shape [N, 3])', where)
+    inline = args.get("inline")
+    if inline is not None and not isinstance(inline, bool):   # 1 == True would pass sr.instances
+        raise SceneError(f"must be null, true or false, got {_clip(inline)}", f"{where}.inline")
+    out = {}
+    for k, v in args.items():
+        if k in INSTANCE_ARRAYS and isinstance(v, dict) and "param" not in v:
+            out[k] = decode_array(v, f"{where}.{k}")
+        else:
+            out[k] = _value_from_json(v, f"{where}.{k}")
+    return out
+
+
+def _keep_unit_rotations(node: SDF, args: dict) -> SDF:
+    """The node with the file's own quaternions where they are unit already: sr.instances
+    normalizes them again in float64, which can move the last bit of a float32 that was
+    normalized when saved, and a saved scene must load as the same arrays."""
+    from .instances import InstanceData
+
+    given, data = args.get("rotations"), node.args["data"]
+    if not isinstance(given, np.ndarray) or data.rotations is None:
+        return node
+    if np.array_equal(given, data.rotations) or np.abs(given - data.rotations).max() > 1e-6:
+        return node
+    data = InstanceData(data.positions, data.scales, np.ascontiguousarray(given, np.float32),
+                        data.colors)
+    return SDF(node.op, {**node.args, "data": data}, node.children)
 
 
 def check_numbers(doc, where: str = "") -> None:
@@ -146,9 +247,16 @@ def check_numbers(doc, where: str = "") -> None:
 
 
 def _node_dict(node: SDF) -> dict:
-    if node.op == "instances":  # arrays of any size: a binary sidecar is planned, not built
-        raise SceneError("scenes with instances cannot be saved as JSON yet (keep them in a "
-                         ".py scene file)", "sdf")
+    if node.op == "instances" and "animation" in node.args:  # arrays from a Python function
+        raise SceneError("scenes with moving instances cannot be saved as JSON (their arrays "
+                         "come from a Python function of t; keep them in a .py scene file)",
+                         "sdf")
+    if node.op == "instances":
+        data = node.args["data"]
+        args = {k: encode_array(getattr(data, k)) for k in INSTANCE_ARRAYS
+                if getattr(data, k) is not None}
+        args.update(radius=float(node.args["radius"]), inline=node.args["inline"])
+        return {"op": "instances", "args": args}
     if node.op == "custom":  # its NumPy twin is Python code
         raise SceneError("scenes with custom shapes cannot be saved as JSON (keep them in a "
                          ".py scene file)", "sdf")

@@ -269,12 +269,19 @@ BAD = [
     ("an array that is an object", "args.positions", {"a": 1}, f"{S}.positions",
      "unknown field 'a' of an array"),
     ("no shape to copy", "children", [], S, "instances takes 1 children, got 0"),
+    ("an unbounded shape and no radius", "children", [{"op": "plane"}], f"{S}.children[0]",
+     "give radius="),
+    ("a 2D shape", "children", [{"op": "2d.circle", "args": {"radius": 1.0}}],
+     f"{S}.children[0]", "is a 2D shape"),
 ]
 
 
 @pytest.mark.parametrize("name, field, value, where, message", BAD, ids=[b[0] for b in BAD])
 def test_a_bad_array_in_a_file_is_one_line_naming_its_path(name, field, value, where, message):
-    text = json.dumps(_set(spheres_doc(), field, value))
+    doc = _set(spheres_doc(), field, value)
+    if name == "an unbounded shape and no radius":
+        del doc["sdf"]["children"][0]["args"]["radius"]
+    text = json.dumps(doc)
     with pytest.raises(sr.SceneError) as e:
         sr.Scene.from_json(text)
     line = str(e.value)

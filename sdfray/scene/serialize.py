@@ -125,7 +125,13 @@ def _build_node(d: dict, kids: list, where: str) -> SDF:
         raise SceneError(f"{d['op']} takes {expected} children, got {len(kids)}", where)
     if spec.kind == "instances":
         args = _instances_args(d.get("args", {}), where)
-        return _keep_unit_rotations(_call(d["op"], spec, kids, args, where), args)
+        try:
+            node = _call(d["op"], spec, kids, args, where)
+        except SceneError as e:   # "instances.shape" is the node's child in the document
+            if e.where != f"{where}.shape":
+                raise
+            raise SceneError(str(e)[len(e.where) + 2:], f"{where}.children[0]") from None
+        return _keep_unit_rotations(node, args)
     args = {k: _value_from_json(v, f"{where}.{k}") for k, v in d.get("args", {}).items()}
     return _call(d["op"], spec, kids, args, where)
 

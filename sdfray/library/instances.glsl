@@ -14,8 +14,10 @@
 // candidates, starting from the cell's bound.
 // NumPy twins: instances.py beside this file.
 
-// GLSL ES has no default precision for integer samplers (GLSL 4.30 accepts and ignores this)
+// GLSL ES has no default precision for integer samplers, and float samplers default to lowp
+// in fragment shaders (GLSL 4.30 accepts and ignores this)
 precision highp isampler2D;
+precision highp sampler2D;
 
 // The texel of entry i of a texture filled row by row, 2^INST_TEXTURE_SHIFT texels a row.
 ivec2 texelOf(int i) {

@@ -21,6 +21,7 @@ import numpy as np
 
 from .grid import Grid, build_grid
 from .scene.errors import SceneError
+from .scene.instances import unique_rows
 from .scene.material import DEFAULT_MATERIAL, Material
 from .scene.params import Param
 from .scene.sdf import SDF, Scaled, deep_recursion
@@ -376,7 +377,7 @@ class _Lowering:
             used = {s.material for s in sub.steps if s.kind == "leaf"}
         else:  # one material per distinct colour, with the inherited material's highlight
             base = self.materials[mat_id]
-            colours, inverse = np.unique(data.colors, axis=0, return_inverse=True)
+            colours, inverse = unique_rows(data.colors)
             table = [self.material_id(replace(base, color=tuple(float(c) for c in colour)))
                      for colour in colours]  # fmt: skip
             ids = np.asarray(table, np.float32)[inverse.reshape(-1)]

@@ -313,7 +313,7 @@ def test_bad_arrays_get_one_clear_line(kwargs, where, message):
     assert "\n" not in str(e.value)
 
 
-def test_unbounded_shapes_need_a_radius_and_json_and_shader_exports_refuse():
+def test_unbounded_shapes_need_a_radius_json_keeps_instances_and_shadertoy_refuses():
     with pytest.raises(sr.SceneError, match="give radius="):
         sr.instances(sr.plane(), [[0, 0, 0]])
     sr.instances(sr.sphere(1).repeat(3), [[0, 0, 0]], radius=10.0)  # given: accepted
@@ -389,3 +389,17 @@ def test_five_thousand_unioned_spheres_render_instead_of_crashing(tmp_path):
                          capture_output=True, text=True, timeout=300)  # fmt: skip
     assert out.returncode == 0, out.stderr
     assert (tmp_path / "line.png").exists()
+
+
+def test_unique_rows_matches_numpys_unique_of_rows():
+    from sdfray.scene.instances import unique_rows
+
+    rng = np.random.default_rng(4)
+    palette = rng.random((30, 3)).astype(np.float32)
+    palette[5] = palette[4] * [1, 1, -1]  # rows that differ in one column only, and by sign
+    palette[6] = [0.0, -0.0, 0.5]
+    c = palette[rng.integers(0, 30, 5000)]
+    rows, inverse = unique_rows(c)
+    want_rows, want_inverse = np.unique(c, axis=0, return_inverse=True)
+    assert np.array_equal(rows, want_rows) and np.array_equal(inverse, want_inverse.reshape(-1))
+    assert np.array_equal(rows[inverse], c)

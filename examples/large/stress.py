@@ -14,6 +14,7 @@ import sdfray as sr
 SIDE = 1000                    # SIDE x SIDE spheres
 SPACING = 0.08
 RADIUS = 0.045                 # a little over half the spacing: neighbours touch
+FLOOR_Y = -2.9                 # below the deepest trough (the amplitudes sum to 2.3)
 STONES = np.array([            # x, z, amplitude, wavelength
     [-6.0, 4.0, 1.0, 4.0], [14.0, -18.0, 1.3, 5.5],
 ])
@@ -40,15 +41,20 @@ def palette(k: int) -> np.ndarray:
     return stops[i] * (1 - f) + stops[i + 1] * f
 
 
-def ripple(centres: np.ndarray, heights: np.ndarray, inline=None) -> sr.Scene:
-    """The scene of the balls at centres, coloured by heights."""
-    lo, hi = np.percentile(heights, [2, 98])   # the palette spans most heights, not the peaks
+def colour_by_height(heights: np.ndarray) -> np.ndarray:
+    """A palette colour (linear RGB) per ball; the palette spans most heights, not the peaks."""
+    lo, hi = np.percentile(heights, [2, 98])
     level = (np.clip((heights - lo) / (hi - lo), 0.0, 1.0) * 31.999).astype(int)
+    return palette(32)[level]
+
+
+def ripple(centres: np.ndarray, colours: np.ndarray, inline=None) -> sr.Scene:
+    """The scene of the balls at centres with their colours."""
     # a faint, broad highlight: the balls are a few pixels wide, and a sharp white one on each
     # washed the colours out into a pastel sheen
-    balls = sr.spheres(centres, RADIUS, colors=palette(32)[level], inline=inline).material(
+    balls = sr.spheres(centres, RADIUS, colors=colours, inline=inline).material(
         specular=0.1, shininess=12)
-    floor = sr.plane(y=heights.min() - 0.6).material(color="#20242a")
+    floor = sr.plane(y=FLOOR_Y).material(color="#20242a")
     return sr.Scene(
         balls | floor,
         camera=sr.Camera(position=(5.0, 3.6, 33.0), target=(-2.0, -0.8, 12.0), fov=45),
@@ -66,4 +72,5 @@ def ripple(centres: np.ndarray, heights: np.ndarray, inline=None) -> sr.Scene:
 
 
 centres, heights = sheet()
-scene = ripple(centres, heights)
+colours = colour_by_height(heights)
+scene = ripple(centres, colours)

@@ -21,6 +21,7 @@ from .grid import TEXTURE_SHIFT
 from .program import Algebra, Function, Program, Slot, Step, check_shader_budget, lower
 from .scene.custom import glsl_of as custom_glsl
 from .scene.errors import SceneError
+from .scene.instances import BLEND_MAX
 from .scene.material import Material
 from .scene.params import Param
 from .scene.scene import Scene, Shading, declared_settings
@@ -95,7 +96,7 @@ vec2 sceneInstances{j}(vec3 p) {{
     int first = 0;
     if (boxDistance(p, u_inst{j}Lo, u_inst{j}Hi) > 0.0) {{
         float outside = boxDistance(p, u_inst{j}OuterLo, u_inst{j}OuterHi);
-        if (outside > 0.0) return vec2(outside + u_inst{j}OuterPad, 0.0);
+        if (outside > 0.0) return vec2(outside + u_inst{j}OuterPad + u_inst{j}K, 0.0);
         lo = u_inst{j}OuterLo;
         h = u_inst{j}OuterCell;
         dims = u_inst{j}OuterDims;
@@ -104,21 +105,25 @@ vec2 sceneInstances{j}(vec3 p) {{
     ivec3 g = gridCoord(p, lo, h, dims);
     ivec4 cell = fetchCell(u_inst{j}Cells, first + g.x + dims.x * (g.y + dims.y * g.z));
     // the list is sorted by key = |x - c| - R from the cell's centre x, and a copy is at least
-    // key - |p - x| from p: the first copy too far for that ends the search (tol: rounding)
+    // key - |p - x| from p: the first copy that cannot come within K of the best ends the
+    // search (tol: rounding; K, the blend of a smooth set, is 0 for a hard one; a smooth set's
+    // grid is of the balls grown by 3K, sdfray/grid.py)
     vec3 x = lo + (vec3(g) + 0.5) * h;
     float sep = length(p - x);
     float tol = 1e-5 * (abs(x.x) + abs(x.y) + abs(x.z) + h);
-    // every copy not listed is at least the cell's bound from p, and every copy at least
-    // near - |p - x| (near: cell.w, from the centre)
-    vec2 best = vec2(max(intBitsToFloat(cell.z), intBitsToFloat(cell.w) - sep - tol), 0.0);
+    float K = u_inst{j}K;
+    // every copy not listed is at least the cell's bound + 3K from p, and every copy at least
+    // near + 3K - |p - x| (near: cell.w, from the centre)
+    float bound = max(intBitsToFloat(cell.z), intBitsToFloat(cell.w) - sep - tol);
+    vec2 best = vec2(bound + 3.0 * K, 0.0);  // the nearest copy so far
     int bestSlot = 1 << 30;  // ties: the lower slot, whatever order the lists keep
-    int end = cell.x + cell.y;
+{declare}    int end = cell.x + cell.y;
     for (int e = cell.x; e < end; e++) {{
         int slot = fetchCandidate(u_inst{j}List, e);
         vec4 a = fetchTexel(u_inst{j}Data, 2 * slot);
         float reach = a.w * u_inst{j}Radius;
         float key = length(x - a.xyz) - reach;
-        if (key - sep > best.x + tol + 1e-5 * (abs(key) + abs(best.x))) break;
+        if (key - sep > best.x + K + tol + 1e-5 * (abs(key) + abs(best.x))) break;
         float ball = length(p - a.xyz) - reach;
 {candidate}    }}
 {after}    return best;
@@ -153,10 +158,56 @@ INSTANCE_BALL_MATERIAL = """\
 """
 
 
-def instance_search(j: int, solid: bool) -> str:
-    """The GLSL of sceneInstances<j>: the generic search, or the solid balls' one."""
-    candidate, after = (INSTANCE_BALL, INSTANCE_BALL_MATERIAL) if solid else (INSTANCE_SHAPE, "")
-    return INSTANCE_SEARCH.format(j=j, candidate=candidate.format(j=j), after=after.format(j=j))
+#: smooth sets: the nearest copies within K of the nearest, kept for the fold
+INSTANCE_BLEND_DECLARE = """\
+    float window[INST_BLEND_MAX];
+    for (int i = 0; i < INST_BLEND_MAX; i++) window[i] = 1e30;
+"""
+INSTANCE_BLEND_SHAPE = """\
+        if (ball < best.x + K) {{
+            vec4 b = fetchTexel(u_inst{j}Data, 2 * slot + 1);
+            vec2 d = instanceShape{j}(instanceLocal(a, b, p));
+            float dist = max(d.x * a.w, ball);
+            if (dist < best.x + K) {{
+                blendInsert(window, dist);
+                if (dist < best.x || (dist == best.x && slot < bestSlot)) {{
+                    best = vec2(dist, b.w < 0.0 ? d.y : b.w);
+                    bestSlot = slot;
+                }}
+            }}
+        }}
+"""
+INSTANCE_BLEND_BALL = """\
+        if (ball < best.x + K) {{
+            blendInsert(window, ball);
+            if (ball < best.x || (ball == best.x && slot < bestSlot)) {{
+                best.x = ball;
+                bestSlot = slot;
+            }}
+        }}
+"""
+#: the fold. Where a copy not listed (at least bound + 3K away) could be within K of the
+#: nearest, the field is at least bound: the nearest of all is then beyond bound + 2K, and a
+#: fold of INST_BLEND_MAX lowers its minimum by less than 2K
+INSTANCE_BLEND_AFTER = """\
+    float field = blendFold(window, K);
+    if (best.x + K > bound + 3.0 * K) field = min(field, bound);
+    best.x = field;
+"""
+
+
+def instance_search(j: int, solid: bool, smooth: bool = False) -> str:
+    """The GLSL of sceneInstances<j>: the generic search or the solid balls' one, for a hard
+    union (the nearest copy) or a smooth one (the fold of the nearest few)."""
+    if smooth:
+        candidate = INSTANCE_BLEND_BALL if solid else INSTANCE_BLEND_SHAPE
+        after = (INSTANCE_BALL_MATERIAL if solid else "") + INSTANCE_BLEND_AFTER
+        declare = INSTANCE_BLEND_DECLARE
+    else:
+        candidate = INSTANCE_BALL if solid else INSTANCE_SHAPE
+        after, declare = (INSTANCE_BALL_MATERIAL if solid else ""), ""
+    return INSTANCE_SEARCH.format(j=j, candidate=candidate.format(j=j), after=after.format(j=j),
+                                  declare=declare)
 
 
 def _instance_sets_glsl(program: Program) -> str:
@@ -180,9 +231,10 @@ def _instance_sets_glsl(program: Program) -> str:
             f"uniform float u_inst{j}OuterCell;\n"
             f"uniform float u_inst{j}OuterPad;    // how far every copy is inside its box\n"
             f"uniform int u_inst{j}OuterFirst;    // its first cell in the cells texture\n"
-            f"uniform float u_inst{j}Radius;      // a ball this large holds the shape\n\n"
+            f"uniform float u_inst{j}Radius;      // a ball this large holds the shape\n"
+            f"uniform float u_inst{j}K;           // the blend of a smooth set (0: hard)\n\n"
             f"vec2 instanceShape{j}(vec3 p) {{\n{_body(s.shape)}}}\n\n"
-            + instance_search(j, s.solid) + "\n")
+            + instance_search(j, s.solid, s.k > 0.0) + "\n")
     return "".join(out)
 
 
@@ -310,7 +362,8 @@ def settings_glsl() -> str:
     VIEW_<NAME> per view mode, and a uniform per declared knob (its setting path as comment)."""
     lines = ["// generated by sdfray.codegen from the declared settings, toggles and view modes",
              f"#define MAX_LIGHTS {MAX_LIGHTS}",
-             f"#define INST_TEXTURE_SHIFT {TEXTURE_SHIFT}"]  # instance textures: 2^n wide
+             f"#define INST_TEXTURE_SHIFT {TEXTURE_SHIFT}",  # instance textures: 2^n wide
+             f"#define INST_BLEND_MAX {BLEND_MAX}"]  # copies blended at a point (smooth sets)
     lines += [f"#define FEATURE_{name.upper()} {bit}"
               for name, bit in feature_bits(Shading).items()]
     lines += [f"#define {v.define} {i}" for i, v in enumerate(VIEW_MODES)]
@@ -386,5 +439,5 @@ def instance_uniforms(program: Program) -> dict:
                   f"u_inst{j}OuterHi": tuple(map(float, g.outer_hi)),
                   f"u_inst{j}OuterDims": g.outer_dims, f"u_inst{j}OuterCell": g.outer_cell,
                   f"u_inst{j}OuterPad": g.outer_pad, f"u_inst{j}OuterFirst": g.outer_first,
-                  f"u_inst{j}Radius": s.radius})
+                  f"u_inst{j}Radius": s.radius, f"u_inst{j}K": s.k})
     return u

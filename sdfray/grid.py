@@ -78,6 +78,7 @@ EXACT = np.float32(1e30)  # the bound of a cell whose list is exact
 LONG = 2 * TARGET_CANDIDATES  # solid balls: the lists longer than this are pruned
 MAX_ENTRIES = 1 << 26  # list entries: 16384 rows of 4096 texels (a GL texture's height limit)
 MARGINS = (1.5, 1.0, 0.5, 0.25)  # m / h, tried widest first
+BLEND_GROW = 3.0  # a smooth set's balls are grown by 3k for its lists (the shader's 3.0 * K)
 SLACK = 1e-4  # the lists are built for a margin this much (relative) larger than the bound's m,
 #               so that rounding can only list a copy too many, never one too few
 
@@ -234,11 +235,11 @@ def _dims(span, h, m=0.0) -> tuple[int, int, int]:
     return int(d[0]), int(d[1]), int(d[2])
 
 
-def _prune(cell_of, slot, pos, ball, lo, h, dims):
+def _prune(cell_of, slot, pos, ball, lo, h, dims, blend=0.0):
     """Which entries (sorted by cell, whole cells) of solid balls to keep: those that can be
     nearest somewhere in their cell. A ball
     whose nearest point to the cell is farther than another's farthest point (distances to
-    the balls' surfaces) is never the nearest there."""
+    the balls' surfaces) is never the nearest there; with blend, never within blend of it."""
     x = cell_of % dims[0]
     y = (cell_of // dims[0]) % dims[1]
     z = cell_of // (dims[0] * dims[1])
@@ -250,10 +251,10 @@ def _prune(cell_of, slot, pos, ball, lo, h, dims):
     far = np.sqrt((far_axis * far_axis).sum(axis=1)) - r
     first = np.flatnonzero(np.r_[True, cell_of[1:] != cell_of[:-1]])
     upper = np.minimum.reduceat(far, first)  # per cell: some ball is nearer than this
-    return near <= np.repeat(upper, np.diff(np.r_[first, len(cell_of)])) + 1e-5 * h
+    return near <= np.repeat(upper, np.diff(np.r_[first, len(cell_of)])) + blend + 1e-5 * h
 
 
-def _nearest_lists(pos, ball, lo, h, dims, solid):
+def _nearest_lists(pos, ball, lo, h, dims, solid, blend=0.0):
     """Per cell, the EXACT_LIST copies with the nearest centres and the bound of the rest:
     (bound (cells,), cell, slot, near (cells,)). For a cell of centre x and half diagonal s,
     copy j is at least |x - c_j| - s - R_j from every point of the cell and at most
@@ -262,7 +263,9 @@ def _nearest_lists(pos, ball, lo, h, dims, solid):
     their bound. And U,
     the least upper bound of the found, bounds the distance to the nearest copy: where the
     bound of the rest is above U, no other copy can be nearest, and a copy found whose least
-    distance is above U cannot either (dropped); the list is then exact in the whole cell."""
+    distance is above U cannot either (dropped); the list is then exact in the whole cell.
+    With blend (a smooth set, whose balls come grown by it), the copies within blend of the
+    nearest count too: U + blend takes U's place in both tests."""
     n = len(pos)
     k = min(EXACT_LIST + 1, n)
     nx, ny, nz = dims
@@ -278,8 +281,9 @@ def _nearest_lists(pos, ball, lo, h, dims, solid):
     else:
         rest = np.full(len(cells), np.inf)
     upper = (dist + half + (-r if solid else r)).min(axis=1) + 1e-5 * h
-    listed = (dist - half - r <= upper[:, None]) | (rest <= upper)[:, None]
-    bound = np.where(rest > upper, np.inf, rest * (1 - 1e-6) - 1e-6 * h)
+    reach = upper + blend
+    listed = (dist - half - r <= reach[:, None]) | (rest <= reach)[:, None]
+    bound = np.where(rest > reach, np.inf, rest * (1 - 1e-6) - 1e-6 * h)
     # every copy from the centre: the found ones at their distance, the rest beyond the last
     near = np.minimum((dist - r).min(axis=1), rest + half)
     return bound, np.repeat(cells, listed.sum(axis=1)), idx[listed].astype(np.int64), near
@@ -343,12 +347,16 @@ def _empty_space(listed: np.ndarray) -> np.ndarray:
 
 def build_grid(positions, scales, radius: float, rotations=None, materials=None, *,
                cell: float | None = None, margin: float | None = None,
-               solid: bool = False) -> Grid:
+               solid: bool = False, blend: float = 0.0) -> Grid:
     """The grid of N copies of a shape that fits in a ball of `radius` about its origin, copy
     i at positions[i] (N, 3) scaled by scales[i] (N,). cell and margin (h and m) are chosen
     from the data unless given. solid: the shape is that ball (sr.spheres), so a copy's
     distance is its ball's and a cell need not list a ball that another is always nearer than
-    (dense molecules keep short lists)."""
+    (dense molecules keep short lists). blend > 0: the copies are a smooth union of that k, and
+    every copy within blend of the nearest must be listed. The balls are grown by BLEND_GROW *
+    blend, so bounds are of the grown balls (every copy not listed is at least bound + 3k
+    away), and where the nearest copy is within 2k of that the list holds every copy that
+    blends: near surfaces, whose nearest copy is within 2k (a fold lowers less), always."""
     positions = np.asarray(positions, np.float32)
     scales = np.asarray(scales, np.float32)
     n = len(positions)
@@ -359,7 +367,7 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
         rot[:, 3] = 1.0
     mats = (np.full(n, -1.0, np.float32) if materials is None
             else np.asarray(materials, np.float32)[order])  # fmt: skip
-    ball = scale.astype(np.float64) * radius
+    ball = scale.astype(np.float64) * radius + BLEND_GROW * blend
     ball_lo, ball_hi = pos - ball[:, None], pos + ball[:, None]
     box_lo, box_hi = ball_lo.min(axis=0), ball_hi.max(axis=0)
     span = box_hi - box_lo
@@ -396,7 +404,7 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
         if solid and count.max() > LONG:  # prune the long lists
             long = np.flatnonzero(count[cell_of] > LONG)
             keep = np.ones(len(cell_of), bool)
-            keep[long] = _prune(cell_of[long], slot[long], pos, ball, lo, h, dims)
+            keep[long] = _prune(cell_of[long], slot[long], pos, ball, lo, h, dims, blend)
             cell_of, slot = cell_of[keep], slot[keep]
             total = len(cell_of)
             count = np.bincount(cell_of, minlength=math.prod(dims))
@@ -422,7 +430,8 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
     # m from the cell, so m + h/2 from its centre; a nearest list's (below) its bound
     unlisted = np.where(count > 0, m + h / 2, bound)
     if math.prod(dims) <= EXACT_CELLS:  # the nearest copies, where their bound is better
-        near_bound, cell_x, slot_x, near = _nearest_lists(pos, ball, lo, h, dims, solid)
+        near_bound, cell_x, slot_x, near = _nearest_lists(pos, ball, lo, h, dims, solid,
+                                                          blend)  # fmt: skip
         better = near_bound > bound
         keep, take = ~better[cell_of], better[cell_x]
         shift = max(1, int(n - 1).bit_length())
@@ -441,7 +450,8 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
     h_o = float(np.float32(span_o.max() / OUTER_CELLS))
     dims_o = tuple(int(d) for d in np.ceil(span_o / h_o).astype(np.int64) + 2)
     lo_o = (box_lo - reach - h_o).astype(np.float32).astype(np.float64)
-    bound_o, cell_o, slot_o, near_o = _nearest_lists(pos, ball, lo_o, h_o, dims_o, solid)
+    bound_o, cell_o, slot_o, near_o = _nearest_lists(pos, ball, lo_o, h_o, dims_o, solid,
+                                                     blend)  # fmt: skip
     # the outer grid serves points outside the inner box: at least the inner padding from every
     # ball, and at least a cell's distance from the balls' box (the nearest-copy bound of a
     # large cell can be below zero: it must not read as a surface)

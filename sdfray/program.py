@@ -99,6 +99,7 @@ class InstanceSet:
     radius: float       # a ball of this radius about the shape's origin holds it
     grid: Grid
     solid: bool = False  # the shape is that ball (sr.spheres): a copy's distance is its ball's
+    k: float = 0.0      # > 0: a smooth union of the copies (the grid's lists reach k farther)
 
 
 @dataclass(frozen=True)
@@ -120,7 +121,7 @@ class Program:
 INLINE_INSTANCES = 32
 
 
-def copies_as_union(shape: SDF, data) -> SDF:
+def copies_as_union(shape: SDF, data, k: float = 0.0) -> SDF:
     """The copies of an instances node written out as the tree they stand for: each scaled,
     turned (axis and angle of its quaternion), moved and coloured, then a union of them all."""
     from .scene.operators import union
@@ -138,7 +139,7 @@ def copies_as_union(shape: SDF, data) -> SDF:
         if data.colors is not None:
             s = s.material(color=tuple(float(v) for v in data.colors[i]))
         copies.append(s)
-    return copies[0] if len(copies) == 1 else union(*copies)
+    return copies[0] if len(copies) == 1 else union(*copies, k=k)
 
 
 #: a hard union of more than this many moved copies of one shape becomes an instance set: the
@@ -364,9 +365,10 @@ class _Lowering:
         materials. A few copies are faster written out as an ordinary union (measured: README
         "Large scenes")."""
         data = node.args["data"]
-        inline = node.args.get("inline")
-        if inline or (inline is None and len(data) <= INLINE_INSTANCES):
-            return self.node(copies_as_union(node.children[0], data), p, mat_id)
+        inline, k = node.args.get("inline"), float(node.args.get("k", 0.0))
+        # a smooth set written out would fold in the copies' order, not by distance: data
+        if inline or (inline is None and k == 0.0 and len(data) <= INLINE_INSTANCES):
+            return self.node(copies_as_union(node.children[0], data, k), p, mat_id)
         sub = _Lowering(self.materials)
         result = sub.node(node.children[0], P, mat_id)
         if sub.instance_sets:
@@ -386,7 +388,7 @@ class _Lowering:
         copied = node.children[0]  # a sphere filling its ball (sr.spheres): lists are pruned
         solid = copied.op == "sphere" and copied.args["radius"] == node.args["radius"]
         grid = build_grid(data.positions, data.scales, node.args["radius"], data.rotations, ids,
-                          solid=solid)
+                          solid=solid, blend=k)
         j = len(self.instance_sets)
-        self.instance_sets.append(InstanceSet(j, shape, node.args["radius"], grid, solid))
+        self.instance_sets.append(InstanceSet(j, shape, node.args["radius"], grid, solid, k))
         return self.step("instances", f"sceneInstances{j}", [p], "d")

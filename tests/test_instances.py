@@ -303,7 +303,8 @@ def test_a_few_copies_become_an_ordinary_union_and_draw_the_same_picture():
         ({"positions": [[0, 0, 0]], "rotations": [[0, 0, 0, 0]]}, "instances.rotations",
          "zero quaternion"),
         ({"positions": []}, "instances.positions", "shape (N, 3)"),
-        ({"positions": [[0, 0, 0]], "k": 0.2}, "instances.k", "not supported yet"),
+        ({"positions": [[0, 0, 0]], "k": -0.2}, "instances.k", "must not be negative"),
+        ({"positions": [[0, 0, 0]], "k": sr.Param("k", 0.1)}, "instances.k", "not a Param"),
     ],
 )
 def test_bad_arrays_get_one_clear_line(kwargs, where, message):

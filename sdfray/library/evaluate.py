@@ -117,7 +117,8 @@ def _instance_sets(program, g: Globals) -> dict[str, Callable]:
             "OuterPad", "OuterFirst"))  # fmt: skip
         out[f"sceneInstances{j}"] = (
             lambda p, data=data, cells=cells, candidates=candidates, box=box, s=s, shape=shape:
-            nearestInstance(p, data, cells, candidates, *box, s.radius, shape, s.solid))
+            nearestInstance(p, data, cells, candidates, *box, s.radius, shape, s.solid,
+                            s.k))
     return out
 
 

@@ -59,3 +59,27 @@ vec3 instanceLocal(vec4 a, vec4 b, vec3 p) {
     float w = sqrt(max(1.0 - dot(b.xyz, b.xyz), 0.0));
     return quatRotate(vec4(-b.xyz, w), p - a.xyz) / a.w;
 }
+
+// Smooth instance sets: the BLEND_MAX nearest distances so far, ascending (empty: 1e30). d
+// takes the last place if it is nearer than that one, then sinks to its rank (a fixed loop).
+void blendInsert(inout float w[INST_BLEND_MAX], float d) {
+    if (d >= w[INST_BLEND_MAX - 1]) return;
+    w[INST_BLEND_MAX - 1] = d;
+    for (int i = INST_BLEND_MAX - 1; i > 0; i--) {
+        if (w[i] < w[i - 1]) {
+            float t = w[i];
+            w[i] = w[i - 1];
+            w[i - 1] = t;
+        }
+    }
+}
+
+// The smooth union of the kept distances, folded nearest first: canonical (it does not depend
+// on the copies' order), and one more than k beyond the fold so far changes nothing.
+float blendFold(float w[INST_BLEND_MAX], float k) {
+    float res = w[0];
+    for (int i = 1; i < INST_BLEND_MAX; i++) {
+        if (w[i] < 1e29) res = opSmoothUnion(vec2(res, 0.0), vec2(w[i], 0.0), k).x;
+    }
+    return res;
+}

@@ -14,7 +14,8 @@ from collections.abc import Callable
 import numpy as np
 
 from ..grid import TEXTURE_SHIFT, TEXTURE_WIDTH
-from .operators import cross
+from ..scene.instances import BLEND_MAX
+from .operators import cross, opSmoothUnion
 from .primitives import _f, dot, length
 
 F32 = np.float32
@@ -60,19 +61,42 @@ def instanceLocal(a, b, p) -> np.ndarray:
     return quatRotate(q, p - a[..., :3]) / a[..., 3:4]
 
 
+def blendInsert(w: np.ndarray, d: np.ndarray) -> None:
+    """In place, per row: d takes the last place of the ascending w if nearer, then sinks."""
+    take = d < w[:, -1]
+    w[take, -1] = d[take]
+    for i in range(w.shape[1] - 1, 0, -1):
+        swap = w[:, i] < w[:, i - 1]
+        w[swap, i], w[swap, i - 1] = w[swap, i - 1], w[swap, i]
+
+
+def blendFold(w: np.ndarray, k) -> np.ndarray:
+    res = w[:, 0].copy()
+    for i in range(1, w.shape[1]):
+        kept = w[:, i] < F32(1e29)
+        pair = opSmoothUnion(_vec2(res[kept]), _vec2(w[kept, i]), F32(k))
+        res[kept] = pair[:, 0]
+    return res
+
+
+def _vec2(d: np.ndarray) -> np.ndarray:
+    return np.stack([d, np.zeros_like(d)], axis=-1)
+
+
 def nearestInstance(p, data: np.ndarray, cells: np.ndarray, candidates: np.ndarray, lo, hi,
                     dims, h: float, outer_lo, outer_hi, outer_dims, outer_h: float,
                     outer_pad: float, outer_first: int, radius: float,
-                    shape: Callable, solid: bool = False) -> np.ndarray:
-    """vec2(distance, material id) of the nearest copy at points p (..., 3): the twin of the
-    generated sceneInstances<j>; shape(q) is the copied shape's vec2 function; solid: the
-    shape is its ball (the search codegen writes for sr.spheres)."""
+                    shape: Callable, solid: bool = False, k: float = 0.0) -> np.ndarray:
+    """vec2(distance, material id) of the nearest copy at points p (..., 3), or with k > 0 of
+    the smooth union of the copies: the twin of the generated sceneInstances<j>; shape(q) is
+    the copied shape's vec2 function; solid: the shape is its ball (the search codegen writes
+    for sr.spheres)."""
     p = _f(p)
     flat = p.reshape(-1, 3)
-    radius = F32(radius)
+    radius, K = F32(radius), F32(k)
     inner = boxDistance(flat, lo, hi) <= F32(0.0)
     outside = np.where(inner, F32(-1.0), boxDistance(flat, outer_lo, outer_hi))
-    best = np.stack([outside + F32(outer_pad), np.zeros_like(outside)], axis=-1)
+    best = np.stack([outside + F32(outer_pad) + K, np.zeros_like(outside)], axis=-1)
     inside = np.flatnonzero(~(outside > F32(0.0)))
     q, at_inner = flat[inside], inner[inside]
     # the grid of each point: the inner one in its box, else the outer one
@@ -85,14 +109,16 @@ def nearestInstance(p, data: np.ndarray, cells: np.ndarray, candidates: np.ndarr
     x = g_lo + (g.astype(F32) + F32(0.5)) * g_h
     sep = length(q - x)
     tol = F32(1e-5) * (np.abs(x).sum(axis=1, dtype=F32) + g_h[:, 0])
-    start_at = np.maximum(cell[:, 2].astype(np.int32).view(F32),
-                          cell[:, 3].astype(np.int32).view(F32) - sep - tol)
-    b_in = np.stack([start_at, np.zeros(len(q), F32)], axis=-1)
+    bound = np.maximum(cell[:, 2].astype(np.int32).view(F32),
+                       cell[:, 3].astype(np.int32).view(F32) - sep - tol)
+    b_in = np.stack([bound + F32(3.0) * K, np.zeros(len(q), F32)], axis=-1)
     best_slot = np.full(len(q), 1 << 30, np.int64)
+    smooth = k > 0.0
+    window = np.full((len(q), BLEND_MAX), F32(1e30), F32) if smooth else None
     end = cell[:, 0].astype(np.int64) + cell[:, 1]
     searching = np.ones(len(q), bool)  # not yet ended by the break
-    for k in range(int(cell[:, 1].max(initial=0))):
-        e = cell[:, 0] + k
+    for n in range(int(cell[:, 1].max(initial=0))):
+        e = cell[:, 0] + n
         live = np.flatnonzero(searching & (e < end))  # for (e = cell.x; e < end; e++)
         if len(live) == 0:
             break
@@ -100,33 +126,44 @@ def nearestInstance(p, data: np.ndarray, cells: np.ndarray, candidates: np.ndarr
         a = fetchTexel(data, 2 * slot)
         reach = a[:, 3] * radius
         key = length(x[live] - a[:, :3]) - reach
-        stop = key - sep[live] > b_in[live, 0] + tol[live] + F32(1e-5) * (
+        stop = key - sep[live] > b_in[live, 0] + K + tol[live] + F32(1e-5) * (
             np.abs(key) + np.abs(b_in[live, 0]))
         searching[live[stop]] = False  # break
         keep = ~stop
         live, slot, a, reach = live[keep], slot[keep], a[keep], reach[keep]
         ball = length(q[live] - a[:, :3]) - reach
+        near = ball < b_in[live, 0] + K if smooth else ball <= b_in[live, 0]
         if solid:
-            win = (ball < b_in[live, 0]) | ((ball == b_in[live, 0]) & (slot < best_slot[live]))
-            b_in[live[win], 0] = ball[win]
-            best_slot[live[win]] = slot[win]
-            continue
-        near = ball <= b_in[live, 0]  # if (ball <= best.x)
-        live, slot, a, ball = live[near], slot[near], a[near], ball[near]
-        if len(live) == 0:
-            continue
-        b = fetchTexel(data, 2 * slot + 1)
-        d = shape(instanceLocal(a, b, q[live]))
-        dist = np.maximum(d[:, 0] * a[:, 3], ball)
+            live, slot, dist, mat = live[near], slot[near], ball[near], None
+        else:
+            live, slot, a, ball = live[near], slot[near], a[near], ball[near]
+            if len(live) == 0:
+                continue
+            b = fetchTexel(data, 2 * slot + 1)
+            d = shape(instanceLocal(a, b, q[live]))
+            dist = np.maximum(d[:, 0] * a[:, 3], ball)
+            mat = np.where(b[:, 3] < F32(0.0), d[:, 1], b[:, 3])
+        if smooth:
+            inside_k = dist < b_in[live, 0] + K
+            live, slot, dist = live[inside_k], slot[inside_k], dist[inside_k]
+            mat = None if mat is None else mat[inside_k]
+            part = window[live]
+            blendInsert(part, dist)
+            window[live] = part
         win = (dist < b_in[live, 0]) | ((dist == b_in[live, 0]) & (slot < best_slot[live]))
-        live = live[win]
-        b_in[live, 0] = dist[win]
-        b_in[live, 1] = np.where(b[win, 3] < F32(0.0), d[win, 1], b[win, 3])
-        best_slot[live] = slot[win]
+        b_in[live[win], 0] = dist[win]
+        if mat is not None:
+            b_in[live[win], 1] = mat[win]
+        best_slot[live[win]] = slot[win]
     if solid:  # the winner's material
         won = np.flatnonzero(best_slot < 1 << 30)
         m = fetchTexel(data, 2 * best_slot[won] + 1)[:, 3]
         own = shape(np.zeros((1, 3), F32))[0, 1]
         b_in[won, 1] = np.where(m < F32(0.0), own, m)
+    if smooth:  # the fold; beyond the bound a copy not listed could blend in
+        field = blendFold(window, K)
+        unsure = b_in[:, 0] + K > bound + F32(3.0) * K
+        field[unsure] = np.minimum(field[unsure], bound[unsure])
+        b_in[:, 0] = field
     best[inside] = b_in
     return best.reshape(p.shape[:-1] + (2,))

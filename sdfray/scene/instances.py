@@ -149,14 +149,19 @@ def instances(shape, positions, *, rotations=None, scales=None, colors=None, k=0
     """N copies of `shape`, copy i moved to positions[i] (N, 3), turned by rotations[i] (unit
     quaternions x, y, z, w; optional), scaled by scales[i] (optional; one number for all), and
     coloured colors[i] (linear RGB (N, 3) or one colour; optional: the shape's own material).
-    The copies are combined by a hard union. `radius` overrides the radius of the ball about
+    The copies are combined by a hard union, or with k > 0 by a smooth one (molecular-surface
+    style: where copies come within k of each other they blend; the nearest copies, at most
+    BLEND_MAX at a point, fold in order of distance with the library's smooth union, so the
+    result does not depend on the copies' order; colours stay the nearest copy's). `radius`
+    overrides the radius of the ball about
     the shape's origin that holds it (found from the shape tree; needed only where it is
     unbounded or unknown). inline: None chooses (a few copies are written out as an ordinary
     union, which is faster; more become data), True or False forces one way."""
     shape = require_sdf(shape, "instances.shape")
-    if isinstance(k, Param) or float(check_number(k, "instances.k", nonnegative=True)) > 0.0:
-        raise SceneError("smooth unions of instances are not supported yet (k must be 0)",
+    if isinstance(k, Param):  # the grid's lists are built for one k
+        raise SceneError("must be a number, not a Param (the grid is built for one k)",
                          "instances.k")
+    k = float(check_number(k, "instances.k", nonnegative=True))
     pos = _array(positions, "positions", 3)
     n = len(pos)
     if n == 0:
@@ -169,16 +174,19 @@ def instances(shape, positions, *, rotations=None, scales=None, colors=None, k=0
                          "radius of a ball about its origin that holds it)", "instances.shape")
     if inline not in (None, True, False):
         raise SceneError(f"must be None, True or False, got {inline!r}", "instances.inline")
-    return SDF("instances", {"data": data, "radius": r, "inline": inline}, (shape,))
+    return SDF("instances", {"data": data, "radius": r, "inline": inline, "k": k}, (shape,))
 
 
-def spheres(centers, radii=1.0, *, colors=None, inline=None) -> SDF:
+def spheres(centers, radii=1.0, *, colors=None, k=0.0, inline=None) -> SDF:
     """Spheres at centers (N, 3) with radii (N,) or one radius: the molecule and particle case
-    (instances of a unit sphere, scaled)."""
+    (instances of a unit sphere, scaled); k > 0 blends them (a molecular surface)."""
     from .primitives import sphere
 
-    return instances(sphere(1.0), centers, scales=radii, colors=colors, radius=1.0,
+    return instances(sphere(1.0), centers, scales=radii, colors=colors, k=k, radius=1.0,
                      inline=inline)
 
+
+#: at most this many copies blend at a point of a smooth instance set (the nearest ones)
+BLEND_MAX = 8
 
 _register(OpSpec("instances", "instances", instances))

@@ -150,7 +150,7 @@ def _call(op: str, spec, kids: list, args: dict, where: str) -> SDF:
 
 #: the arrays of an instances node, and its other arguments
 INSTANCE_ARRAYS = ("positions", "rotations", "scales", "colors")
-INSTANCE_KEYS = INSTANCE_ARRAYS + ("radius", "inline")
+INSTANCE_KEYS = INSTANCE_ARRAYS + ("radius", "inline", "k")
 ARRAY_KEYS = {"dtype", "shape", "base64"}
 
 
@@ -262,6 +262,8 @@ def _node_dict(node: SDF) -> dict:
         args = {k: encode_array(getattr(data, k)) for k in INSTANCE_ARRAYS
                 if getattr(data, k) is not None}
         args.update(radius=float(node.args["radius"]), inline=node.args["inline"])
+        if node.args.get("k", 0.0) > 0.0:  # a smooth set
+            args["k"] = float(node.args["k"])
         return {"op": "instances", "args": args}
     if node.op == "custom":  # its NumPy twin is Python code
         raise SceneError("scenes with custom shapes cannot be saved as JSON (keep them in a "

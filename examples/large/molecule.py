@@ -2,8 +2,9 @@
 
 Made procedurally (no coordinate file): a backbone of N-CA-C residues follows a random walk
 that folds back on itself, and each residue carries a short side chain. Atoms are spheres with
-their van der Waals radii and the usual CPK colours; they become one instance set (data, not
-code), so the shader is the same whatever the size. Slow on a CPU (llvmpipe): minutes a frame.
+their van der Waals radii and the usual CPK colours, blended where they meet (k = 0.04 nm);
+they become one instance set (data, not code), so the shader is the same whatever the size.
+Slow on a CPU (llvmpipe): about a minute a frame at 960x540.
 """
 
 import numpy as np
@@ -11,6 +12,7 @@ import numpy as np
 import sdfray as sr
 
 RESIDUES = 2000
+K = 0.04  # nm: neighbouring atoms blend (a smooth union of the spheres, molecular-surface style)
 ELEMENTS = {  # van der Waals radius (angstrom), CPK colour
     "C": (1.70, "#909090"),
     "N": (1.55, "#3050f8"),
@@ -52,7 +54,8 @@ positions, radii, colours = molecule()
 positions -= positions.mean(axis=0)
 floor_y = positions[:, 1].min() - 0.6
 scene = sr.Scene(
-    sr.spheres(positions, radii, colors=colours) | sr.plane(y=floor_y).material(color="#d8d4cc"),
+    sr.spheres(positions, radii, colors=colours, k=K)
+    | sr.plane(y=floor_y).material(color="#d8d4cc"),
     camera=sr.Camera(position=(0, 1.5, 9.5), target=(0, 0, 0), fov=40),
     lights=[sr.PointLight(position=(5, 8, 6), intensity=1.1),
             sr.DirectionalLight(direction=(-0.5, -0.6, -0.6), intensity=0.3)],

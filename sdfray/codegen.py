@@ -94,13 +94,16 @@ vec2 sceneInstances{j}(vec3 p) {{
     float h = u_inst{j}Cell;
     ivec3 dims = u_inst{j}Dims;
     int first = 0;
-    if (boxDistance(p, u_inst{j}Lo, u_inst{j}Hi) > 0.0) {{
+    float inBox = boxDistance(p, u_inst{j}Lo, u_inst{j}Hi);
+    float beyond = -1e30;  // outside the inner box: every copy is at least inBox + its padding
+    if (inBox > 0.0) {{
         float outside = boxDistance(p, u_inst{j}OuterLo, u_inst{j}OuterHi);
         if (outside > 0.0) return vec2(outside + u_inst{j}OuterPad + u_inst{j}K, 0.0);
         lo = u_inst{j}OuterLo;
         h = u_inst{j}OuterCell;
         dims = u_inst{j}OuterDims;
         first = u_inst{j}OuterFirst;
+        beyond = inBox + u_inst{j}Pad;
     }}
     ivec3 g = gridCoord(p, lo, h, dims);
     ivec4 cell = fetchCell(u_inst{j}Cells, first + g.x + dims.x * (g.y + dims.y * g.z));
@@ -112,9 +115,9 @@ vec2 sceneInstances{j}(vec3 p) {{
     float sep = length(p - x);
     float tol = 1e-5 * (abs(x.x) + abs(x.y) + abs(x.z) + h);
     float K = u_inst{j}K;
-    // every copy not listed is at least the cell's bound + 3K from p, and every copy at least
-    // near + 3K - |p - x| (near: cell.w, from the centre)
-    float bound = max(intBitsToFloat(cell.z), intBitsToFloat(cell.w) - sep - tol);
+    // every copy not listed is at least the cell's bound + 3K from p, and near + 3K - |p - x|
+    // (near: cell.w, from the centre)
+    float bound = max(max(intBitsToFloat(cell.z), intBitsToFloat(cell.w) - sep), beyond) - tol;
     vec2 best = vec2(bound + 3.0 * K, 0.0);  // the nearest copy so far
     int bestSlot = 1 << 30;  // ties: the lower slot, whatever order the lists keep
 {declare}    int end = cell.x + cell.y;
@@ -230,6 +233,7 @@ def _instance_sets_glsl(program: Program) -> str:
             f"uniform ivec3 u_inst{j}OuterDims;\n"
             f"uniform float u_inst{j}OuterCell;\n"
             f"uniform float u_inst{j}OuterPad;    // how far every copy is inside its box\n"
+            f"uniform float u_inst{j}Pad;         // and inside the inner grid's box\n"
             f"uniform int u_inst{j}OuterFirst;    // its first cell in the cells texture\n"
             f"uniform float u_inst{j}Radius;      // a ball this large holds the shape\n"
             f"uniform float u_inst{j}K;           // the blend of a smooth set (0: hard)\n\n"
@@ -438,6 +442,7 @@ def instance_uniforms(program: Program) -> dict:
                   f"u_inst{j}Cell": g.cell, f"u_inst{j}OuterLo": tuple(map(float, g.outer_lo)),
                   f"u_inst{j}OuterHi": tuple(map(float, g.outer_hi)),
                   f"u_inst{j}OuterDims": g.outer_dims, f"u_inst{j}OuterCell": g.outer_cell,
-                  f"u_inst{j}OuterPad": g.outer_pad, f"u_inst{j}OuterFirst": g.outer_first,
+                  f"u_inst{j}OuterPad": g.outer_pad, f"u_inst{j}Pad": g.pad,
+                  f"u_inst{j}OuterFirst": g.outer_first,
                   f"u_inst{j}Radius": s.radius, f"u_inst{j}K": s.k})
     return u

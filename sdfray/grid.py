@@ -22,13 +22,15 @@ one of two kinds, whichever gives the cell the higher bound:
     ones whose least distance is above U are dropped: the list is exact in the whole cell
     (bound EXACT). Sparse sets get exact lists almost everywhere.
 
-A bound per point, too. Each cell also stores near, a lower bound on |x - c_j| - R_j over all
-copies from its centre x; a point p of the cell is then at least near - |p - x| from every copy
-(the triangle inequality). The shader starts from the larger of the two bounds, so that far
-from the listed copies, where soft shadows read the field as a penumbra, it reads nearly the
-true distance rather than the cell's margin. near comes from the k-d tree's nearest centres
-where the nearest lists are looked for (the outer grid, small inner grids), and otherwise from
-the list itself (its nearest key, and m + h/2 for any copy it does not hold).
+A bound per point, too. Each cell also stores near, a lower bound on |x - c_j| - R_j over the
+copies it does not list, from its centre x; a point p of the cell is then at least near - |p -
+x| from each of them (the triangle inequality). The shader starts from the larger of the two
+bounds, so that far from the listed copies, where soft shadows read the field as a penumbra, it
+reads nearly the true distance rather than the cell's margin. For a nearest list near is the
+first centre not listed (less the largest R), for a margin list m + h/2 (an unlisted copy is m
+beyond the cell on some axis), for an empty cell its bound. Outside the inner box every copy is
+also at least the distance to that box plus its padding: continuous, it keeps far penumbrae
+smooth.
 
 Around the grid a coarse outer grid (OUTER_CELLS along its longest side, nearest lists, bound at
 least its distance to the balls' box) reaches REACH beyond the balls, so that shadow rays read
@@ -95,7 +97,7 @@ class Grid:
     the instance slots in Morton order: positions (N, 3), scales (N,), rotations (N, 4) unit
     quaternions with w >= 0, materials (N,) (-1: the shape's own), index (N,) the instance each
     slot holds; per cell (x + nx * (y + ny * z)): start, count into candidates, bound, and
-    near (a lower bound on every copy's distance from the cell's centre);
+    near (a lower bound on the distance from the cell's centre to every copy it does not list);
     candidates: the slots of each cell's list, one cell after another, nearest first
     (_nearest_first)."""
 
@@ -256,7 +258,8 @@ def _prune(cell_of, slot, pos, ball, lo, h, dims, blend=0.0):
 
 def _nearest_lists(pos, ball, lo, h, dims, solid, blend=0.0):
     """Per cell, the EXACT_LIST copies with the nearest centres and the bound of the rest:
-    (bound (cells,), cell, slot, near (cells,)). For a cell of centre x and half diagonal s,
+    (bound (cells,), cell, slot, near (cells,): the copies not listed are at least this far from
+    the centre, inf where the list is exact). For a cell of centre x and half diagonal s,
     copy j is at least |x - c_j| - s - R_j from every point of the cell and at most
     |x - c_j| + s + R_j (|x - c_j| + s - R_j for a solid ball). The copies not found are
     farther than the last found, so at least its centre distance - s - (the largest R) away:
@@ -284,8 +287,8 @@ def _nearest_lists(pos, ball, lo, h, dims, solid, blend=0.0):
     reach = upper + blend
     listed = (dist - half - r <= reach[:, None]) | (rest <= reach)[:, None]
     bound = np.where(rest > reach, np.inf, rest * (1 - 1e-6) - 1e-6 * h)
-    # every copy from the centre: the found ones at their distance, the rest beyond the last
-    near = np.minimum((dist - r).min(axis=1), rest + half)
+    # the copies not listed, from the centre: beyond the last found (none where exact)
+    near = np.where(rest > reach, np.inf, rest + half)
     return bound, np.repeat(cells, listed.sum(axis=1)), idx[listed].astype(np.int64), near
 
 
@@ -310,17 +313,6 @@ def _nearest_first(cell_of, slot, pos, ball, lo, h, dims) -> tuple[np.ndarray, n
     # entries come sorted by cell: a stable sort (timsort) of nearly sorted keys is quick
     order = np.argsort((cell_of.astype(np.int64) << 32) | order_bits, kind="stable")
     return slot[order], key[order]
-
-
-def _listed_near(count, keys, unlisted) -> np.ndarray:
-    """near from the lists alone, per cell: the nearest key of its list, or unlisted, how far
-    from the cell's centre every copy it does not hold is."""
-    near = np.asarray(unlisted, np.float64).copy()
-    listing = np.flatnonzero(count)
-    if len(listing):
-        first = np.cumsum(count) - count
-        near[listing] = np.minimum(keys[first[listing]], near[listing])
-    return near
 
 
 def _empty_space(listed: np.ndarray) -> np.ndarray:
@@ -425,13 +417,12 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
                          f"{MAX_CANDIDATES}); spread them out or merge them",
                          "instances")  # fmt: skip
     bound = (m + _empty_space(count.reshape(dims[::-1]) > 0) * h).astype(np.float32)
-    near = np.full(math.prod(dims), -np.inf)
     # how far from a cell's centre the copies it does not list are: a margin list's at least
-    # m from the cell, so m + h/2 from its centre; a nearest list's (below) its bound
-    unlisted = np.where(count > 0, m + h / 2, bound)
+    # m from the cell on some axis, so m + h/2 from its centre; an empty cell's its bound
+    near = np.where(count > 0, m + h / 2, bound)
     if math.prod(dims) <= EXACT_CELLS:  # the nearest copies, where their bound is better
-        near_bound, cell_x, slot_x, near = _nearest_lists(pos, ball, lo, h, dims, solid,
-                                                          blend)  # fmt: skip
+        near_bound, cell_x, slot_x, near_x = _nearest_lists(pos, ball, lo, h, dims, solid,
+                                                            blend)  # fmt: skip
         better = near_bound > bound
         keep, take = ~better[cell_of], better[cell_x]
         shift = max(1, int(n - 1).bit_length())
@@ -441,9 +432,8 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
         cell_of, slot = keys >> shift, keys & ((1 << shift) - 1)
         count = np.bincount(cell_of, minlength=math.prod(dims))
         bound = np.where(better, np.minimum(near_bound, EXACT), bound).astype(np.float32)
-        unlisted = np.where(better, bound, unlisted)
-    slot, keys = _nearest_first(cell_of, slot, pos, ball, lo, h, dims)
-    near = np.maximum(near, _listed_near(count, keys, unlisted))
+        near = np.where(better, near_x, near)
+    slot, _ = _nearest_first(cell_of, slot, pos, ball, lo, h, dims)
     # the outer grid: coarse cells around the inner one, out to REACH, after its cells
     reach = max(REACH, float(span.max()))
     span_o = span + 2 * reach
@@ -468,7 +458,7 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
     start = (np.cumsum(count) - count).astype(np.int32)
     bound = np.concatenate([bound, np.minimum(bound_o, EXACT)]).astype(np.float32)
     # a little under, so that rounding to float32 cannot raise it past the true bound
-    near = np.concatenate([near, near_o])
+    near = np.minimum(np.concatenate([near, near_o]), EXACT)
     near = (near - 1e-6 * np.abs(near) - 1e-6 * h).astype(np.float32)
     return Grid(lo.astype(np.float32), dims, float(h), float(m), _pad(h, m) * h,
                 lo_o.astype(np.float32), dims_o, h_o, reach + h_o, math.prod(dims), pos, scale, rot,

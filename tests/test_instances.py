@@ -194,7 +194,8 @@ def test_cell_bounds_never_exceed_the_distance_to_a_ball_not_listed(solid):
     # the twin over the grid's textures: a lower bound, exact below the bound
     data, cells, lists = g.textures()
     got = nearestInstance(pts, data, cells, lists, g.lo, g.hi, g.dims, g.cell, g.outer_lo,
-                          g.outer_hi, g.outer_dims, g.outer_cell, g.outer_pad, g.outer_first, 1.0,
+                          g.outer_hi, g.outer_dims, g.outer_cell, g.outer_pad, g.outer_first,
+                          g.pad, 1.0,
                           lambda q: np.stack([np.linalg.norm(q, axis=1) - 1,
                                               np.zeros(len(q))], axis=1))  # fmt: skip
     assert_bound(got[:, 0], dist.min(axis=1), g.bound[cell] - 1e-6)

@@ -114,7 +114,7 @@ def _instance_sets(program, g: Globals) -> dict[str, Callable]:
         j, shape = s.index, _executable(s.shape, g)
         box = tuple(getattr(g, f"u_inst{j}{name}") for name in (
             "Lo", "Hi", "Dims", "Cell", "OuterLo", "OuterHi", "OuterDims", "OuterCell",
-            "OuterPad", "OuterFirst"))  # fmt: skip
+            "OuterPad", "OuterFirst", "Pad"))  # fmt: skip
         out[f"sceneInstances{j}"] = (
             lambda p, data=data, cells=cells, candidates=candidates, box=box, s=s, shape=shape:
             nearestInstance(p, data, cells, candidates, *box, s.radius, shape, s.solid,

@@ -85,7 +85,7 @@ def _vec2(d: np.ndarray) -> np.ndarray:
 
 def nearestInstance(p, data: np.ndarray, cells: np.ndarray, candidates: np.ndarray, lo, hi,
                     dims, h: float, outer_lo, outer_hi, outer_dims, outer_h: float,
-                    outer_pad: float, outer_first: int, radius: float,
+                    outer_pad: float, outer_first: int, pad: float, radius: float,
                     shape: Callable, solid: bool = False, k: float = 0.0) -> np.ndarray:
     """vec2(distance, material id) of the nearest copy at points p (..., 3), or with k > 0 of
     the smooth union of the copies: the twin of the generated sceneInstances<j>; shape(q) is
@@ -109,8 +109,9 @@ def nearestInstance(p, data: np.ndarray, cells: np.ndarray, candidates: np.ndarr
     x = g_lo + (g.astype(F32) + F32(0.5)) * g_h
     sep = length(q - x)
     tol = F32(1e-5) * (np.abs(x).sum(axis=1, dtype=F32) + g_h[:, 0])
-    bound = np.maximum(cell[:, 2].astype(np.int32).view(F32),
-                       cell[:, 3].astype(np.int32).view(F32) - sep - tol)
+    beyond = np.where(at_inner, F32(-1e30), boxDistance(q, lo, hi) + F32(pad))
+    bound = np.maximum(np.maximum(cell[:, 2].astype(np.int32).view(F32),
+                                  cell[:, 3].astype(np.int32).view(F32) - sep), beyond) - tol
     b_in = np.stack([bound + F32(3.0) * K, np.zeros(len(q), F32)], axis=-1)
     best_slot = np.full(len(q), 1 << 30, np.int64)
     smooth = k > 0.0

@@ -117,7 +117,7 @@ vec2 sceneInstances{j}(vec3 p) {{
     float K = u_inst{j}K;
     // every copy not listed is at least the cell's bound + 3K from p, and near + 3K - |p - x|
     // (near: cell.w, from the centre)
-    float bound = max(max(intBitsToFloat(cell.z), intBitsToFloat(cell.w) - sep), beyond) - tol;
+    float bound = max(intBitsToFloat(cell.z), max(intBitsToFloat(cell.w) - sep, beyond) - tol);
     vec2 best = vec2(bound + 3.0 * K, 0.0);  // the nearest copy so far
     int bestSlot = 1 << 30;  // ties: the lower slot, whatever order the lists keep
 {declare}    int end = cell.x + cell.y;

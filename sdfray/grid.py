@@ -81,6 +81,7 @@ LONG = 2 * TARGET_CANDIDATES  # solid balls: the lists longer than this are prun
 MAX_ENTRIES = 1 << 26  # list entries: 16384 rows of 4096 texels (a GL texture's height limit)
 MARGINS = (1.5, 1.0, 0.5, 0.25)  # m / h, tried widest first
 BLEND_GROW = 3.0  # a smooth set's balls are grown by 3k for its lists (the shader's 3.0 * K)
+PAD_CELLS = 6  # the inner grid reaches this many cells beyond the balls' box
 SLACK = 1e-4  # the lists are built for a margin this much (relative) larger than the bound's m,
 #               so that rounding can only list a copy too many, never one too few
 
@@ -228,8 +229,10 @@ def _listing(pos, ball, lo, h, m, dims) -> int:
 
 
 def _pad(h, m) -> int:
-    """Cells of padding on each side of the balls' box: at least one, and the margin."""
-    return max(1, math.ceil(m / h - 1e-9))
+    """Cells of padding on each side of the balls' box: PAD_CELLS, and at least the margin.
+    Outside the box the bound is the distance to it plus the padding, which falls short of the
+    truth where a shadow ray grazes a face; a wide padding keeps that far from the copies."""
+    return max(PAD_CELLS, math.ceil(m / h - 1e-9))
 
 
 def _dims(span, h, m=0.0) -> tuple[int, int, int]:

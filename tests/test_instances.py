@@ -167,7 +167,9 @@ def test_cell_bounds_never_exceed_the_distance_to_a_ball_not_listed(solid):
     pts[np.arange(1000), snap] = g.lo[snap] + np.round((pts[np.arange(1000), snap] - g.lo[snap])
                                                        / g.cell) * g.cell  # fmt: skip
     nx, ny, _ = g.dims
-    c = np.clip(np.floor((pts - g.lo) / np.float32(g.cell)).astype(int), 0, np.array(g.dims) - 1)
+    # the cell as the shader finds it, in float32 (a point on a face is in one of two cells)
+    f32 = pts.astype(np.float32)
+    c = np.clip(np.floor((f32 - g.lo) / np.float32(g.cell)).astype(int), 0, np.array(g.dims) - 1)
     cell = c[:, 0] + nx * (c[:, 1] + ny * c[:, 2])
     # and points of the outer grid, outside the inner box
     far = RNG.uniform(g.outer_lo, g.outer_hi, (3000, 3))

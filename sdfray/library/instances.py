@@ -110,8 +110,8 @@ def nearestInstance(p, data: np.ndarray, cells: np.ndarray, candidates: np.ndarr
     sep = length(q - x)
     tol = F32(1e-5) * (np.abs(x).sum(axis=1, dtype=F32) + g_h[:, 0])
     beyond = np.where(at_inner, F32(-1e30), boxDistance(q, lo, hi) + F32(pad))
-    bound = np.maximum(np.maximum(cell[:, 2].astype(np.int32).view(F32),
-                                  cell[:, 3].astype(np.int32).view(F32) - sep), beyond) - tol
+    bound = np.maximum(cell[:, 2].astype(np.int32).view(F32),
+                       np.maximum(cell[:, 3].astype(np.int32).view(F32) - sep, beyond) - tol)
     b_in = np.stack([bound + F32(3.0) * K, np.zeros(len(q), F32)], axis=-1)
     best_slot = np.full(len(q), 1 << 30, np.int64)
     smooth = k > 0.0

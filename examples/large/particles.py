@@ -70,7 +70,4 @@ scene = sr.Scene(
             sr.PointLight(position=(-3.0, 4.0, 4.0), intensity=0.4)],
     fog=sr.Fog(0.05, (0.05, 0.06, 0.09)),
     ambient=0.3,
-    # hard shadows: a soft shadow also reads the instance field far from the spheres, where it
-    # is only a lower bound, and drew false penumbrae on the floor
-    shading=sr.Shading(hard_shadows=True),
 )

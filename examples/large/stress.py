@@ -64,10 +64,7 @@ def ripple(centres: np.ndarray, colours: np.ndarray, inline=None) -> sr.Scene:
                                     intensity=0.3)],
         fog=sr.Fog(0.006, (0.62, 0.68, 0.78)),
         ambient=0.15,
-        # hard shadows: touching balls graze every soft-shadow ray, which drew bright discs
-        # with sharp rims wherever the sheet faces the sun (the instance field far from the
-        # balls is only a lower bound)
-        shading=sr.Shading(hard_shadows=True, max_steps=512, max_dist=150.0),
+        shading=sr.Shading(max_steps=512, max_dist=150.0),
     )
 
 

@@ -108,3 +108,15 @@ def one_line_error(err: str) -> str:
     assert len(lines) == 1, f"expected one line on stderr, got:\n{err}"
     assert "Traceback" not in err
     return lines[0]
+
+
+def assert_picture(name: str, got: np.ndarray, reference: np.ndarray, min_psnr: float,
+                   source: str = "browser") -> float:
+    """got (from source) against the headless reference: at least min_psnr, both saved under
+    tests/_failures when not. Returns the PSNR (printed, for the log)."""
+    value = psnr(got, reference)
+    print(f"PSNR {source} vs headless [{name}]: {value:.2f} dB")
+    if value < min_psnr:
+        save_failure(f"{source}_{name}", **{source: got, "headless": reference})
+    assert value >= min_psnr, f"{name}: {value:.2f} dB < {min_psnr} dB"
+    return value

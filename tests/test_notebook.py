@@ -17,7 +17,7 @@ from pathlib import Path
 import nbformat
 import numpy as np
 import pytest
-from _util import psnr, save_failure
+from _util import assert_picture, psnr
 
 import sdfray as sr
 from sdfray.notebook.lab import JupyterLab, evaluate, run_code
@@ -160,11 +160,7 @@ def server_mode(no_webgl2_browser, lab):
 
 
 def assert_matches(name, img, reference, min_psnr=MIN_PSNR):
-    value = psnr(img, reference)
-    print(f"PSNR notebook vs headless [{name}]: {value:.2f} dB")
-    if value < min_psnr:
-        save_failure(f"notebook_{name}", widget=img, headless=reference)
-    assert value >= min_psnr, f"{name}: {value:.2f} dB < {min_psnr} dB"
+    assert_picture(name, img, reference, min_psnr, "notebook")
 
 
 def canvas(nb: Notebook) -> np.ndarray:

@@ -14,7 +14,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from _util import FAILURES, Pinhole, psnr, save_failure
+from _browser import ViewerPage
+from _util import FAILURES, Pinhole, assert_picture, psnr
 
 from sdfray import codegen, viewfile
 from sdfray.cli import main
@@ -71,29 +72,8 @@ def server(scene_file):
     running.stop()
 
 
-class Page:
-    """A Playwright page with the console watched."""
-
-    def __init__(self, context, url):
-        self.context = context
-        self.page = context.new_page()
-        self.errors: list[str] = []
-        self.page.on("console", lambda m: m.type == "error" and self.errors.append(m.text))
-        self.page.on("pageerror", lambda e: self.errors.append(f"page error: {e}"))
-        self.page.goto(url)
-        self.wait("() => window.sdfray && window.sdfray.frames > 0")
-
-    def wait(self, predicate, arg=None, timeout=60_000):
-        return self.page.wait_for_function(predicate, arg=arg, timeout=timeout)
-
-    def js(self, expr, arg=None):
-        return self.page.evaluate(expr, arg)
-
-    def capture(self) -> np.ndarray:
-        c = self.js("window.sdfray.capture()")
-        return np.frombuffer(base64.b64decode(c["rgb"]), np.uint8).reshape(
-            c["height"], c["width"], 3
-        )
+class Page(ViewerPage):
+    """The viewer page, with its controls worked as a person does."""
 
     def row(self, path):
         """The control for a path; its panel section is opened (a click) if it is closed."""
@@ -116,10 +96,6 @@ class Page:
         box.fill(str(value))
         box.press("Enter")
         self.wait("n => window.sdfray.frames > n", frames)
-
-    def close(self):
-        self.context.close()
-
 
 def new_context(browser, **kw):
     return browser.new_context(
@@ -165,12 +141,8 @@ def psnr_report():
 
 
 def assert_matches(name, browser_img, reference, min_psnr=MIN_PSNR):
-    value = psnr(browser_img, reference)
-    PSNRS[name] = value
-    print(f"PSNR browser vs headless [{name}]: {value:.2f} dB")
-    if value < min_psnr:
-        save_failure(f"viewer_{name}", browser=browser_img, headless=reference)
-    assert value >= min_psnr, f"{name}: {value:.2f} dB < {min_psnr} dB"
+    PSNRS[name] = psnr(browser_img, reference)
+    assert_picture(name, browser_img, reference, min_psnr)
 
 
 # ---- the picture -----------------------------------------------------------------------------

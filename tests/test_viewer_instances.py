@@ -11,7 +11,8 @@ import struct
 
 import numpy as np
 import pytest
-from _util import psnr, save_failure
+from _browser import READY, ViewerPage
+from _util import assert_picture, psnr
 
 from sdfray import codegen
 from sdfray.cli import main
@@ -62,44 +63,18 @@ def headless(scene_file) -> np.ndarray:
 
 
 def assert_matches(name, browser_img, reference, min_psnr=MIN_PSNR):
-    value = psnr(browser_img, reference)
-    print(f"PSNR browser vs headless [{name}]: {value:.2f} dB")
-    if value < min_psnr:
-        save_failure(f"viewer_instances_{name}", browser=browser_img, headless=reference)
-    assert value >= min_psnr, f"{name}: {value:.2f} dB < {min_psnr} dB"
+    assert_picture(f"instances_{name}", browser_img, reference, min_psnr)
 
 
-class Page:
-    """A Playwright page with the console and the websocket's frames watched."""
+class Page(ViewerPage):
+    """The viewer page in a context of its own."""
 
-    def __init__(self, browser, url, ready="() => window.sdfray && window.sdfray.frames > 0"):
-        self.context = browser.new_context(viewport={"width": 900, "height": 600},
-                                           device_scale_factor=1)
-        self.page = self.context.new_page()
-        self.errors: list[str] = []
-        self.frames: list = []   # what the websocket received: str (JSON) or bytes
-        self.page.on("console", lambda m: m.type == "error" and self.errors.append(m.text))
-        self.page.on("pageerror", lambda e: self.errors.append(f"page error: {e}"))
-        self.page.on("websocket", lambda ws: ws.on("framereceived", self.frames.append))
-        self.page.goto(url)
-        self.wait(ready)
-
-    def wait(self, predicate, arg=None, timeout=60_000):
-        return self.page.wait_for_function(predicate, arg=arg, timeout=timeout)
-
-    def js(self, expr, arg=None):
-        return self.page.evaluate(expr, arg)
-
-    def capture(self) -> np.ndarray:
-        c = self.js("window.sdfray.capture()")
-        return np.frombuffer(base64.b64decode(c["rgb"]), np.uint8).reshape(
-            c["height"], c["width"], 3)
+    def __init__(self, browser, url, ready=READY):
+        super().__init__(browser.new_context(viewport={"width": 900, "height": 600},
+                                             device_scale_factor=1), url, ready)
 
     def binary(self) -> list[bytes]:
         return [f for f in self.frames if isinstance(f, bytes)]
-
-    def close(self):
-        self.context.close()
 
 
 @pytest.fixture(scope="module")

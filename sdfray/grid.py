@@ -228,15 +228,19 @@ def _listing(pos, ball, lo, h, m, dims) -> int:
     return int(occupied.sum())
 
 
-def _pad(h, m) -> int:
-    """Cells of padding on each side of the balls' box: PAD_CELLS, and at least the margin.
-    Outside the box the bound is the distance to it plus the padding, which falls short of the
-    truth where a shadow ray grazes a face; a wide padding keeps that far from the copies."""
-    return max(PAD_CELLS, math.ceil(m / h - 1e-9))
+def _pads(span, h, m) -> np.ndarray:
+    """Cells of padding on each side of the balls' box, per axis: at least one and the margin,
+    and up to PAD_CELLS where the box is long enough (a quarter of its cells). Outside the box
+    the bound is the distance to it plus the padding, which falls short of the truth where a
+    shadow ray grazes a face; a wide padding keeps that far from the copies, and a thin set
+    (a line, a sheet) keeps its few cells."""
+    base = max(1, math.ceil(m / h - 1e-9))
+    cells = np.ceil(np.asarray(span) / h).astype(np.int64)
+    return np.maximum(base, np.minimum(PAD_CELLS, cells // 4))
 
 
 def _dims(span, h, m=0.0) -> tuple[int, int, int]:
-    d = np.ceil(span / h).astype(np.int64) + 2 * _pad(h, m)
+    d = np.ceil(span / h).astype(np.int64) + 2 * _pads(span, h, m)
     return int(d[0]), int(d[1]), int(d[2])
 
 
@@ -389,7 +393,7 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
     for i, (h, m) in enumerate(ladder):
         h = float(np.float32(h))  # the values the shader sees
         dims = _dims(span, h, m)
-        lo = (box_lo - _pad(h, m) * h).astype(np.float32).astype(np.float64)
+        lo = (box_lo - _pads(span, h, m) * h).astype(np.float32).astype(np.float64)
         total = _entries(ball_lo, ball_hi, lo, h, m, dims)
         if total > MAX_ENTRIES or (i < len(ladder) - 1 and total > TARGET_CANDIDATES
                                    * _listing(pos, ball, lo, h, m, dims)):  # fmt: skip
@@ -437,6 +441,7 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
         bound = np.where(better, np.minimum(near_bound, EXACT), bound).astype(np.float32)
         near = np.where(better, near_x, near)
     slot, _ = _nearest_first(cell_of, slot, pos, ball, lo, h, dims)
+    pad = float(_pads(span, h, m).min() * h)  # every ball is at least this far inside the box
     # the outer grid: coarse cells around the inner one, out to REACH, after its cells
     reach = max(REACH, float(span.max()))
     span_o = span + 2 * reach
@@ -453,7 +458,7 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
     low = lo_o + np.stack([cells_o % nx, cells_o // nx % ny, cells_o // (nx * ny)], 1) * h_o
     gap = np.maximum(np.maximum(box_lo - (low + h_o), low - box_hi), 0.0)
     bound_o = np.maximum(bound_o, np.maximum(np.sqrt((gap * gap).sum(axis=1)),
-                                             _pad(h, m) * h) * (1 - 1e-6))  # fmt: skip
+                                             pad) * (1 - 1e-6))  # fmt: skip
     slot_o, _ = _nearest_first(cell_o, slot_o, pos, ball, lo_o, h_o, dims_o)
     count_o = np.bincount(cell_o, minlength=math.prod(dims_o))
     count = np.concatenate([count, count_o])
@@ -463,7 +468,7 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
     # a little under, so that rounding to float32 cannot raise it past the true bound
     near = np.minimum(np.concatenate([near, near_o]), EXACT)
     near = (near - 1e-6 * np.abs(near) - 1e-6 * h).astype(np.float32)
-    return Grid(lo.astype(np.float32), dims, float(h), float(m), _pad(h, m) * h,
+    return Grid(lo.astype(np.float32), dims, float(h), float(m), pad,
                 lo_o.astype(np.float32), dims_o, h_o, reach + h_o, math.prod(dims), pos, scale, rot,
                 mats, order.astype(np.int64), start, count.astype(np.int32), bound, candidates,
                 near)

@@ -291,7 +291,8 @@ def test_ctrl_c_leaves_a_playable_film_of_the_frames_done(tmp_path):
     scene = tmp_path / "slow.py"
     scene.write_text(SLOW_SCENE)
     film = tmp_path / "a.mp4"
-    proc = _sdfray("animate", str(scene), "--duration", "2", "--fps", "12", "--size", "64x36",
+    # 96 frames: a loaded machine may render a few more between the 4th and the signal
+    proc = _sdfray("animate", str(scene), "--duration", "2", "--fps", "48", "--size", "64x36",
                    "-o", str(film))
     _wait_for_frames(tmp_path / "a.mp4.frames" / LOG, 4, proc)
     proc.send_signal(signal.SIGINT)
@@ -299,7 +300,7 @@ def test_ctrl_c_leaves_a_playable_film_of_the_frames_done(tmp_path):
     assert proc.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
     frames = _decode(film)
-    assert 4 <= len(frames) < 24
+    assert 4 <= len(frames) < 96
     assert len(frames) == len((tmp_path / "a.mp4.frames" / LOG).read_text().splitlines())
 
 

@@ -91,6 +91,7 @@ def test_drag_draws_below_full_resolution_then_refines_to_the_undragged_picture(
 def test_the_budget_picks_the_drag_scale_and_the_scale_buttons_cap_it(page):
     def drag_scales(budget):
         page.js(f"window.sdfray.frameBudgetMs = {budget}")
+        page.wait(SHARP)  # no frame of the last step still to finish
         start = len(frame_log(page))
         press_centre(page)
         frames = page.js("window.sdfray.frames")

@@ -249,8 +249,11 @@ scene = sr.Scene(sr.sphere(1) | sr.plane(y=-1), fog=sr.Fog(density=fog),
 
 
 def _sdfray(*argv, **kw):
+    # Ctrl-C as a terminal gives it: a test process may have inherited SIGINT ignored (as a
+    # background job does), and a child would then ignore it too
     return subprocess.Popen([sys.executable, "-m", "sdfray", *argv], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, **kw)
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL), **kw)
 
 
 def _wait_for_frames(log: Path, count: int, proc, timeout=120.0) -> None:
@@ -291,8 +294,7 @@ def test_ctrl_c_leaves_a_playable_film_of_the_frames_done(tmp_path):
     scene = tmp_path / "slow.py"
     scene.write_text(SLOW_SCENE)
     film = tmp_path / "a.mp4"
-    # 96 frames: a loaded machine may render a few more between the 4th and the signal
-    proc = _sdfray("animate", str(scene), "--duration", "2", "--fps", "48", "--size", "64x36",
+    proc = _sdfray("animate", str(scene), "--duration", "2", "--fps", "12", "--size", "64x36",
                    "-o", str(film))
     _wait_for_frames(tmp_path / "a.mp4.frames" / LOG, 4, proc)
     proc.send_signal(signal.SIGINT)
@@ -300,7 +302,7 @@ def test_ctrl_c_leaves_a_playable_film_of_the_frames_done(tmp_path):
     assert proc.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
     frames = _decode(film)
-    assert 4 <= len(frames) < 96
+    assert 4 <= len(frames) < 24
     assert len(frames) == len((tmp_path / "a.mp4.frames" / LOG).read_text().splitlines())
 
 

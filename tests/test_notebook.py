@@ -220,14 +220,15 @@ def test_slider_in_the_page_reaches_the_kernel(webgl):
 
 
 def test_set_from_the_kernel_changes_the_canvas_without_recompiling(webgl):
-    before = canvas(webgl)
     compiles = webgl.js("() => window.sdfray.compiles")
     frames = webgl.frames()
     webgl.run("w.set('lights[0].position', (3, 5, 2))")
     webgl.wait("n => window.sdfrayWidget.frames > n", frames)
     assert webgl.js("() => window.sdfray.state().values['lights[0].position']") == [3, 5, 2]
     after = canvas(webgl)
-    assert psnr(after, before) < 35, "the light moved: the picture must change"
+    # the light moved: the picture is not the unmoved one (the headless pair is 30 dB apart;
+    # the canvas before the call can still hold the last test's refinement, so not that)
+    assert psnr(after, reference()) < 35, "the light moved: the picture must change"
     assert_matches("set_light", after, reference({"lights[0].position": (3, 5, 2)}))
     webgl.run("w.set('view', 'normals')")
     webgl.wait("() => window.sdfray.state().view === 'normals'")

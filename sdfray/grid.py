@@ -299,15 +299,14 @@ def _nearest_lists(pos, ball, lo, h, dims, solid, blend=0.0):
     return bound, np.repeat(cells, listed.sum(axis=1)), idx[listed].astype(np.int64), near
 
 
-def _nearest_first(cell_of, slot, pos, ball, lo, h, dims) -> tuple[np.ndarray, np.ndarray]:
-    """(slots, keys): the slots of each cell's list (entries sorted by cell) reordered by
-    key = |x - c| - R,
+def _nearest_first(cell_of, slot, pos, ball, lo, h, dims) -> np.ndarray:
+    """The slots of each cell's list (entries sorted by cell) reordered by key = |x - c| - R,
     the distance from the cell's centre x to the copy's ball, nearest first. A point p of the
     cell is at least key - |p - x| from a copy, so the shader stops at the first entry where
     that exceeds the best distance found: every later entry is at least as far. Keys are
     computed and compared in float32 (the shader's tolerance covers the rounding)."""
     if len(slot) == 0:
-        return slot, np.zeros(0, np.float32)
+        return slot
     nx, ny, nz = dims
     cells = np.arange(nx * ny * nz)  # centres per cell, then per entry: fewer divisions
     centre = (lo + (np.stack([cells % nx, cells // nx % ny, cells // (nx * ny)], 1) + 0.5)
@@ -319,7 +318,7 @@ def _nearest_first(cell_of, slot, pos, ball, lo, h, dims) -> tuple[np.ndarray, n
     order_bits = np.where(bits >> 31, ~bits, bits | np.uint32(1 << 31)).astype(np.int64)
     # entries come sorted by cell: a stable sort (timsort) of nearly sorted keys is quick
     order = np.argsort((cell_of.astype(np.int64) << 32) | order_bits, kind="stable")
-    return slot[order], key[order]
+    return slot[order]
 
 
 def _empty_space(listed: np.ndarray) -> np.ndarray:
@@ -440,7 +439,7 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
         count = np.bincount(cell_of, minlength=math.prod(dims))
         bound = np.where(better, np.minimum(near_bound, EXACT), bound).astype(np.float32)
         near = np.where(better, near_x, near)
-    slot, _ = _nearest_first(cell_of, slot, pos, ball, lo, h, dims)
+    slot = _nearest_first(cell_of, slot, pos, ball, lo, h, dims)
     pad = float(_pads(span, h, m).min() * h)  # every ball is at least this far inside the box
     # the outer grid: coarse cells around the inner one, out to REACH, after its cells
     reach = max(REACH, float(span.max()))
@@ -459,7 +458,7 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
     gap = np.maximum(np.maximum(box_lo - (low + h_o), low - box_hi), 0.0)
     bound_o = np.maximum(bound_o, np.maximum(np.sqrt((gap * gap).sum(axis=1)),
                                              pad) * (1 - 1e-6))  # fmt: skip
-    slot_o, _ = _nearest_first(cell_o, slot_o, pos, ball, lo_o, h_o, dims_o)
+    slot_o = _nearest_first(cell_o, slot_o, pos, ball, lo_o, h_o, dims_o)
     count_o = np.bincount(cell_o, minlength=math.prod(dims_o))
     count = np.concatenate([count, count_o])
     candidates = np.concatenate([slot, slot_o]).astype(np.int32)

@@ -407,3 +407,12 @@ def test_unique_rows_matches_numpys_unique_of_rows():
     want_rows, want_inverse = np.unique(c, axis=0, return_inverse=True)
     assert np.array_equal(rows, want_rows) and np.array_equal(inverse, want_inverse.reshape(-1))
     assert np.array_equal(rows[inverse], c)
+
+
+def test_color_ramp_runs_through_its_stops_and_refuses_a_bad_one():
+    stops = [[0, 0, 0], [1, 0.5, 0], [1, 1, 1]]
+    ramp = sr.color_ramp(stops, 5)
+    np.testing.assert_allclose(ramp, [[0, 0, 0], [0.5, 0.25, 0], [1, 0.5, 0], [1, 0.75, 0.5],
+                                      [1, 1, 1]])
+    with pytest.raises(sr.SceneError, match="two RGB stops"):
+        sr.color_ramp([[1, 1, 1]], 4)

@@ -51,10 +51,7 @@ def palette(k: int) -> np.ndarray:
     """k colours from deep blue through cyan and yellow to orange (linear RGB)."""
     stops = np.array([[0.02, 0.05, 0.35], [0.0, 0.45, 0.9], [0.3, 0.9, 0.9],
                       [1.0, 0.85, 0.2], [1.0, 0.3, 0.02]])
-    t = np.linspace(0.0, len(stops) - 1, k)
-    i = np.minimum(t.astype(int), len(stops) - 2)
-    f = (t - i)[:, None]
-    return stops[i] * (1 - f) + stops[i + 1] * f
+    return sr.color_ramp(stops, k)
 
 
 positions, speeds = simulate()

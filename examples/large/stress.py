@@ -35,10 +35,7 @@ def palette(k: int) -> np.ndarray:
     """k colours, low to high: deep teal, sea green, sand, coral (linear RGB)."""
     stops = np.array([[0.004, 0.01, 0.15], [0.0, 0.12, 0.5], [0.0, 0.4, 0.3],
                       [0.9, 0.45, 0.02], [0.7, 0.02, 0.02]])
-    t = np.linspace(0.0, len(stops) - 1, k)
-    i = np.minimum(t.astype(int), len(stops) - 2)
-    f = (t - i)[:, None]
-    return stops[i] * (1 - f) + stops[i + 1] * f
+    return sr.color_ramp(stops, k)
 
 
 def colour_by_height(heights: np.ndarray) -> np.ndarray:

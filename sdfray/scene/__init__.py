@@ -6,6 +6,7 @@ factory) is exported here under its own name, so a new primitive needs no line i
 from . import custom, instances, operators, primitives, shapes2d, transforms  # noqa: F401
 from .animation import Keyframes, camera_path, moving_instances, orbit, turntable
 from .camera import Camera
+from .color import color_ramp
 from .errors import SceneError
 from .instances import spheres
 from .light import DirectionalLight, PointLight
@@ -24,6 +25,7 @@ globals().update(OPERATIONS_2D)
 
 __all__ = [
     "Camera",
+    "color_ramp",
     "Keyframes",
     "camera_path",
     "moving_instances",

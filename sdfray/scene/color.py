@@ -38,3 +38,17 @@ def linear_to_srgb_hex(rgb) -> str:
         return int(round(s * 255))
 
     return "#" + "".join(f"{enc(c):02x}" for c in rgb)
+
+
+def color_ramp(stops, k: int):
+    """k colours (k, 3) evenly along the piecewise-linear ramp through `stops` (linear RGB,
+    (m, 3), m >= 2): a palette for per-instance colours by speed, height, age..."""
+    import numpy as np
+
+    stops = np.asarray(stops, np.float64)
+    if stops.ndim != 2 or stops.shape[1] != 3 or len(stops) < 2:
+        raise SceneError(f"needs at least two RGB stops, got shape {stops.shape}", "color_ramp")
+    t = np.linspace(0.0, len(stops) - 1, int(k))
+    i = np.minimum(t.astype(int), len(stops) - 2)
+    f = (t - i)[:, None]
+    return stops[i] * (1 - f) + stops[i + 1] * f

@@ -4,6 +4,7 @@ Shadertoy export of animations and no recompile per frame. Frames are tiny (64x3
 
 from __future__ import annotations
 
+import os
 import signal
 import subprocess
 import sys
@@ -266,6 +267,23 @@ def _wait_for_frames(log: Path, count: int, proc, timeout=120.0) -> None:
     pytest.fail("the frames did not come")
 
 
+def _children(pid: int) -> list[int]:
+    return [int(c) for c in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+
+
+def _wait_gone(pid: int, timeout: float = 60) -> None:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        try:
+            state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+        except FileNotFoundError:
+            return
+        if state == "Z":
+            return
+        time.sleep(0.05)
+    pytest.fail(f"process {pid} did not stop")
+
+
 def test_killed_halfway_then_rerun_renders_only_the_missing_frames(tmp_path):
     scene = tmp_path / "slow.py"
     scene.write_text(SLOW_SCENE)
@@ -273,8 +291,11 @@ def test_killed_halfway_then_rerun_renders_only_the_missing_frames(tmp_path):
     film = tmp_path / "a.mp4"
     proc = _sdfray("animate", *args, "-o", str(film))
     _wait_for_frames(tmp_path / "a.mp4.frames" / LOG, 5, proc)
+    sinks = _children(proc.pid)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
+    for pid in sinks:   # the frame writer stores the frames it was handed, then leaves
+        _wait_gone(pid)
     done = len((tmp_path / "a.mp4.frames" / LOG).read_text().splitlines())
     assert 5 <= done < 12 and not film.exists()
     resumed = _sdfray("animate", *args, "-o", str(film))
@@ -304,6 +325,67 @@ def test_ctrl_c_leaves_a_playable_film_of_the_frames_done(tmp_path):
     frames = _decode(film)
     assert 4 <= len(frames) < 24
     assert len(frames) == len((tmp_path / "a.mp4.frames" / LOG).read_text().splitlines())
+
+
+# ---- the frame writer: storing and encoding in a process of its own ---------------------------
+
+def _sink(tmp_path, output, **kw):
+    from sdfray.animate.sink import FrameSink
+
+    return FrameSink(tmp_path / "f", "%05d.png", ("video", str(output), 64, 36, 12.0, "medium",
+                                                  None), 64, 36, **kw)
+
+
+def test_the_frame_writer_stores_and_encodes_every_frame_in_order_in_its_own_process(tmp_path):
+    from sdfray.animate.sink import QUEUE_FRAMES
+
+    rng = np.random.default_rng(1)
+    frames = [rng.integers(0, 256, (36, 64, 3), dtype=np.uint8) for _ in range(3 * QUEUE_FRAMES)]
+    encoded = []
+    sink = _sink(tmp_path, tmp_path / "a.mp4", encoded=encoded.append)
+    assert sink.proc.pid != os.getpid()
+    for n, f in enumerate(frames):   # more frames than slots: each slot is used again
+        sink.put(n, f"key{n}", f)
+    out, count = sink.finish()
+    assert out == tmp_path / "a.mp4" and count == len(frames)
+    assert encoded == list(range(len(frames)))
+    store = FrameStore(tmp_path / "f")
+    for n, f in enumerate(frames):
+        assert store.has(n, f"key{n}") and np.array_equal(store.read(n), f), n
+    assert len(_decode(out)) == len(frames)
+    assert sink.proc.poll() == 0
+
+
+def test_a_frame_writer_that_cannot_write_says_why_and_leaves_nothing(tmp_path):
+    sink = _sink(tmp_path, tmp_path / "missing" / "a.mp4")
+    frame = np.zeros((36, 64, 3), np.uint8)
+    with pytest.raises(OSError):
+        for n in range(50):
+            sink.put(n, "k", frame)
+        sink.finish()
+    sink.abort()
+    assert not (tmp_path / "missing").exists()
+
+
+def test_the_frame_writer_keeps_its_frames_and_drops_the_film_when_its_parent_dies(tmp_path):
+    script = textwrap.dedent(f"""
+        import os, signal, sys
+        import numpy as np
+        sys.path.insert(0, {str(Path(__file__).resolve().parents[1])!r})
+        from tests.test_animate import _sink
+        from pathlib import Path
+        sink = _sink(Path({str(tmp_path)!r}), Path({str(tmp_path / "a.mp4")!r}))
+        for n in range(3):
+            sink.put(n, f"key{{n}}", np.full((36, 64, 3), 60 * n, np.uint8))
+        print(sink.proc.pid, flush=True)
+        os.kill(os.getpid(), signal.SIGKILL)
+    """)
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == -signal.SIGKILL, proc.stderr
+    _wait_gone(int(proc.stdout.split()[0]))
+    assert len((tmp_path / "f" / LOG).read_text().splitlines()) == 3
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]   # no film, no partial film
 
 
 # ---- the command line ---------------------------------------------------------------------------

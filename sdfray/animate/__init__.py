@@ -5,37 +5,31 @@ frame folder, and encode them (.mp4, .webm, .gif, or a PNG sequence).
     frames    the frame folder: a frame whose key is logged there already is not rendered again
     render    here (one GL context, one compiled program, uniforms per frame) or on Ray
               (animate/ray.py: workers that each hold a context)
-    store     a thread writes each new frame's PNG and log line
-    encode    a thread feeds the encoder (encoders.py) in frame order
+    store     the sink process writes each new frame's PNG and log line (sink.py)
+    encode    and feeds the encoder (encoders.py) in frame order
 
-Rendering, storing and encoding run at the same time (bounded queues between them), so the
-film is ready about when the last frame is. Ctrl-C stops the rendering, and the frames done so
-far are encoded into a playable file. A scene value that fails at a frame's time (a function
-raising at t = 1.3 s) stops at that frame: the frames before it are rendered and kept, the
-output is left as it was, and the error names the frame.
+Rendering, storing and encoding run at the same time, the last two in a process of their own
+(sink.py: GL calls hold Python's GIL), so the film is ready about when the last frame is.
+Ctrl-C stops the rendering, and the frames done so far are encoded into a playable file. A
+scene value that fails at a frame's time (a function raising at t = 1.3 s) stops at that
+frame: the frames before it are rendered and kept, the output is left as it was, and the
+error names the frame.
 """
 
 from __future__ import annotations
 
 import math
-import os
-import queue
 import sys
-import threading
 import time
-from collections import deque
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import codegen
 from ..scene.errors import SceneError
 from ..scene.settings import VIEWS
-from .encoders import GifEncoder, SequenceWriter, VideoEncoder, check_video_output
-from .frames import PATTERN, FrameStore, frame_key, png_encode, scene_hash, sequence_pattern
-
-QUEUE_FRAMES = 4   # frames waiting between two stages: the overlap, bounded in memory
-STORE_THREADS = max(1, min(4, (os.cpu_count() or 1) - 1))   # PNG compressions at once
+from .encoders import check_video_output
+from .frames import PATTERN, FrameStore, frame_key, scene_hash, sequence_pattern
+from .sink import QUEUE_FRAMES, STORE_THREADS, FrameSink  # noqa: F401 (benchmarks read them)
 
 
 class Interrupted(KeyboardInterrupt):
@@ -206,137 +200,69 @@ def animate(scene, output, *, duration=None, fps: float = 30.0, size=(640, 360),
     todo = [(n, key) for n, key in plan.keys if not store.has(n, key)]
     result = Result(None, store.folder, first, last, reused=len(plan.keys) - len(todo))
     if kind in (".mp4", ".webm"):
-        encoder = VideoEncoder(output, width, height, fps, preset=preset, crf=crf)
+        spec = ("video", output, width, height, fps, preset, crf)
     elif kind == ".gif":
-        encoder = GifEncoder(output, store, fps)
+        spec = ("gif", output, fps)
     else:
-        encoder = SequenceWriter(store)
-    if ray is not None and ray is not False and todo:
-        from .ray import RayFrames
-
-        source = RayFrames(scene, plan.compiled, width, height, view, backend, fps,
-                           address=None if ray in (True, "local") else ray,
-                           workers=workers, gpus=gpus, paths=paths, log=log)
-        result.workers = source.workers
-    else:
-        source = None
+        spec = ("sequence",)
     label = f"animate {out_path.name}"
     bar = progress_bar(label, len(plan.keys), unit="frame", enabled=progress)
+    source = sink = None
     try:
-        _run(plan.keys, {n for n, _ in todo}, source, scene, plan.compiled, (width, height),
-             view, backend, fps, store, encoder, bar, result)
-    except KeyboardInterrupt:
-        result.interrupted = True
+        sink = FrameSink(store.folder, pattern, spec, width, height,
+                         encoded=lambda n: bar.update())
+        if ray is not None and ray is not False and todo:
+            from .ray import RayFrames
+
+            source = RayFrames(scene, plan.compiled, width, height, view, backend, fps,
+                               address=None if ray in (True, "local") else ray,
+                               workers=workers, gpus=gpus, paths=paths, log=log)
+            result.workers = source.workers
+        try:
+            _run(plan.keys, {n for n, _ in todo}, source, scene, plan.compiled,
+                 (width, height), view, backend, fps, sink, result)
+        except KeyboardInterrupt:
+            result.interrupted = True
+        # a frame that failed leaves the output as it was; Ctrl-C leaves a film of the frames
+        # done
+        output, result.written = sink.finish(keep=plan.error is None or result.interrupted)
     except BaseException:   # a failed write, a worker lost: no half film left behind
-        encoder.abort()
+        if sink is not None:
+            sink.abort()
         raise
     finally:
         bar.close()
         store.close()
         if source is not None:
             source.close()
-    result.written = encoder.frames
     if plan.error is not None and not result.interrupted:
-        encoder.abort()
         raise plan.error
-    result.output = encoder.close()
+    result.output = output
     result.seconds = time.perf_counter() - t0
     if result.interrupted:
         raise Interrupted(result)
     return result
 
 
-def _run(keys, todo, source, scene, compiled, size, view, backend, fps, store, encoder, bar,
-         result):
-    """Render (here, or take from `source`), store and encode every frame of `keys` in order,
-    counting result.rendered. Ctrl-C raises KeyboardInterrupt after the frames already
-    handed on are stored and encoded."""
-    to_store: queue.Queue = queue.Queue(QUEUE_FRAMES)
-    to_encode: queue.Queue = queue.Queue(QUEUE_FRAMES)
-    errors: list[BaseException] = []
-
-    def store_stage():
-        # PNGs are compressed (or, for frames of an earlier run the encoder needs, decoded) on
-        # a few threads at once (zlib lets go of the GIL): at 1080p one thread is slower than
-        # the GPU and the encoder. Files, log lines and the encoder still go in frame order.
-        failed = False
-        pending: deque = deque()   # (n, key, pixels, future): oldest first
-        with ThreadPoolExecutor(STORE_THREADS, thread_name_prefix="sdfray-png") as pool:
-            def hand_on():
-                n, key, pixels, job = pending.popleft()
-                if pixels is None:   # a frame from an earlier run
-                    pixels = job.result() if job is not None else None
-                else:
-                    store.write_png(n, key, job.result())
-                to_encode.put((n, pixels))
-
-            while (item := to_store.get()) is not None:
-                if failed:
-                    continue   # drain, so that the renderer never blocks
-                try:
-                    n, key, pixels = item
-                    if pixels is None:
-                        job = pool.submit(store.read, n) if encoder.needs_pixels else None
-                    else:
-                        job = pool.submit(png_encode, pixels)
-                    pending.append((n, key, pixels, job))
-                    while len(pending) > STORE_THREADS:
-                        hand_on()
-                except BaseException as e:
-                    errors.append(e)
-                    failed = True
-            try:
-                while pending and not failed:
-                    hand_on()
-            except BaseException as e:
-                errors.append(e)
-        to_encode.put(None)
-
-    def encode_stage():
-        failed = False
-        while (item := to_encode.get()) is not None:
-            if failed:
-                continue
-            try:
-                encoder.add(*item)
-                bar.update()
-            except BaseException as e:
-                errors.append(e)
-                failed = True
-
-    threads = [threading.Thread(target=store_stage, name="sdfray-store", daemon=True),
-               threading.Thread(target=encode_stage, name="sdfray-encode", daemon=True)]
-    for t in threads:
-        t.start()
+def _run(keys, todo, source, scene, compiled, size, view, backend, fps, sink, result):
+    """Render (here, or take from `source`) every frame of `keys` in order and hand it to the
+    sink, which stores and encodes it, counting result.rendered; frames not in `todo` come from
+    the frame folder. The sink's error, if it has one, is raised at the next frame."""
     renderer = None
-    interrupted = None
-    try:
-        frames = source.frames(keys, todo) if source is not None else None
-        for n, key in keys:
-            if errors:
-                break
-            if n not in todo:
-                to_store.put((n, key, None))
-                continue
-            if frames is not None:
-                m, pixels = next(frames)
-                assert m == n, (m, n)
-            else:
-                if renderer is None:
-                    renderer = FrameRenderer(scene, compiled, *size, view, backend, fps)
-                pixels = renderer.render(n)
-            to_store.put((n, key, pixels))
-            result.rendered += 1
-    except KeyboardInterrupt as e:
-        interrupted = e
-    finally:
-        to_store.put(None)
-        for t in threads:
-            t.join()
-    if errors:
-        raise errors[0]
-    if interrupted is not None:
-        raise interrupted
+    frames = source.frames(keys, todo) if source is not None else None
+    for n, key in keys:
+        if n not in todo:
+            sink.put(n, key, None)
+            continue
+        if frames is not None:
+            m, pixels = next(frames)
+            assert m == n, (m, n)
+        else:
+            if renderer is None:
+                renderer = FrameRenderer(scene, compiled, *size, view, backend, fps)
+            pixels = renderer.render(n)
+        sink.put(n, key, pixels)
+        result.rendered += 1
 
 
 def describe(result: Result) -> str:

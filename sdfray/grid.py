@@ -62,8 +62,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.ndimage import distance_transform_edt, maximum_filter1d
-from scipy.spatial import cKDTree
 
 from .scene.errors import SceneError
 
@@ -219,12 +217,14 @@ def _entries(ball_lo, ball_hi, lo, h, m, dims) -> int:
 def _listing(pos, ball, lo, h, m, dims) -> int:
     """About how many cells would list something (at least as many: a mean from it is low):
     the cells of the centres, grown by the reach of a large ball and the margin."""
+    from scipy import ndimage  # here: importing sdfray need not wait for SciPy
+
     c = np.clip(np.floor((pos - lo) / h).astype(np.int64), 0, np.asarray(dims) - 1)
     occupied = np.zeros(dims[::-1], bool)
     occupied[c[:, 2], c[:, 1], c[:, 0]] = True
     reach = int(math.ceil((float(np.quantile(ball, 0.9)) + m) / h))
     for axis in range(3):
-        occupied = maximum_filter1d(occupied, 2 * reach + 1, axis=axis)
+        occupied = ndimage.maximum_filter1d(occupied, 2 * reach + 1, axis=axis)
     return int(occupied.sum())
 
 
@@ -281,6 +281,8 @@ def _nearest_lists(pos, ball, lo, h, dims, solid, blend=0.0):
     nx, ny, nz = dims
     cells = np.arange(nx * ny * nz)
     centre = lo + (np.stack([cells % nx, cells // nx % ny, cells // (nx * ny)], 1) + 0.5) * h
+    from scipy.spatial import cKDTree
+
     dist, idx = cKDTree(pos).query(centre, k=k, workers=-1)  # all cores
     dist, idx = dist.reshape(len(cells), k), idx.reshape(len(cells), k)
     half = math.sqrt(3.0) / 2 * h
@@ -337,6 +339,8 @@ def _empty_space(listed: np.ndarray) -> np.ndarray:
         z, y, x = (d // f for d in padded.shape)
         listed = padded.reshape(z, f, y, f, x, f).any(axis=(1, 3, 5))
     # a little under, so that rounding to float32 cannot raise it past the true bound
+    from scipy.ndimage import distance_transform_edt
+
     gap = np.maximum(0.0, distance_transform_edt(~listed) - math.sqrt(3.0)) * f * (1 - 1e-6)
     if f > 1:
         gap = gap.repeat(f, 0).repeat(f, 1).repeat(f, 2)[: shape[0], : shape[1], : shape[2]]

@@ -191,26 +191,26 @@ def animate(scene, output, *, duration=None, fps: float = 30.0, size=(640, 360),
         folder = Path(frame_dir) if frame_dir else out_path.with_name(out_path.name + ".frames")
         pattern = PATTERN
     store = FrameStore(folder, pattern)
-    plan = plan_frames(scene, fps, width, height, first, last, view, backend)
-    store.write_manifest({
-        "sdfray": "animation frames", "scene_hash": scene_hash(plan.compiled),
-        "size": [width, height], "fps": fps, "duration": duration, "view": view,
-        "backend": backend, "frames": [first, last], "pattern": pattern,
-        "time": "frame n shows t = n / fps seconds"})
-    todo = [(n, key) for n, key in plan.keys if not store.has(n, key)]
-    result = Result(None, store.folder, first, last, reused=len(plan.keys) - len(todo))
     if kind in (".mp4", ".webm"):
         spec = ("video", output, width, height, fps, preset, crf)
     elif kind == ".gif":
         spec = ("gif", output, fps)
     else:
         spec = ("sequence",)
-    label = f"animate {out_path.name}"
-    bar = progress_bar(label, len(plan.keys), unit="frame", enabled=progress)
+    bar = progress_bar(f"animate {out_path.name}", last - first, unit="frame", enabled=progress)
     source = sink = None
     try:
+        # the frame writer starts first: its Python comes up while the frames are planned
         sink = FrameSink(store.folder, pattern, spec, width, height,
                          encoded=lambda n: bar.update())
+        plan = plan_frames(scene, fps, width, height, first, last, view, backend)
+        store.write_manifest({
+            "sdfray": "animation frames", "scene_hash": scene_hash(plan.compiled),
+            "size": [width, height], "fps": fps, "duration": duration, "view": view,
+            "backend": backend, "frames": [first, last], "pattern": pattern,
+            "time": "frame n shows t = n / fps seconds"})
+        todo = [(n, key) for n, key in plan.keys if not store.has(n, key)]
+        result = Result(None, store.folder, first, last, reused=len(plan.keys) - len(todo))
         if ray is not None and ray is not False and todo:
             from .ray import RayFrames
 

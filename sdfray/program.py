@@ -19,7 +19,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .grid import Grid, build_grid
+from .grid import Grid
+from .grid_gpu import build_instances_grid
 from .scene.errors import SceneError
 from .scene.instances import unique_rows
 from .scene.material import DEFAULT_MATERIAL, Material
@@ -387,8 +388,8 @@ class _Lowering:
         self.instance_materials |= frozenset(used)
         copied = node.children[0]  # a sphere filling its ball (sr.spheres): lists are pruned
         solid = copied.op == "sphere" and copied.args["radius"] == node.args["radius"]
-        grid = build_grid(data.positions, data.scales, node.args["radius"], data.rotations, ids,
-                          solid=solid, blend=k)
+        grid = build_instances_grid(data.positions, data.scales, node.args["radius"],
+                                    data.rotations, ids, solid=solid, blend=k)  # fmt: skip
         j = len(self.instance_sets)
         self.instance_sets.append(InstanceSet(j, shape, node.args["radius"], grid, solid, k))
         return self.step("instances", f"sceneInstances{j}", [p], "d")

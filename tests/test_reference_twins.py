@@ -27,6 +27,9 @@ NO_TWIN = {
     # entry points: main_compute's pixel loop is render_reference, main_points' is
     # scene_distance / scene_material_at, main_fragment is the same picture as main_compute
     "main",
+    # grid_build.glsl: the compute passes that build the instances grid; their NumPy
+    # counterpart is build_grid as a whole (tests/test_grid_gpu.py checks the grids it makes)
+    "threadIndex", "ballCells", "cellIndex", "cellCentre", "edtSample", "keepNearest",
 }
 
 

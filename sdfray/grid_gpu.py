@@ -62,7 +62,7 @@ from .grid import (
 WORKGROUP = 256  # grid_build.glsl's local_size_x
 KEEP = 17  # the nearest centres an outer cell finds: 16 listed, the 17th bounds the rest
 PART_THREADS = 1 << 18  # the outer search is cut into parts to give the GPU this many threads
-PASSES = ("EXTENT", "COUNT", "STATS", "SCAN", "SCAN_ADD", "SCATTER", "SORT", "EDT", "CELLS",
+PASSES = ("ZERO", "EXTENT", "COUNT", "STATS", "SCAN", "SCAN_ADD", "SCATTER", "SORT", "EDT", "CELLS",
           "OUTER_PART", "OUTER_MERGE")  # fmt: skip
 
 
@@ -113,6 +113,7 @@ class _Builder:
         self.profile: dict[str, float] | None = None  # pass -> seconds, where asked for
 
     def buffer(self, name: str, nbytes: int, clear: bool = False):
+        """The buffer of that name, at least nbytes; clear: its first nbytes set to zero."""
         nbytes = max(16, int(nbytes))
         buf = self.buffers.get(name)
         if buf is None or buf.size < nbytes:
@@ -120,7 +121,8 @@ class _Builder:
                 buf.release()
             buf = self.buffers[name] = self.ctx.buffer(reserve=nbytes)
         if clear:
-            buf.clear(size=nbytes)
+            self.bind(b1=buf)
+            self.run("ZERO", nbytes // 4, u_count=nbytes // 4)
         return buf
 
     def bind(self, **bindings) -> None:

@@ -44,6 +44,15 @@ vec3 cellCentre(int i, vec3 lo, float h, ivec3 dims) {
 
 const uint MAX_ADD = 1u << 26;  // a ball adds at most this to the total (MAX_ENTRIES)
 
+#ifdef PASS_ZERO
+// a buffer of u_count uints set to zero (on the GPU: no upload of zeros)
+layout(std430, binding = 1) writeonly buffer Counts { uint counts[]; };
+void main() {
+    uint i = threadIndex();
+    if (i < u_count) counts[i] = 0u;
+}
+#endif
+
 #ifdef PASS_EXTENT
 // per ball: how many entries its lists make; stats = (total, wrapped)
 layout(std430, binding = 0) readonly buffer Balls { vec4 balls[]; };

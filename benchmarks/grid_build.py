@@ -4,10 +4,12 @@
 
 The copies are benchmarks/instances.py's sphere field (solid spheres at constant density over
 a slab, the radius shrinking as N^(-1/3)). Per N: the NumPy build; the GPU build up to its
-lists and cells in GPU buffers (glFinish; the few integers read back per cell size tried are
-part of it) and the same with the read-back into the Grid's arrays; the outer grid found on
-the GPU (brute force) and by the k-d tree on the CPU; the time of each pass (each run alone,
-a glFinish around it: a little slower than the build, which overlaps them); and the ratios.
+cells and lists in the textures the renderer binds (glFinish; the few integers read back per
+cell size tried are part of it), the same with the copies' data texture uploaded (all the
+renderer needs), and with the read-back of the cells and lists into the Grid's arrays; the
+outer grid found on the GPU (brute force) and by the k-d tree on the CPU; the time of each
+pass (each run alone, a glFinish around it: a little slower than the build, which overlaps
+them); and the ratios.
 Times are medians of wall-clock repeats after a warm-up (which compiles the passes). Writes
 benchmarks/results/<machine>-grid-build.{json,md}. This is not a test: nothing here asserts.
 """
@@ -49,15 +51,21 @@ def measure(ctx, n: int, outer: str) -> dict:
         ctx.finish()
         return b
 
-    build = gpu_only()  # warm-up: compiles the passes, sizes the buffers
-    if build is None:
+    grid = gpu_only()  # warm-up: compiles the passes, sizes the buffers
+    if grid is None:
         row["fallback"] = True
         return row
-    grid = build.grid()
     row.update(cells=len(grid.count), entries=len(grid.candidates), cell=grid.cell,
                longest=int(grid.count.max()))  # fmt: skip
+    del grid
     row["gpu_ms"] = _median(gpu_only, repeats)
-    row["gpu_readback_ms"] = _median(lambda: gpu_only().grid(), repeats)
+
+    def textures():  # what the renderer binds: the grid's own textures and the copies' data
+        gpu_only().gl_textures(ctx)
+        ctx.finish()
+
+    row["gpu_textures_ms"] = _median(textures, repeats)
+    row["gpu_readback_ms"] = _median(lambda: gpu_only().count, repeats)
     builder = grid_gpu._builder(ctx)
     builder.profile = {}
     gpu_only()
@@ -94,25 +102,27 @@ def _line(r: dict) -> str:
     if r.get("fallback"):
         return f"N={r['n']:>9,} outer={r['outer']:<5} fell back to the NumPy build"
     return (f"N={r['n']:>9,} outer={r['outer']:<5} numpy {r['numpy_ms']:9.1f} ms  gpu "
-            f"{r['gpu_ms']:8.1f} ms (x{r['speedup']:.1f})  +readback {r['gpu_readback_ms']:8.1f} "
+            f"{r['gpu_ms']:8.1f} ms (x{r['speedup']:.1f})  +data {r['gpu_textures_ms']:7.1f} ms  "
+            f"+readback {r['gpu_readback_ms']:8.1f} "
             f"ms (x{r['speedup_readback']:.1f})")
 
 
 def table(results: dict) -> str:
     lines = [f"# Grid build: NumPy vs compute shaders ({results['renderer']}, "
              f"{results['version']})", "",
-             "| N | outer lists | NumPy ms | GPU ms | GPU + readback ms | NumPy / GPU | "
-             "NumPy / (GPU + readback) | entries | slowest passes (ms, each alone) |",
-             "|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+             "| N | outer lists | NumPy ms | GPU ms | GPU + data texture ms | GPU + readback ms "
+             "| NumPy / GPU | NumPy / (GPU + readback) | entries | slowest passes (ms, each "
+             "alone) |", "|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
     for r in results["rows"]:
         if r.get("fallback"):
             lines.append(f"| {r['n']:,} | {r['outer']} | {r['numpy_ms']:.1f} | fell back | | | "
-                         "| | |")  # fmt: skip
+                         "| | | |")  # fmt: skip
             continue
         top = sorted(r["passes_ms"].items(), key=lambda kv: -kv[1])[:3]
         passes = ", ".join(f"{k} {v:.1f}" for k, v in top)
         lines.append(f"| {r['n']:,} | {'GPU brute force' if r['outer'] == 'gpu' else 'k-d tree'}"
-                     f" | {r['numpy_ms']:.1f} | {r['gpu_ms']:.1f} | {r['gpu_readback_ms']:.1f} "
+                     f" | {r['numpy_ms']:.1f} | {r['gpu_ms']:.1f} | {r['gpu_textures_ms']:.1f} "
+                     f"| {r['gpu_readback_ms']:.1f} "
                      f"| {r['speedup']:.1f} | {r['speedup_readback']:.1f} | {r['entries']:,} "
                      f"| {passes} |")  # fmt: skip
     return "\n".join(lines) + "\n"

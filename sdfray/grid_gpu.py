@@ -30,11 +30,12 @@ NumPy build prunes them), or more than MAX_ENTRIES entries at every cell size.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import struct
 import time
-from dataclasses import dataclass
+import weakref
 from importlib import resources
 
 import numpy as np
@@ -49,8 +50,10 @@ from .grid import (
     REACH,
     SLACK,
     TARGET_CANDIDATES,
+    TEXTURE_WIDTH,
     Grid,
     _dims,
+    _image,
     _nearest_first,
     _nearest_lists,
     _pads,
@@ -59,6 +62,7 @@ from .grid import (
     morton_order,
 )
 
+GL_NEAREST = 0x2600  # the textures' filter (moderngl.NEAREST; moderngl loads with the renderer)
 WORKGROUP = 256  # grid_build.glsl's local_size_x
 KEEP = 17  # the nearest centres an outer cell finds: 16 listed, the 17th bounds the rest
 PART_THREADS = 1 << 18  # the outer search is cut into parts to give the GPU this many threads
@@ -182,24 +186,88 @@ def _builder(ctx) -> _Builder:
     return known[1]
 
 
-@dataclass
-class GridBuild:
-    """A grid built on the GPU, its lists and cells still there: grid() reads them back into
-    build_grid's Grid."""
+class GPUGrid(Grid):
+    """build_grid's Grid whose cells and lists stay on the GPU, in the two textures the
+    renderer binds (gl_textures: no read-back, no upload); start, count, bound, near and
+    candidates are read back from them the first time anything reads one (the NumPy twin, the
+    browser's payload, a pickle, which makes a plain Grid). The textures are released with
+    the grid."""
 
-    builder: _Builder
-    fields: dict
-    cells: int  # texels of the cells texture (inner and outer)
-    entries: int  # list entries (inner and outer)
+    def __init__(self, ctx, cells_texture, list_texture, cells: int, entries: int, **fields):
+        for key, value in fields.items():
+            object.__setattr__(self, key, value)
+        object.__setattr__(self, "_gpu", (ctx, cells_texture, list_texture, cells, entries))
+        object.__setattr__(self, "_read", None)
+        object.__setattr__(self, "_data_texture", None)
+        weakref.finalize(self, _release, ctx, cells_texture, list_texture)
 
-    def grid(self) -> Grid:
-        b = self.builder
-        texels = np.frombuffer(b.buffers["cells"].read(16 * self.cells), np.int32)
-        texels = texels.reshape(-1, 4)
-        candidates = np.frombuffer(b.buffers["list"].read(4 * self.entries), np.int32).copy()
-        return Grid(**self.fields, start=texels[:, 0].copy(), count=texels[:, 1].copy(),
-                    bound=texels[:, 2].copy().view(np.float32), candidates=candidates,
-                    near=texels[:, 3].copy().view(np.float32))  # fmt: skip
+    def _arrays(self) -> dict:
+        if self._read is None:
+            ctx, cells_texture, list_texture, cells, entries = self._gpu
+            _current(ctx)
+            texels = np.frombuffer(cells_texture.read(), np.int32).reshape(-1, 4)[:cells]
+            candidates = np.frombuffer(list_texture.read(), np.int32)[:entries].copy()
+            read = dict(start=texels[:, 0].copy(), count=texels[:, 1].copy(),
+                        bound=texels[:, 2].copy().view(np.float32), candidates=candidates,
+                        near=texels[:, 3].copy().view(np.float32))  # fmt: skip
+            object.__setattr__(self, "_read", read)
+        return self._read
+
+    start = property(lambda self: self._arrays()["start"])
+    count = property(lambda self: self._arrays()["count"])
+    bound = property(lambda self: self._arrays()["bound"])
+    near = property(lambda self: self._arrays()["near"])
+    candidates = property(lambda self: self._arrays()["candidates"])
+
+    def gl_textures(self, ctx) -> tuple | None:
+        """(data, cells, list) textures for ctx, the context it was built on (None for any
+        other): the cells and lists as built, the copies' data uploaded once."""
+        if ctx is not self._gpu[0]:
+            return None
+        if self._data_texture is None:
+            slots = np.concatenate([self.positions, self.scales[:, None], self.rotations[:, :3],
+                                    self.materials[:, None]], axis=1)  # fmt: skip
+            img = _image(slots.reshape(-1, 4))
+            tex = ctx.texture((img.shape[1], img.shape[0]), 4, data=img.tobytes(), dtype="f4")
+            tex.filter = (GL_NEAREST, GL_NEAREST)
+            object.__setattr__(self, "_data_texture", tex)
+            weakref.finalize(self, _release, ctx, tex)
+        return self._data_texture, self._gpu[1], self._gpu[2]
+
+    def __reduce__(self):  # a plain Grid of the read-back arrays
+        return Grid, tuple(getattr(self, f.name) for f in dataclasses.fields(Grid))
+
+
+def _current(ctx) -> None:
+    from .render.gl import GLRenderer
+
+    for renderer in (GLRenderer._shared,):
+        if renderer is not None and renderer.ctx is ctx:
+            renderer.make_current()
+
+
+def _release(ctx, *objects) -> None:
+    try:
+        _current(ctx)
+        for obj in objects:
+            obj.release()
+    except Exception:  # the context is gone (interpreter exit): nothing left to free
+        pass
+
+
+def _texture_of(ctx, buf, texels: int, components: int):
+    """A texture of TEXTURE_WIDTH texels a row (int32, components a texel) holding the first
+    texels of buf, copied on the GPU (buf holds whole rows)."""
+    rows = max(1, -(-texels // TEXTURE_WIDTH))
+    tex = ctx.texture((TEXTURE_WIDTH, rows), components, dtype="i4")
+    tex.write(buf)
+    tex.filter = (GL_NEAREST, GL_NEAREST)
+    return tex
+
+
+def _rows(texels: int) -> int:
+    """Texels in whole texture rows."""
+    return max(1, -(-texels // TEXTURE_WIDTH)) * TEXTURE_WIDTH
 
 
 def build_grid_gpu(ctx, positions, scales, radius: float, rotations=None, materials=None, *,
@@ -207,23 +275,23 @@ def build_grid_gpu(ctx, positions, scales, radius: float, rotations=None, materi
     """build_grid's Grid of the same copies (positions (N, 3), scales (N,), the shape's ball
     radius, rotations (N, 4), materials (N,); solid: the shape is its ball; blend: a smooth
     set's k), its lists built by compute shaders on ctx (a moderngl context of GL 4.3, e.g.
-    GLRenderer.shared().ctx) and read back; outer: start_grid_gpu's. Falls back to build_grid
+    GLRenderer.shared().ctx): a GPUGrid, whose textures the renderer binds as they are and
+    whose arrays are read back when read; outer: start_grid_gpu's. Falls back to build_grid
     where the GPU path cannot serve (the module's docstring says where)."""
     build = start_grid_gpu(ctx, positions, scales, radius, rotations, materials, solid=solid,
                            blend=blend, outer=outer)  # fmt: skip
     if build is None:
         return build_grid(positions, scales, radius, rotations, materials, solid=solid,
                           blend=blend)  # fmt: skip
-    return build.grid()
+    return build
 
 
 def start_grid_gpu(ctx, positions, scales, radius: float, rotations=None, materials=None, *,
                    solid: bool = False, blend: float = 0.0,
-                   outer: str = "auto") -> GridBuild | None:  # fmt: skip
-    """The GPU build without the read-back (build_grid_gpu's work up to the textures' data in
-    GPU buffers), or None where the GPU path cannot serve. outer: how the outer grid's lists
-    are found, "gpu" (brute force), "numpy" (build_grid's k-d tree) or "auto" (the k-d tree on
-    a CPU rasteriser, where the brute force is slow)."""
+                   outer: str = "auto") -> GPUGrid | None:  # fmt: skip
+    """build_grid_gpu's GPUGrid, or None where the GPU path cannot serve. outer: how the outer
+    grid's lists are found, "gpu" (brute force), "numpy" (build_grid's k-d tree) or "auto"
+    (the k-d tree on a CPU rasteriser, where the brute force is slow)."""
     positions = np.asarray(positions, np.float32)
     scales = np.asarray(scales, np.float32)
     n = len(positions)
@@ -290,7 +358,7 @@ def start_grid_gpu(ctx, positions, scales, radius: float, rotations=None, materi
     starts = b.buffer("starts", 4 * cells)
     b.scan(counts, starts, cells)
     cursors = b.buffer("cursors", 4 * cells, clear=True)
-    lists = b.buffer("list", 4 * (total + KEEP * cells_o))  # outer lists: at most KEEP
+    lists = b.buffer("list", 4 * _rows(total + KEEP * cells_o))  # outer lists: at most KEEP
     keys = b.buffer("keys", 4 * total)
     b.bind(b0=balls, b3=starts, b4=cursors, b5=lists, b6=keys, b7=scale_buf)
     b.run("SCATTER", n, u_count=n, u_radius=float(radius), **common)
@@ -303,7 +371,7 @@ def start_grid_gpu(ctx, positions, scales, radius: float, rotations=None, materi
         b.bind(b8=src, b9=dst)
         lines = cells // dims[axis]
         b.run("EDT", lines, u_count=lines, u_axis=axis, u_dims=dims)
-    texels = b.buffer("cells", 16 * (cells + cells_o))
+    texels = b.buffer("cells", 16 * _rows(cells + cells_o))
     b.bind(b1=counts, b3=starts, b8=edt_a, b12=texels)
     b.run("CELLS", cells, u_count=cells, u_margin=float(m), u_h=h)
 
@@ -336,7 +404,9 @@ def start_grid_gpu(ctx, positions, scales, radius: float, rotations=None, materi
                   outer_lo=lo_o.astype(np.float32), outer_dims=dims_o, outer_cell=h_o,
                   outer_pad=reach + h_o, outer_first=cells, positions=pos, scales=scale,
                   rotations=rot, materials=mats, index=order.astype(np.int64))  # fmt: skip
-    return GridBuild(b, fields, cells + cells_o, total + outer_entries)
+    return GPUGrid(ctx, _texture_of(ctx, texels, cells + cells_o, 4),
+                   _texture_of(ctx, lists, total + outer_entries, 1), cells + cells_o,
+                   total + outer_entries, **fields)  # fmt: skip
 
 
 def _software(ctx) -> bool:

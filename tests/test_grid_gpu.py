@@ -241,3 +241,21 @@ def test_too_many_overlapping_copies_say_so_as_build_grid_does(gl):
     with pytest.raises(sr.SceneError, match="overlap within one grid cell"):
         grid_gpu.build_grid_gpu(gl.ctx, np.zeros((MAX_CANDIDATES + 1, 3)),
                                 np.ones(MAX_CANDIDATES + 1), 1.0)  # fmt: skip
+
+
+def test_the_renderer_binds_the_grids_own_textures_and_a_pickle_is_a_plain_grid(gl):
+    import pickle
+
+    pos, rad = cloud(300, seed=12)
+    g = grid_gpu.build_grid_gpu(gl.ctx, pos, rad, 1.0, solid=True, outer="numpy")
+    assert isinstance(g, grid_gpu.GPUGrid) and g._read is None  # nothing read back yet
+    own = g.gl_textures(gl.ctx)
+    assert own is not None and all(t is not None for t in own)
+    assert g.gl_textures(object()) is None  # another context uploads the arrays
+    gl._instance_data(g)
+    assert gl._instance_textures[0][1] == own and gl._instance_textures[0][2]  # its own
+    assert g._read is None  # bound without a read-back
+    plain = pickle.loads(pickle.dumps(g))
+    assert type(plain) is grid_gpu.Grid
+    for a, b in zip(plain.textures(), g.textures()):
+        np.testing.assert_array_equal(a, b)

@@ -71,7 +71,8 @@ class GLRenderer:
         self._textures: dict[tuple[int, int], object] = {}
         self._framebuffers: dict[tuple[int, int], object] = {}
         self._vaos: dict[int, object] = {}      # id(program) -> empty vertex array
-        self._instance_textures: list[tuple[object, tuple]] = []  # (grid, textures), newest first
+        # (grid, textures, whether they are the grid's own), newest first
+        self._instance_textures: list[tuple[object, tuple, bool]] = []
 
     @classmethod
     def shared(cls) -> GLRenderer:
@@ -173,19 +174,26 @@ class GLRenderer:
                 texture.use(location=3 * s.index + unit)
 
     def _instance_data(self, grid) -> tuple:
-        for known, textures in self._instance_textures:
+        for known, textures, _ in self._instance_textures:
             if known is grid:
                 return textures
-        textures = tuple(
-            self.ctx.texture((img.shape[1], img.shape[0]), img.shape[2], data=img.tobytes(),
-                             dtype="f4" if img.dtype == np.float32 else "i4")
-            for img in grid.textures())  # data RGBA32F, cells RGBA32I, list R32I
-        for t in textures:
-            t.filter = (self.moderngl.NEAREST, self.moderngl.NEAREST)
-        self._instance_textures.insert(0, (grid, textures))
-        for _, old in self._instance_textures[4:]:
-            for t in old:
-                t.release()
+        # a grid built on this context's GPU (sdfray/grid_gpu.py) brings its own textures,
+        # which it releases itself: no read-back, no upload
+        own = getattr(grid, "gl_textures", None)
+        textures = own(self.ctx) if own is not None else None
+        owned = textures is not None
+        if not owned:
+            textures = tuple(
+                self.ctx.texture((img.shape[1], img.shape[0]), img.shape[2], data=img.tobytes(),
+                                 dtype="f4" if img.dtype == np.float32 else "i4")
+                for img in grid.textures())  # data RGBA32F, cells RGBA32I, list R32I
+            for t in textures:
+                t.filter = (self.moderngl.NEAREST, self.moderngl.NEAREST)
+        self._instance_textures.insert(0, (grid, textures, owned))
+        for _, old, theirs in self._instance_textures[4:]:
+            if not theirs:
+                for t in old:
+                    t.release()
         del self._instance_textures[4:]
         return textures
 

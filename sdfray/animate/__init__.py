@@ -110,22 +110,33 @@ def check_request(scene, duration, fps, size, frames):
     return float(duration), float(fps), width, height, first, last
 
 
-def plan_frames(scene, fps, width, height, first, last, view, backend) -> Plan:
-    """Every frame's key (evaluating each animated value at its time, as the render will)."""
+def frame_states(scene, compiled, fps, width, height, first, last, view, backend):
+    """(n, the scene at frame n's time, frame n's key) for frames first .. last - 1, one at a
+    time (evaluating each animated value at its time, as the render will). A value that fails
+    raises SceneError naming the frame."""
     from ..scene.animation import instance_digest
 
-    compiled = codegen.compile_sdf(scene.sdf)
     source = scene_hash(compiled)
-    keys = []
     for n in range(first, last):
         try:
             s = scene.at(frame_time(n, fps))
         except SceneError as e:
-            return Plan(compiled, keys, SceneError(f"frame {n} (t={frame_time(n, fps):g} s): "
-                                                   f"{e}"))
+            raise SceneError(f"frame {n} (t={frame_time(n, fps):g} s): {e}") from None
         uniforms = codegen.scene_uniforms(s, compiled, width, height, view)
         # moving instance arrays are data, not uniforms: their digest joins the key
-        keys.append((n, frame_key(uniforms, source + instance_digest(s.sdf), view, backend)))
+        yield n, s, frame_key(uniforms, source + instance_digest(s.sdf), view, backend)
+
+
+def plan_frames(scene, fps, width, height, first, last, view, backend) -> Plan:
+    """Every frame's key, before any renders (Ray's workers are handed their frames)."""
+    compiled = codegen.compile_sdf(scene.sdf)
+    keys = []
+    try:
+        for n, _, key in frame_states(scene, compiled, fps, width, height, first, last, view,
+                                      backend):
+            keys.append((n, key))
+    except SceneError as e:
+        return Plan(compiled, keys, e)
     return Plan(compiled, keys)
 
 
@@ -146,12 +157,14 @@ class FrameRenderer:
             self.mode = {"gl": "auto", "auto": "auto", "gl-compute": "compute",
                          "gl-fragment": "fragment"}[backend]
 
-    def render(self, n: int):
+    def render(self, n: int, at=None, contiguous: bool = True):
+        """Frame n's pixels, uint8 (h, w, 3); `at`: the scene at its time, if known already.
+        contiguous=False may return a view of the GL read-back (valid until the next frame)."""
         import numpy as np
 
         from ..scene.animation import has_moving_instances
 
-        s = self.scene.at(frame_time(n, self.fps))
+        s = self.scene.at(frame_time(n, self.fps)) if at is None else at
         w, h = self.size
         if self.gl is None:
             from ..library import render_reference
@@ -160,7 +173,7 @@ class FrameRenderer:
         # moving instances: the frame's own arrays (the same shader source: no compile)
         compiled = codegen.compile_sdf(s.sdf) if has_moving_instances(s.sdf) else self.compiled
         image = self.gl.render(s, w, h, view=self.view, mode=self.mode, compiled=compiled)
-        return np.ascontiguousarray(image)
+        return np.ascontiguousarray(image) if contiguous else image
 
 
 def animate(scene, output, *, duration=None, fps: float = 30.0, size=(640, 360), frames=None,
@@ -200,32 +213,42 @@ def animate(scene, output, *, duration=None, fps: float = 30.0, size=(640, 360),
     bar = progress_bar(f"animate {out_path.name}", last - first, unit="frame", enabled=progress)
     source = sink = None
     try:
-        # the frame writer starts first: its Python comes up while the frames are planned
+        # the frame writer starts first: its Python comes up while the shader compiles
         sink = FrameSink(store.folder, pattern, spec, width, height,
                          encoded=lambda n: bar.update())
-        plan = plan_frames(scene, fps, width, height, first, last, view, backend)
+        compiled = codegen.compile_sdf(scene.sdf)
         store.write_manifest({
-            "sdfray": "animation frames", "scene_hash": scene_hash(plan.compiled),
+            "sdfray": "animation frames", "scene_hash": scene_hash(compiled),
             "size": [width, height], "fps": fps, "duration": duration, "view": view,
             "backend": backend, "frames": [first, last], "pattern": pattern,
             "time": "frame n shows t = n / fps seconds"})
-        todo = [(n, key) for n, key in plan.keys if not store.has(n, key)]
-        result = Result(None, store.folder, first, last, reused=len(plan.keys) - len(todo))
-        if ray is not None and ray is not False and todo:
-            from .ray import RayFrames
+        result = Result(None, store.folder, first, last)
+        error = rendered_elsewhere = None
+        if ray is not None and ray is not False:
+            # Ray's workers are handed their frames: every key first
+            plan = plan_frames(scene, fps, width, height, first, last, view, backend)
+            error = plan.error
+            todo = {n for n, key in plan.keys if not store.has(n, key)}
+            if todo:
+                from .ray import RayFrames
 
-            source = RayFrames(scene, plan.compiled, width, height, view, backend, fps,
-                               address=None if ray in (True, "local") else ray,
-                               workers=workers, gpus=gpus, paths=paths, log=log)
-            result.workers = source.workers
+                source = RayFrames(scene, compiled, width, height, view, backend, fps,
+                                   address=None if ray in (True, "local") else ray,
+                                   workers=workers, gpus=gpus, paths=paths, log=log)
+                result.workers = source.workers
+                rendered_elsewhere = source.frames(plan.keys, todo)
+            states = iter([(n, None, key) for n, key in plan.keys])
+        else:   # each frame's state once, as it comes: for its key and for its render
+            states = frame_states(scene, compiled, fps, width, height, first, last, view,
+                                  backend)
         try:
-            _run(plan.keys, {n for n, _ in todo}, source, scene, plan.compiled,
-                 (width, height), view, backend, fps, sink, result)
+            error = _run(states, store, rendered_elsewhere, scene, compiled, (width, height),
+                         view, backend, fps, sink, result) or error
         except KeyboardInterrupt:
             result.interrupted = True
         # a frame that failed leaves the output as it was; Ctrl-C leaves a film of the frames
         # done
-        output, result.written = sink.finish(keep=plan.error is None or result.interrupted)
+        output, result.written = sink.finish(keep=error is None or result.interrupted)
     except BaseException:   # a failed write, a worker lost: no half film left behind
         if sink is not None:
             sink.abort()
@@ -235,8 +258,8 @@ def animate(scene, output, *, duration=None, fps: float = 30.0, size=(640, 360),
         store.close()
         if source is not None:
             source.close()
-    if plan.error is not None and not result.interrupted:
-        raise plan.error
+    if error is not None and not result.interrupted:
+        raise error
     result.output = output
     result.seconds = time.perf_counter() - t0
     if result.interrupted:
@@ -244,23 +267,32 @@ def animate(scene, output, *, duration=None, fps: float = 30.0, size=(640, 360),
     return result
 
 
-def _run(keys, todo, source, scene, compiled, size, view, backend, fps, sink, result):
-    """Render (here, or take from `source`) every frame of `keys` in order and hand it to the
-    sink, which stores and encodes it, counting result.rendered; frames not in `todo` come from
-    the frame folder. The sink's error, if it has one, is raised at the next frame."""
+def _run(states, store, rendered_elsewhere, scene, compiled, size, view, backend, fps, sink,
+         result):
+    """Hand every frame of `states` ((n, scene at its time or None, key), in order) to the
+    sink, which stores and encodes it: from the frame folder where its key is logged, else
+    rendered here or taken from `rendered_elsewhere` (Ray's frames, in order). Counts
+    result.rendered and result.reused. Returns the SceneError of a frame whose state failed
+    (the frames before it are handed on), else None; the sink's error is raised."""
     renderer = None
-    frames = source.frames(keys, todo) if source is not None else None
-    for n, key in keys:
-        if n not in todo:
+    while True:
+        try:
+            n, at, key = next(states)
+        except StopIteration:
+            return None
+        except SceneError as e:
+            return e
+        if store.has(n, key):
             sink.put(n, key, None)
+            result.reused += 1
             continue
-        if frames is not None:
-            m, pixels = next(frames)
+        if rendered_elsewhere is not None:
+            m, pixels = next(rendered_elsewhere)
             assert m == n, (m, n)
         else:
             if renderer is None:
                 renderer = FrameRenderer(scene, compiled, *size, view, backend, fps)
-            pixels = renderer.render(n)
+            pixels = renderer.render(n, at, contiguous=False)   # the sink copies it at once
         sink.put(n, key, pixels)
         result.rendered += 1
 

@@ -43,10 +43,10 @@ def check_video_output(output: str, width: int, height: int) -> str:
             raise SceneError(f"{codec} in yuv420p needs an even width and height (colour is "
                              f"stored at half resolution), got {width}x{height}: try "
                              f"{width + width % 2}x{height + height % 2}", "--size")
-        try:
-            import av  # noqa: F401
-        except ImportError:
-            raise SceneError(f"writing {ext} needs PyAV: pip install av", output) from None
+        from importlib.util import find_spec
+
+        if find_spec("av") is None:   # (the frame writer's process imports it)
+            raise SceneError(f"writing {ext} needs PyAV: pip install av", output)
     return ext
 
 

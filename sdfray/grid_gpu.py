@@ -30,6 +30,7 @@ NumPy build prunes them), or more than MAX_ENTRIES entries at every cell size.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 import os
@@ -81,12 +82,19 @@ GPU_MIN_COPIES = 20_000
 def build_instances_grid(positions, scales, radius: float, rotations=None, materials=None, *,
                          solid: bool = False, blend: float = 0.0) -> Grid:
     """The grid of an instance set, by the builder BUILDER names."""
-    ctx = _gpu_context(len(positions))
-    if ctx is None:
-        return build_grid(positions, scales, radius, rotations, materials, solid=solid,
-                          blend=blend)  # fmt: skip
-    return build_grid_gpu(ctx, positions, scales, radius, rotations, materials, solid=solid,
-                          blend=blend)  # fmt: skip
+    from .render import gl
+
+    before = getattr(gl._current, "renderer", None)  # lowering may run inside another's frame
+    try:
+        ctx = _gpu_context(len(positions))
+        if ctx is not None:
+            with _current(ctx):
+                return build_grid_gpu(ctx, positions, scales, radius, rotations, materials,
+                                      solid=solid, blend=blend)  # fmt: skip
+    finally:
+        if before is not None:
+            before.make_current()
+    return build_grid(positions, scales, radius, rotations, materials, solid=solid, blend=blend)
 
 
 def _gpu_context(n: int):
@@ -94,10 +102,10 @@ def _gpu_context(n: int):
 
     if BUILDER == "gpu":
         return GLRenderer.shared().ctx
-    if BUILDER != "auto" or n < GPU_MIN_COPIES or GLRenderer._shared is None:
+    shared = GLRenderer._shared
+    if BUILDER != "auto" or n < GPU_MIN_COPIES or shared is None:
         return None
-    renderer = GLRenderer.shared()
-    return renderer.ctx if renderer.has_compute and not _software(renderer.ctx) else None
+    return shared.ctx if shared.has_compute and not _software(shared.ctx) else None
 
 
 def has_compute(ctx) -> bool:
@@ -204,9 +212,9 @@ class GPUGrid(Grid):
     def _arrays(self) -> dict:
         if self._read is None:
             ctx, cells_texture, list_texture, cells, entries = self._gpu
-            _current(ctx)
-            texels = np.frombuffer(cells_texture.read(), np.int32).reshape(-1, 4)[:cells]
-            candidates = np.frombuffer(list_texture.read(), np.int32)[:entries].copy()
+            with _current(ctx):
+                texels = np.frombuffer(cells_texture.read(), np.int32).reshape(-1, 4)[:cells]
+                candidates = np.frombuffer(list_texture.read(), np.int32)[:entries].copy()
             read = dict(start=texels[:, 0].copy(), count=texels[:, 1].copy(),
                         bound=texels[:, 2].copy().view(np.float32), candidates=candidates,
                         near=texels[:, 3].copy().view(np.float32))  # fmt: skip
@@ -238,19 +246,28 @@ class GPUGrid(Grid):
         return Grid, tuple(getattr(self, f.name) for f in dataclasses.fields(Grid))
 
 
-def _current(ctx) -> None:
-    from .render.gl import GLRenderer
+@contextlib.contextmanager
+def _current(ctx):
+    """ctx current on this thread for the block (GL calls go to the current context), then
+    the one that was current before."""
+    from .render import gl
 
-    for renderer in (GLRenderer._shared,):
-        if renderer is not None and renderer.ctx is ctx:
-            renderer.make_current()
+    before = getattr(gl._current, "renderer", None)
+    shared = gl.GLRenderer._shared
+    if shared is not None and shared.ctx is ctx:
+        shared.make_current()
+    try:
+        yield
+    finally:
+        if before is not None:
+            before.make_current()
 
 
 def _release(ctx, *objects) -> None:
     try:
-        _current(ctx)
-        for obj in objects:
-            obj.release()
+        with _current(ctx):
+            for obj in objects:
+                obj.release()
     except Exception:  # the context is gone (interpreter exit): nothing left to free
         pass
 
@@ -317,7 +334,7 @@ def start_grid_gpu(ctx, positions, scales, radius: float, rotations=None, materi
     scale_buf.write(scale.tobytes())
     stats = b.buffer("stats", 16)
     built = None
-    for h, m in ladder:  # the first (h, m) whose lists are short enough, as build_grid's
+    for i, (h, m) in enumerate(ladder):  # the first (h, m) whose lists are short enough
         h = float(np.float32(h))  # the values the shader sees
         dims = _dims(span, h, m)
         cells = math.prod(dims)
@@ -328,8 +345,9 @@ def start_grid_gpu(ctx, positions, scales, radius: float, rotations=None, materi
         b.bind(b0=balls, b2=stats)
         b.run("EXTENT", n, u_count=n, **common)
         total, wrapped, _, _ = b.stats()
-        if wrapped or total > MAX_ENTRIES:
-            continue
+        if wrapped or total > MAX_ENTRIES or (i < len(ladder) - 1 and total
+                                              > TARGET_CANDIDATES * cells):  # fmt: skip
+            continue  # too many, or a mean over the cells that list something surely too long
         counts = b.buffer("counts", 4 * cells, clear=True)
         b.bind(b0=balls, b1=counts, b2=stats)
         b.run("COUNT", n, u_count=n, **common)

@@ -18,9 +18,10 @@ no nearest lists for small grids, no pruning of solid balls, and the outer lists
 found (build_grid drops the found that cannot be nearest). A list holding a copy too many
 changes no distance, so every bound keeps build_grid's argument (the margin lists' bound
 m + (edt - sqrt 3) h, the outer grid's bound of the copies not found); the values are
-computed in float32 and rounded down by more than float32 can err. The empty cells' bound is
-the exact distance transform at full resolution (build_grid's large grids take it over blocks
-of 2^3 cells): never lower than build_grid's.
+computed in float32 and rounded down by more than float32 can err (and the balls' boxes are
+grown by the rounding of their inputs, so a cell may list a copy more than build_grid's). The
+empty cells' bound is the exact distance transform at full resolution (build_grid's large
+grids take it over blocks of 2^3 cells): where the same cells list something, never lower.
 
 Falls back to build_grid (the same Grid build_grid returns, or its SceneError) where the GPU
 path cannot serve: no context or one without compute shaders (GL < 4.3), no cell size of the

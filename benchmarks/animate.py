@@ -82,8 +82,19 @@ def measure_local(scene, size, frames, tmp: Path) -> dict:
     t0 = time.perf_counter()
     for n, p in enumerate(pictures):
         enc.add(n, p)
+    t_flush = time.perf_counter()
     enc.close()
+    t_flush = time.perf_counter() - t_flush
     t_encode = time.perf_counter() - t0
+    # the frame writer's fixed cost: its Python starting, one frame, its encoder closing
+    from sdfray.animate.sink import FrameSink
+
+    t0 = time.perf_counter()
+    sink = FrameSink(tmp / "sink", "%05d.png", ("video", str(tmp / "one.mp4"), w, h, FPS,
+                                                PRESET, CRF), w, h)
+    sink.put(0, "bench", pictures[0])
+    sink.finish()
+    t_sink = time.perf_counter() - t0
     t0 = time.perf_counter()
     res = animate(scene, tmp / "film.mp4", duration=frames / FPS, fps=FPS, size=size,
                   frame_dir=tmp / "film.frames", preset=PRESET, crf=CRF, progress=False)
@@ -92,6 +103,8 @@ def measure_local(scene, size, frames, tmp: Path) -> dict:
     out = {"render_fps": rate(frames, t_render), "store_fps": rate(frames, t_store),
            "encode_fps": rate(frames, t_encode), "end_to_end_fps": rate(frames, t_end),
            "render_ms": t_render / frames * 1e3, "renderer": r.gl.info["renderer"],
+           "encoder_flush_s": t_flush, "writer_one_frame_s": t_sink,
+           "end_to_end_s": t_end, "render_s": t_render,
            "version": r.gl.info["version"]}
     out["ratio"] = out["end_to_end_fps"] / min(out["render_fps"], out["encode_fps"])
     out["ratio_incl_store"] = out["end_to_end_fps"] / min(out["render_fps"], out["encode_fps"],
@@ -176,6 +189,12 @@ def table(res: dict) -> str:
              f"{L['end_to_end_fps']:.1f} |", "",
              f"End to end / slower of render and encode: **{L['ratio']:.2f}** (target >= 0.9); "
              f"/ slowest of render, store and encode: {L['ratio_incl_store']:.2f}.", ""]
+    if "encoder_flush_s" in L:
+        lines += [f"Fixed costs inside the end-to-end {L['end_to_end_s']:.2f} s (rendering "
+                  f"alone took {L['render_s']:.2f} s): the encoder's flush of the frames it "
+                  f"holds back (lookahead) {L['encoder_flush_s']:.2f} s; the frame writer "
+                  f"process started, given one frame and closed: "
+                  f"{L['writer_one_frame_s']:.2f} s.", ""]
     R = res.get("ray")
     if R:
         lines += ["| Ray | workers | LP_NUM_THREADS | frames/s |", "|---|---|---|---|",

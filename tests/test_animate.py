@@ -346,11 +346,16 @@ def test_the_frame_writer_stores_and_encodes_every_frame_in_order_in_its_own_pro
     assert sink.proc.pid != os.getpid()
     for n, f in enumerate(frames):   # more frames than slots: each slot is used again
         sink.put(n, f"key{n}", f)
+        f[...] = 0   # the caller's buffer is its own again once put returns
+    # the child's Python is still starting: the frames without a slot wait, copied, in order
+    assert len(sink.backlog) == len(frames) - QUEUE_FRAMES
     out, count = sink.finish()
     assert out == tmp_path / "a.mp4" and count == len(frames)
     assert encoded == list(range(len(frames)))
     store = FrameStore(tmp_path / "f")
-    for n, f in enumerate(frames):
+    rng = np.random.default_rng(1)
+    for n in range(len(frames)):
+        f = rng.integers(0, 256, (36, 64, 3), dtype=np.uint8)
         assert store.has(n, f"key{n}") and np.array_equal(store.read(n), f), n
     assert len(_decode(out)) == len(frames)
     assert sink.proc.poll() == 0

@@ -13,8 +13,10 @@ of its own.
       finish(keep) <- the output and the        closes the encoder (keep) or removes its
       number of frames written                  temporary file, then says so
 
-Frames cross in a shared, unnamed memory file (a slot each, QUEUE_FRAMES of them: the overlap,
-bounded in memory); messages are JSON lines on two pipes. The child is a new Python started
+Frames cross in a shared, unnamed memory file (a slot each, QUEUE_FRAMES of them); when no slot
+is free a frame waits in the parent's memory (up to BACKLOG_BYTES), so the render goes on while
+the child's Python starts (about half a second) or the encoder catches up. Messages are JSON
+lines on two pipes. The child is a new Python started
 with subprocess, not multiprocessing, so a user's script that calls animate at its top level
 is never imported a second time. It ignores Ctrl-C (the parent's stop comes as `end`), and a
 parent that dies closes the child's stdin: the child then removes its partial output and exits,
@@ -42,6 +44,7 @@ from ..scene.errors import SceneError
 
 QUEUE_FRAMES = 4   # frames on their way between two stages
 STORE_THREADS = max(1, min(4, (os.cpu_count() or 1) - 1))   # PNG compressions at once
+BACKLOG_BYTES = 256 << 20   # frames that may wait in the renderer's memory for a slot
 
 
 def store_and_encode(items, store, encoder, encoded, freed, failed):
@@ -147,29 +150,54 @@ class FrameSink:
         self.error: BaseException | None = None
         self.result: dict | None = None   # the child's last word: {"closed": output, "frames"}
         self.closed = False
+        self.backlog: deque = deque()   # (n, key, pixels, bytes held): not yet sent
+        self.backlog_bytes = 0
 
     def put(self, n: int, key: str, pixels) -> None:
         """Hand frame n on (pixels None: a frame of an earlier run, from the frame folder).
-        Raises the child's error, if it had one."""
+        When no slot is free, the frame waits in memory (up to BACKLOG_BYTES of them), so the
+        render goes on while the child's Python starts or the encoder catches up. Raises the
+        child's error, if it had one."""
         self._replies_ready(block=False)
-        slot = None
-        if pixels is not None:
-            while not self.free and self.error is None:
-                self._replies_ready(block=True)
-            if self.error is None:
+        self._hand_on(block=False)
+        held = 0
+        if pixels is not None and (self.backlog or not self.free):
+            pixels = np.array(pixels)   # a copy: the caller's buffer is its own again
+            held = pixels.nbytes
+        self.backlog.append((n, key, pixels, held))
+        self.backlog_bytes += held
+        self._hand_on(block=False)
+        while self.backlog_bytes > BACKLOG_BYTES and self.error is None:
+            self._replies_ready(block=True)
+            self._hand_on(block=False)
+        if self.error is not None:
+            raise self.error
+
+    def _hand_on(self, block: bool) -> None:
+        """Send the waiting frames, in order, while slots are free (block: every one)."""
+        while self.backlog and self.error is None:
+            n, key, pixels, held = self.backlog[0]
+            slot = None
+            if pixels is not None:
+                if not self.free:
+                    if not block:
+                        return
+                    self._replies_ready(block=True)
+                    continue
                 slot = self.free.popleft()
                 view = np.frombuffer(self._map, np.uint8, self.frame_bytes,
                                      slot * self.frame_bytes).reshape(self.shape)
                 view[...] = pixels
-        if self.error is not None:
-            raise self.error
-        self._send({"n": n, "key": key, "slot": slot})
+            self.backlog.popleft()
+            self.backlog_bytes -= held
+            self._send({"n": n, "key": key, "slot": slot})
 
     def finish(self, keep: bool = True) -> tuple[Path | None, int]:
         """Wait for every frame handed on to be stored and encoded; close the output (keep) or
         remove it. (output or None, frames in it); raises the child's error, if it had one."""
         if self.closed:
             return None, 0
+        self._hand_on(block=True)
         self.closed = True
         try:
             self._send({"end": True, "keep": keep})

@@ -16,4 +16,8 @@ scene = sr.Scene(
     camera=sr.Camera(position=(3.0, 3.4, 4.0), target=(0, -0.2, 0), fov=40),
     lights=[sr.PointLight(position=(3, 5, 4), shadow_k=10)],
     fog=sr.Fog(density=0.03, color=(0.8, 0.84, 0.9)),
+    # 3 x 3 samples at edges: along the part's sharp creases the normal's taps straddle both
+    # faces within normal_eps, a glinting band about 1/8 pixel wide at 1280x720; one of the
+    # default 4 samples landing in it lit a lone dot, one of 9 moves the pixel by too little
+    shading=sr.Shading(aa=3),
 )

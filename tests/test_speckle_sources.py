@@ -1,0 +1,74 @@
+"""Where the examples' isolated pixels (speckle, sdfray.render.image.speckle_mask) came from, one
+test per cause. Each renders a few small tiles of the example's own 1280x720 frame (the same
+pixels as the full picture: a tile is a region of that frame, not a smaller image), around the
+pixels that speckled, together with the 16-sample reference tiles the speckle count uses, and
+asserts that they are smooth now; the same tiles with the old setting still speckle, so each
+test can fail."""
+
+from __future__ import annotations
+
+import runpy
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+
+from sdfray.render.image import speckle_mask
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+SIZE = (1280, 720)
+R = 4  # a tile reaches this far around its pixel (speckle_mask skips a tile's border)
+
+
+@cache
+def module(path: str) -> dict:
+    """The example's globals, run once per session."""
+    return runpy.run_path(str(EXAMPLES / path))
+
+
+def tile(gl, scene, x: int, y: int) -> np.ndarray:
+    """The (2R+1)^2 pixels of the scene's SIZE frame centred on pixel (x, y), row 0 = top."""
+    frame = gl.prepare(scene, *SIZE, mode="compute")
+    frame.tiles = [(x - R, y - R, 2 * R + 1, 2 * R + 1)]  # one region of the full frame
+    frame.draw(0)
+    return frame.read(0)[:, :, :3].copy()
+
+
+def speckles(gl, scene, pixels) -> list[tuple[int, int]]:
+    """The pixels of `pixels` that speckle in the scene's frame, against the 16-sample
+    reference (aa 4 on every pixel) as benchmarks/techniques.py counts them."""
+    shading = scene.shading
+    aa, edges = shading.aa, shading.aa_edges
+    found = []
+    for x, y in pixels:
+        shading.aa, shading.aa_edges = aa, edges
+        img = tile(gl, scene, x, y)
+        shading.aa, shading.aa_edges = 4, False
+        ref = tile(gl, scene, x, y)
+        if speckle_mask(img, reference=ref)[R, R]:
+            found.append((x, y))
+    shading.aa, shading.aa_edges = aa, edges
+    return found
+
+
+# ---- modeling/csg.py: a sharp crease's normal ----------------------------------------------
+
+CSG_PIXELS = [(768, 400)]  # (x, y): where it speckled with 2 x 2 samples at edges
+
+
+def test_csg_crease_glint_is_sampled_finely_enough(gl):
+    """Within normal_eps of a sharp crease the normal's taps read both faces, and their mean
+    lights brighter than either face: a glinting band about 1/8 pixel wide (it scales with
+    normal_eps). One of 4 samples in it made a lone bright pixel; the example takes 9 (aa 3),
+    and one of 9 moves the pixel by less than the threshold."""
+    scene = module("modeling/csg.py")["scene"]
+    assert scene.shading.aa == 3
+    assert speckles(gl, scene, CSG_PIXELS) == []
+    scene.shading.aa = 2  # the old setting: the dot is back (the test can fail)
+    try:
+        assert speckles(gl, scene, CSG_PIXELS) == CSG_PIXELS
+        # and it is the crease's band: a narrower one (normal_eps smaller) misses that sample
+        scene.shading.normal_eps = 0.0003
+        assert speckles(gl, scene, CSG_PIXELS) == []
+    finally:
+        scene.shading.aa, scene.shading.normal_eps = 3, 0.001

@@ -12,6 +12,7 @@ from functools import cache
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from sdfray.render.image import speckle_mask
 
@@ -72,3 +73,45 @@ def test_csg_crease_glint_is_sampled_finely_enough(gl):
         assert speckles(gl, scene, CSG_PIXELS) == []
     finally:
         scene.shading.aa, scene.shading.normal_eps = 3, 0.001
+
+
+# ---- large/stress.py: the sheet's weave of one-pixel dots ------------------------------------
+
+# (x, y): where it speckled with the sun's shadow k at the default 8
+STRESS_PIXELS = [(694, 292), (677, 305), (691, 314), (742, 337), (502, 341), (714, 374),
+                 (668, 378), (690, 383), (551, 447), (464, 448), (523, 455)]
+
+
+@pytest.mark.slow
+def test_stress_sheet_sun_is_broad_enough_for_its_small_balls(gl):
+    """The million balls are 2 to 4 pixels wide where the sheet speckled: the sun's penumbrae
+    between neighbouring balls (soft shadow k 8) darkened single pixels, in a 16-sample render
+    too (a picture of the lattice, not of sampling). The example's sun has k 4."""
+    scene = module("large/stress.py")["scene"]
+    assert scene.lights[0].shadow_k == 4.0
+    assert speckles(gl, scene, STRESS_PIXELS) == []
+    scene.set("lights[0].shadow_k", 8.0)  # the old setting (the test can fail)
+    try:
+        assert len(speckles(gl, scene, STRESS_PIXELS)) >= len(STRESS_PIXELS) // 2
+    finally:
+        scene.set("lights[0].shadow_k", 4.0)
+
+
+# ---- large/forest.py: a sliver of ground a pixel wide ----------------------------------------
+
+FOREST_PIXELS = [(643, 718)]  # (x, y): where it speckled with 2 x 2 samples at edges
+
+
+def test_forest_sliver_of_ground_is_sampled_finely_enough(gl):
+    """Near the camera, at the frame's bottom edge, a sliver of lit ground between two trunks
+    is about a pixel wide and runs diagonally: 4 samples caught more of it in one pixel than in
+    its neighbours (a lone bright dot; the 16-sample reference is smooth there). The example
+    takes 9 samples at edges."""
+    scene = module("large/forest.py")["scene"]
+    assert scene.shading.aa == 3
+    assert speckles(gl, scene, FOREST_PIXELS) == []
+    scene.shading.aa = 2  # the old setting (the test can fail)
+    try:
+        assert speckles(gl, scene, FOREST_PIXELS) == FOREST_PIXELS
+    finally:
+        scene.shading.aa = 3

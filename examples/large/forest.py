@@ -78,5 +78,7 @@ scene = sr.Scene(
                                 intensity=1.6, shadow_k=6.0)],
     fog=sr.Fog(0.005, haze),
     ambient=(0.22, 0.26, 0.32),
-    shading=sr.Shading(max_steps=512, max_dist=250.0, shadow_maxt=40.0),
+    # 3 x 3 samples at edges: near the camera a sliver of ground between two trunks is a pixel
+    # wide, and 4 samples caught it unevenly from pixel to pixel (a lone bright dot)
+    shading=sr.Shading(max_steps=512, max_dist=250.0, shadow_maxt=40.0, aa=3),
 )

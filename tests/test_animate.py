@@ -361,6 +361,25 @@ def test_the_frame_writer_stores_and_encodes_every_frame_in_order_in_its_own_pro
     assert sink.proc.poll() == 0
 
 
+def test_a_frame_read_back_into_the_writers_memory_is_stored_as_it_was(tmp_path):
+    rng = np.random.default_rng(2)
+    sink = _sink(tmp_path, tmp_path / "a.mp4")
+    frames = []
+    for n in range(6):
+        into = sink.buffer()   # a slot while one is free, then None (memory of the caller's)
+        rgba = rng.integers(0, 256, (36, 64, 4), dtype=np.uint8)
+        if into is not None:
+            into[...] = rgba
+            rgba = into
+        frames.append(rgba[:, :, :3].copy())
+        sink.put(n, f"key{n}", rgba[:, :, :3])
+    out, count = sink.finish()
+    assert count == 6
+    store = FrameStore(tmp_path / "f")
+    for n, f in enumerate(frames):
+        assert np.array_equal(store.read(n), f), n
+
+
 def test_a_frame_writer_that_cannot_write_says_why_and_leaves_nothing(tmp_path):
     sink = _sink(tmp_path, tmp_path / "missing" / "a.mp4")
     frame = np.zeros((36, 64, 3), np.uint8)

@@ -157,9 +157,10 @@ class FrameRenderer:
             self.mode = {"gl": "auto", "auto": "auto", "gl-compute": "compute",
                          "gl-fragment": "fragment"}[backend]
 
-    def render(self, n: int, at=None, contiguous: bool = True):
+    def render(self, n: int, at=None, contiguous: bool = True, out=None):
         """Frame n's pixels, uint8 (h, w, 3); `at`: the scene at its time, if known already.
-        contiguous=False may return a view of the GL read-back (valid until the next frame)."""
+        contiguous=False may return a view of the GL read-back, or of `out` (an RGBA
+        (h, w, 4) uint8 array the read-back may go into)."""
         import numpy as np
 
         from ..scene.animation import has_moving_instances
@@ -172,7 +173,8 @@ class FrameRenderer:
             return render_reference(s, w, h, view=self.view)
         # moving instances: the frame's own arrays (the same shader source: no compile)
         compiled = codegen.compile_sdf(s.sdf) if has_moving_instances(s.sdf) else self.compiled
-        image = self.gl.render(s, w, h, view=self.view, mode=self.mode, compiled=compiled)
+        image = self.gl.render(s, w, h, view=self.view, mode=self.mode, compiled=compiled,
+                               out=out)
         return np.ascontiguousarray(image) if contiguous else image
 
 
@@ -292,7 +294,9 @@ def _run(states, store, rendered_elsewhere, scene, compiled, size, view, backend
         else:
             if renderer is None:
                 renderer = FrameRenderer(scene, compiled, *size, view, backend, fps)
-            pixels = renderer.render(n, at, contiguous=False)   # the sink copies it at once
+            # read back straight into the writer's shared memory where a slot is free
+            into = sink.buffer()
+            pixels = renderer.render(n, at, contiguous=False, out=into)
         sink.put(n, key, pixels)
         result.rendered += 1
 

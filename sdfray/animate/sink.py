@@ -13,7 +13,8 @@ of its own.
       finish(keep) <- the output and the        closes the encoder (keep) or removes its
       number of frames written                  temporary file, then says so
 
-Frames cross in a shared, unnamed memory file (a slot each, QUEUE_FRAMES of them); when no slot
+Frames cross in a shared, unnamed memory file (an RGBA slot each, QUEUE_FRAMES of them: the
+renderer reads the GL image straight into a free one, see buffer()); when no slot
 is free a frame waits in the parent's memory (up to BACKLOG_BYTES), so the render goes on while
 the child's Python starts (about half a second) or the encoder catches up. Messages are JSON
 lines on two pipes. The child is a new Python started
@@ -124,8 +125,8 @@ class FrameSink:
 
     def __init__(self, folder, pattern: str, encoder: tuple, width: int, height: int,
                  encoded=lambda count: None):
-        self.frame_bytes = width * height * 3
-        self.shape = (height, width, 3)
+        self.frame_bytes = width * height * 4   # RGBA: what the GL read-back writes
+        self.shape = (height, width, 4)
         self.encoded = encoded
         shm = "/dev/shm" if os.path.isdir("/dev/shm") else None
         self._memory = tempfile.TemporaryFile(dir=shm, prefix="sdfray-frames-")
@@ -151,13 +152,39 @@ class FrameSink:
         self.result: dict | None = None   # the child's last word: {"closed": output, "frames"}
         self.closed = False
         self.backlog: deque = deque()   # (n, key, pixels, bytes held): not yet sent
+        self.lent: tuple | None = None   # (slot, its memory) handed out by buffer()
         self.backlog_bytes = 0
+
+    def buffer(self) -> np.ndarray | None:
+        """Where to read the next frame back into: a free slot's memory, RGBA (h, w, 4)
+        uint8, or None when no slot is free. put() of pixels inside it copies nothing."""
+        self._replies_ready(block=False)
+        self._hand_on(block=False)
+        if self.lent is None and self.free and not self.backlog and self.error is None:
+            slot = self.free.popleft()
+            self.lent = (slot, self._slot(slot))
+        return None if self.lent is None else self.lent[1]
+
+    def _slot(self, slot: int) -> np.ndarray:
+        return np.frombuffer(self._map, np.uint8, self.frame_bytes,
+                             slot * self.frame_bytes).reshape(self.shape)
 
     def put(self, n: int, key: str, pixels) -> None:
         """Hand frame n on (pixels None: a frame of an earlier run, from the frame folder).
         When no slot is free, the frame waits in memory (up to BACKLOG_BYTES of them), so the
         render goes on while the child's Python starts or the encoder catches up. Raises the
         child's error, if it had one."""
+        if self.lent is not None:
+            slot, view = self.lent
+            self.lent = None
+            if pixels is not None and np.may_share_memory(pixels, view):
+                # read back into the slot: nothing to copy (buffer() lends only when no
+                # frame is waiting, so the order holds)
+                self._send({"n": n, "key": key, "slot": slot})
+                if self.error is not None:
+                    raise self.error
+                return
+            self.free.appendleft(slot)
         self._replies_ready(block=False)
         self._hand_on(block=False)
         held = 0
@@ -185,9 +212,7 @@ class FrameSink:
                     self._replies_ready(block=True)
                     continue
                 slot = self.free.popleft()
-                view = np.frombuffer(self._map, np.uint8, self.frame_bytes,
-                                     slot * self.frame_bytes).reshape(self.shape)
-                view[...] = pixels
+                self._slot(slot)[:, :, :3] = pixels
             self.backlog.popleft()
             self.backlog_bytes -= held
             self._send({"n": n, "key": key, "slot": slot})
@@ -320,7 +345,7 @@ def main(spec_json: str) -> int:
                 pass
 
     w, h, slots = spec["width"], spec["height"], spec["slots"]
-    size = w * h * 3
+    size = w * h * 4   # RGBA slots: the GL read-back's own layout
     memory = mmap.mmap(spec["memory_fd"], slots * size)
     store = FrameStore(spec["folder"], spec["pattern"])
     ended = {"keep": False}
@@ -333,7 +358,7 @@ def main(spec_json: str) -> int:
                 return
             slot = message["slot"]
             pixels = None if slot is None else \
-                np.frombuffer(memory, np.uint8, size, slot * size).reshape(h, w, 3)
+                np.frombuffer(memory, np.uint8, size, slot * size).reshape(h, w, 4)[:, :, :3]
             yield message["n"], message["key"], pixels, slot
         # stdin closed without `end`: the parent has gone or aborted
 

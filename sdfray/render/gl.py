@@ -138,13 +138,16 @@ class GLRenderer:
 
     def render(self, scene, width: int, height: int, *, view: str = "beauty",
                mode: str = "auto", compiled: codegen.CompiledScene | None = None,
-               specialize: bool = False, progress=None) -> np.ndarray:
-        """uint8 (height, width, 3), row 0 = top. Large images are rendered in tiles."""
+               specialize: bool = False, progress=None, out: np.ndarray | None = None
+               ) -> np.ndarray:
+        """uint8 (height, width, 3), row 0 = top. Large images are rendered in tiles. `out`:
+        an RGBA (height, width, 4) uint8 array the read-back may go into (then the result is
+        a view of it; Frame.read says when)."""
         frame = self.prepare(scene, width, height, view=view, mode=mode, compiled=compiled,
                              specialize=specialize)
         if len(frame.tiles) == 1:
             frame.draw(0)
-            return frame.read(0)[:, :, :3]   # a view of the RGBA read-back: no CPU conversion
+            return frame.read(0, out)[:, :, :3]   # a view of the RGBA read-back
         return frame.draw_all(width, height, np.uint8, progress)
 
     def prepare(self, scene, width: int, height: int, *, view: str = "beauty",
@@ -262,11 +265,16 @@ class Frame:
             vao = r._vaos[id(prog)] = r.ctx.vertex_array(prog, [])
         vao.render(r.moderngl.TRIANGLES, vertices=3)
 
-    def read(self, i: int = 0) -> np.ndarray:
+    def read(self, i: int = 0, out: np.ndarray | None = None) -> np.ndarray:
+        """Tile i as RGBA (h, w, 4), read into `out` if given (compute path: a C-contiguous
+        array of that shape and the target's type, e.g. memory shared with another process)."""
         r = self.renderer
         r.make_current()
         _, _, w, h = self.tiles[i]
-        rgba = np.empty((h, w, 4), np.float32 if self.dtype == "f4" else np.uint8)
+        if out is not None and self.mode == "compute":
+            rgba = out
+        else:
+            rgba = np.empty((h, w, 4), np.float32 if self.dtype == "f4" else np.uint8)
         # glReadPixels through a framebuffer, for both paths: on an H100 it took 0.87 ms at
         # 1080p where glGetTexImage (texture.read) took 3.1 ms
         if self.mode == "compute":

@@ -115,3 +115,25 @@ def test_forest_sliver_of_ground_is_sampled_finely_enough(gl):
         assert speckles(gl, scene, FOREST_PIXELS) == FOREST_PIXELS
     finally:
         scene.shading.aa = 3
+
+
+# ---- large/particles.py: highlights and gaps smaller than a pixel ----------------------------
+
+# (x, y): where it speckled with radius 0.035, the default highlight (specular 0.5, shininess
+# 32) and the default sun (k 8); the first nine were highlights, the rest gaps of the heap
+PARTICLE_PIXELS = [(812, 392), (828, 415), (284, 434), (915, 477), (345, 525), (829, 528),
+                   (427, 534), (591, 651), (596, 292), (580, 242), (500, 260), (471, 347),
+                   (367, 543)]
+
+
+def test_particles_look_is_set_for_balls_a_few_pixels_wide(gl):
+    """The old balls were 9 pixels wide: a shininess-32 highlight on one is narrower than a
+    pixel (a lone bright dot wherever it fell on a pixel's centre), and the sun's k 8 let light
+    through gaps of the heap onto single pixels. The example's balls are larger, with a broad
+    faint highlight and a broad sun; none of those pixels speckles now."""
+    g = module("large/particles.py")
+    assert g["scene"].lights[0].shadow_k == 4.0
+    assert speckles(gl, g["scene"], PARTICLE_PIXELS) == []
+    old = g["fountain"](*g["simulate"](radius=0.035), radius=0.035, specular=0.5,
+                        shininess=32.0, sun_k=None)  # the old example (the test can fail)
+    assert len(speckles(gl, old, PARTICLE_PIXELS)) >= 10

@@ -13,14 +13,14 @@ import numpy as np
 import sdfray as sr
 
 PARTICLES = 12_000
-RADIUS = 0.035
+RADIUS = 0.045                 # about 11 pixels across at 1280x720
 STEPS, DT = 400, 0.01          # 4 s of simulated time
 GRAVITY = np.array([0.0, -9.81, 0.0])
 DRAG = 0.25                    # per second, proportional to velocity
 RESTITUTION, FRICTION = 0.45, 0.7
 
 
-def simulate(n: int = PARTICLES, seed: int = 7):
+def simulate(n: int = PARTICLES, seed: int = 7, radius: float = RADIUS):
     """Positions (n, 3) and speeds (n,) after STEPS steps of DT."""
     rng = np.random.default_rng(seed)
     born = np.sort(rng.uniform(0.0, STEPS * DT, n))    # each particle's emission time
@@ -39,8 +39,8 @@ def simulate(n: int = PARTICLES, seed: int = 7):
         v = vel[live]
         v += (GRAVITY - DRAG * v) * DT
         p = pos[live] + v * DT
-        below = p[:, 1] < RADIUS
-        p[below, 1] = RADIUS
+        below = p[:, 1] < radius
+        p[below, 1] = radius
         v[below, 1] *= -RESTITUTION
         v[below, 0::2] *= FRICTION
         pos[live], vel[live] = p, v
@@ -54,17 +54,29 @@ def palette(k: int) -> np.ndarray:
     return sr.color_ramp(stops, k)
 
 
+def fountain(positions, speeds, radius: float = RADIUS, specular: float = 0.25,
+             shininess: float = 12.0, sun_k: float | None = 4.0) -> sr.Scene:
+    """The scene of the balls at positions (simulated with this radius). The balls are a few
+    pixels wide, so their look is set for that size: a broad, faint highlight (specular 0.25,
+    shininess 12; the default 0.5 and 32 made a highlight narrower than a pixel, a lone bright
+    dot on many balls) and a broad sun (soft shadow k 4, not the default 8: light through the
+    narrow gaps of the heap lit single pixels)."""
+    colours = palette(32)
+    level = np.clip(speeds / 6.5, 0.0, 1.0) ** 0.7 * 31.999  # slow ones differ more
+    particles = sr.spheres(positions, radius, colors=colours[level.astype(int)]).material(
+        specular=specular, shininess=shininess)
+    nozzle = sr.cylinder(0.12, 0.9).material(color="#3a3a40", shininess=64)
+    floor = sr.plane(y=0).material(color="#b9b4aa")
+    return sr.Scene(
+        particles | nozzle | floor,
+        camera=sr.Camera(position=(0.0, 2.6, 6.8), target=(0.0, 0.9, 0.0), fov=45),
+        lights=[sr.DirectionalLight(direction=(-0.4, -1.0, -0.5), intensity=0.9,
+                                    shadow_k=sun_k),
+                sr.PointLight(position=(-3.0, 4.0, 4.0), intensity=0.4)],
+        fog=sr.Fog(0.05, (0.05, 0.06, 0.09)),
+        ambient=0.3,
+    )
+
+
 positions, speeds = simulate()
-colours = palette(32)
-level = np.clip(speeds / 6.5, 0.0, 1.0) ** 0.7 * 31.999  # slow ones differ more
-particles = sr.spheres(positions, RADIUS, colors=colours[level.astype(int)])
-nozzle = sr.cylinder(0.12, 0.9).material(color="#3a3a40", shininess=64)
-floor = sr.plane(y=0).material(color="#b9b4aa")
-scene = sr.Scene(
-    particles | nozzle | floor,
-    camera=sr.Camera(position=(0.0, 2.6, 6.8), target=(0.0, 0.9, 0.0), fov=45),
-    lights=[sr.DirectionalLight(direction=(-0.4, -1.0, -0.5), intensity=0.9),
-            sr.PointLight(position=(-3.0, 4.0, 4.0), intensity=0.4)],
-    fog=sr.Fog(0.05, (0.05, 0.06, 0.09)),
-    ambient=0.3,
-)
+scene = fountain(positions, speeds)

@@ -259,3 +259,26 @@ def test_the_renderer_binds_the_grids_own_textures_and_a_pickle_is_a_plain_grid(
     assert type(plain) is grid_gpu.Grid
     for a, b in zip(plain.textures(), g.textures()):
         np.testing.assert_array_equal(a, b)
+
+
+def test_the_build_gives_the_current_context_back(gl, monkeypatch):
+    """Lowering can run inside another renderer's frame: the GPU build makes the shared
+    context current for its passes, then makes the one that was current current again."""
+    from sdfray.render import gl as gl_module
+
+    calls = []
+
+    class Other:
+        def make_current(self):
+            calls.append("other")
+            gl_module._current.renderer = self
+
+    monkeypatch.setattr(grid_gpu, "BUILDER", "gpu")
+    pos, rad = cloud(100, seed=13)
+    gl_module._current.renderer = Other()
+    try:
+        g = grid_gpu.build_instances_grid(pos, rad, 1.0, solid=True)
+        assert calls and gl_module._current.renderer.__class__ is Other
+    finally:
+        gl.make_current()
+    assert isinstance(g, grid_gpu.GPUGrid)

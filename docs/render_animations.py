@@ -1,4 +1,4 @@
-"""Render the README's animated GIFs: each example in examples/animated/ names its command in
+"""Render the README's animated GIFs: each example in examples/chapter/animated/ names its command in
 its docstring (`sdfray animate ... -o NAME.gif ...`); this runs exactly that command, writing
 docs/images/animated-NAME.gif (frames kept in a temporary folder).
 
@@ -26,7 +26,7 @@ def command_of(example: Path) -> list[str]:
 
 def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
-        for example in sorted((ROOT / "examples" / "animated").glob("*.py")):
+        for example in sorted((ROOT / "examples" / "chapter" / "animated").glob("*.py")):
             argv = command_of(example)
             out = argv[argv.index("-o") + 1]
             target = ROOT / "docs" / "images" / f"animated-{out}"

@@ -468,7 +468,7 @@ def test_chapter_examples_use_the_preset():
     from sdfray.loader import load_scene
 
     folder = Path(__file__).parent.parent / "examples" / "chapter"
-    for path in sorted(folder.glob("*.py")):
+    for path in sorted(folder.rglob("*.py")):   # the animated demos too
         sh = load_scene(str(path)).shading
         for name, value in PRESETS["chapter"].items():
             assert getattr(sh, name) == value, (path.name, name)

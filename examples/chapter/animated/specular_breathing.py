@@ -6,7 +6,7 @@ gathers into a hard spark. The balls keep their order (4, 16, 64 and 256 at rest
 left one is always the broadest. Each shininess is a Python function of t: uploaded as the
 material uniform every frame, never recompiled.
 
-    sdfray animate examples/animated/specular_breathing.py -o specular.gif --duration 4 \\
+    sdfray animate examples/chapter/animated/specular_breathing.py -o specular.gif --duration 4 \\
         --size 288x120 --fps 12
 """
 
@@ -15,7 +15,7 @@ from pathlib import Path
 
 from sdfray.loader import load_scene
 
-scene = load_scene(str(Path(__file__).parents[1] / "chapter" / "03_specular.py"))
+scene = load_scene(str(Path(__file__).parents[1] / "03_specular.py"))
 for i, material in enumerate(scene.materials()[1:], start=1):
     rest = material.shininess
     scene.set(f"materials[{i}].shininess",

@@ -4,8 +4,9 @@ One small shape tree (two cones on a cylinder trunk) is instanced 100,000 times:
 drawn where a smooth random density field allows (so the forest has clearings and thick
 stands), each tree standing on the hills' surface, scaled and turned about y at random, in one
 of six greens and autumn tones. A low sun from the side and a bluish haze give the depth. The
-trees are one instance set (data, not code). On llvmpipe (2 CPU cores): about 23 s at
-640x360 (19 s of it the frame), 42 s at 960x540.
+trees are one instance set (data, not code). On llvmpipe (2 CPU cores): about 41 s at
+640x360 (36 s of it the frame), 68 s at 960x540, with the 3x3 samples at edges it takes (25 s
+at 640x360 with --aa 2).
 """
 
 import numpy as np

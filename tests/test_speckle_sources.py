@@ -137,3 +137,57 @@ def test_particles_look_is_set_for_balls_a_few_pixels_wide(gl):
     old = g["fountain"](*g["simulate"](radius=0.035), radius=0.035, specular=0.5,
                         shininess=32.0, sun_k=None)  # the old example (the test can fail)
     assert len(speckles(gl, old, PARTICLE_PIXELS)) >= 10
+
+
+# ---- open: soft shadows near instance sets read the grid's bound ------------------------------
+
+
+@pytest.mark.xfail(strict=True, reason="open: a soft shadow ray through a grid cell that lists "
+                   "no nearer copy reads the cell's bound (its margin) as the distance, a false "
+                   "penumbra; not a speckle source (the dots above stay with exact distances)")
+def test_soft_shadows_near_instances_read_true_distances():
+    """The particle heap's soft shadow through the NumPy twin, with the grid's distance and with
+    the exact one (every ball, brute force), at 200 hit points of the frame: the grid's is
+    darker by 0.2 on average (up to 0.7): where a shadow ray leaves the heap, the cells it
+    crosses list no nearer ball and return their margin while the true distance grows, and
+    k*h/t reads that as a near miss. (The million-ball sheet's shadow factor is about 0.35 for
+    about 0.9 with exact distances.) Passing means that is fixed: drop the xfail."""
+    from sdfray import codegen
+    from sdfray.library import evaluate
+    from sdfray.library import march as M
+    from sdfray.library import shading as S
+
+    f32 = np.float32
+    scene = module("large/particles.py")["scene"]
+    compiled = codegen.compile_sdf(scene.sdf)
+    program = compiled.program
+    grid, radius = program.instances[0].grid, program.instances[0].radius
+    centres = np.asarray(grid.positions, np.float64)
+    radii = np.asarray(grid.scales, np.float64) * radius
+
+    def exact(p):
+        q = np.asarray(p, np.float64).reshape(-1, 3)
+        out = np.zeros((len(q), 2), f32)
+        for i in range(0, len(q), 512):
+            d = np.linalg.norm(q[i:i + 512, None] - centres[None], axis=-1) - radii[None]
+            out[i:i + 512, 0] = d.min(axis=1)
+        return out.reshape(np.shape(p)[:-1] + (2,))
+
+    g = evaluate.scene_globals(scene, compiled, width=SIZE[0], height=SIZE[1])
+    ys, xs = np.mgrid[500:580:8, 300:460:8]  # the heap on the floor, left of the nozzle
+    frag = np.stack([xs.ravel() + 0.5, SIZE[1] - ys.ravel() - 0.5], -1).astype(f32)
+    rd = M.cameraRay(g, frag)
+    t = M.march(g, g.u_camPos, rd)[:, 0]
+    p = (g.u_camPos + rd * t[:, None])[t > 0]
+    ro = p + S.getNormal(g, p) * (g.u_shadowOffset * g.u_hitEps)
+    light = np.asarray(S.lightDirection(g, 0, p))
+    shadow = {}
+    for name in ("grid", "exact"):
+        if name == "exact":  # the same scene with the instance set's exact distance
+            g.instanceSets["sceneInstances0"] = exact
+            sdf = evaluate._executable(program.sdf, g)
+            g.sceneSDF = lambda q, sdf=sdf: sdf(evaluate._soa(q))
+        shadow[name] = np.asarray(S.softShadowImproved(
+            g, ro, light[:, :3], f32(g.u_shadowMint), light[:, 3], f32(g.u_lightK[0])))
+    assert len(p) > 100
+    assert np.mean(shadow["exact"] - shadow["grid"]) < 0.02

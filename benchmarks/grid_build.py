@@ -94,7 +94,7 @@ def run(out=print) -> dict:
                 row["speedup_readback"] = numpy_ms / row["gpu_readback_ms"]
             results["rows"].append(row)
             out(_line(row))
-    save(results)
+            save(results)  # what is done so far, should a later size run out of time
     return results
 
 

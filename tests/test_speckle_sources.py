@@ -119,23 +119,22 @@ def test_forest_sliver_of_ground_is_sampled_finely_enough(gl):
 
 # ---- large/particles.py: highlights and gaps smaller than a pixel ----------------------------
 
-# (x, y): where it speckled with radius 0.035, the default highlight (specular 0.5, shininess
-# 32) and the default sun (k 8); the first nine were highlights, the rest gaps of the heap
+# (x, y): where it speckled with radius 0.035 and the default highlight (specular 0.5,
+# shininess 32): highlights narrower than a pixel, all but the last four (gaps of the heap)
 PARTICLE_PIXELS = [(812, 392), (828, 415), (284, 434), (915, 477), (345, 525), (829, 528),
                    (427, 534), (591, 651), (596, 292), (580, 242), (500, 260), (471, 347),
                    (367, 543)]
 
 
 def test_particles_look_is_set_for_balls_a_few_pixels_wide(gl):
-    """The old balls were 9 pixels wide: a shininess-32 highlight on one is narrower than a
-    pixel (a lone bright dot wherever it fell on a pixel's centre), and the sun's k 8 let light
-    through gaps of the heap onto single pixels. The example's balls are larger, with a broad
-    faint highlight and a broad sun; none of those pixels speckles now."""
+    """The old balls were 9 pixels wide, and a shininess-32 highlight on one is narrower than
+    a pixel: a lone bright dot wherever it fell on a pixel's centre. The example's balls are
+    larger, with a broad faint highlight; none of those pixels speckles now (the picture has
+    others: gaps of the heap, see README "Speckle")."""
     g = module("large/particles.py")
-    assert g["scene"].lights[0].shadow_k == 4.0
     assert speckles(gl, g["scene"], PARTICLE_PIXELS) == []
     old = g["fountain"](*g["simulate"](radius=0.035), radius=0.035, specular=0.5,
-                        shininess=32.0, sun_k=None)  # the old example (the test can fail)
+                        shininess=32.0)  # the old example (the test can fail)
     assert len(speckles(gl, old, PARTICLE_PIXELS)) >= 10
 
 
@@ -148,9 +147,9 @@ def test_particles_look_is_set_for_balls_a_few_pixels_wide(gl):
 def test_soft_shadows_near_instances_read_true_distances():
     """The particle heap's soft shadow through the NumPy twin, with the grid's distance and with
     the exact one (every ball, brute force), at 200 hit points of the frame: the grid's is
-    darker by 0.2 on average (up to 0.7): where a shadow ray leaves the heap, the cells it
-    crosses list no nearer ball and return their margin while the true distance grows, and
-    k*h/t reads that as a near miss. (The million-ball sheet's shadow factor is about 0.35 for
+    darker by 0.1 on average (0.2 with the sun's k 4): where a shadow ray leaves the heap, the
+    cells it crosses list no nearer ball and return their margin while the true distance grows,
+    and k*h/t reads that as a near miss. (The million-ball sheet's shadow factor is about 0.35 for
     about 0.9 with exact distances.) Passing means that is fixed: drop the xfail."""
     from sdfray import codegen
     from sdfray.library import evaluate

@@ -55,12 +55,11 @@ def palette(k: int) -> np.ndarray:
 
 
 def fountain(positions, speeds, radius: float = RADIUS, specular: float = 0.25,
-             shininess: float = 12.0, sun_k: float | None = 4.0) -> sr.Scene:
+             shininess: float = 12.0) -> sr.Scene:
     """The scene of the balls at positions (simulated with this radius). The balls are a few
     pixels wide, so their look is set for that size: a broad, faint highlight (specular 0.25,
     shininess 12; the default 0.5 and 32 made a highlight narrower than a pixel, a lone bright
-    dot on many balls) and a broad sun (soft shadow k 4, not the default 8: light through the
-    narrow gaps of the heap lit single pixels)."""
+    dot on many balls)."""
     colours = palette(32)
     level = np.clip(speeds / 6.5, 0.0, 1.0) ** 0.7 * 31.999  # slow ones differ more
     particles = sr.spheres(positions, radius, colors=colours[level.astype(int)]).material(
@@ -70,8 +69,7 @@ def fountain(positions, speeds, radius: float = RADIUS, specular: float = 0.25,
     return sr.Scene(
         particles | nozzle | floor,
         camera=sr.Camera(position=(0.0, 2.6, 6.8), target=(0.0, 0.9, 0.0), fov=45),
-        lights=[sr.DirectionalLight(direction=(-0.4, -1.0, -0.5), intensity=0.9,
-                                    shadow_k=sun_k),
+        lights=[sr.DirectionalLight(direction=(-0.4, -1.0, -0.5), intensity=0.9),
                 sr.PointLight(position=(-3.0, 4.0, 4.0), intensity=0.4)],
         fog=sr.Fog(0.05, (0.05, 0.06, 0.09)),
         ambient=0.3,

@@ -84,9 +84,11 @@ STRESS_PIXELS = [(694, 292), (677, 305), (691, 314), (742, 337), (502, 341), (71
 
 @pytest.mark.slow
 def test_stress_sheet_sun_is_broad_enough_for_its_small_balls(gl):
-    """The million balls are 2 to 4 pixels wide where the sheet speckled: the sun's penumbrae
-    between neighbouring balls (soft shadow k 8) darkened single pixels, in a 16-sample render
-    too (a picture of the lattice, not of sampling). The example's sun has k 4."""
+    """The million balls are 2 to 4 pixels wide where the sheet speckled, and a ball's side
+    turned from the sun filled single pixels, in a 16-sample render too (a picture of the
+    lattice, not of sampling; with exact distances in the shadows the dots are stronger). The
+    example's sun has k 4, whose deeper penumbra from the neighbours (mostly the grid's bound,
+    see the open defect below) keeps them under the threshold."""
     scene = module("large/stress.py")["scene"]
     assert scene.lights[0].shadow_k == 4.0
     assert speckles(gl, scene, STRESS_PIXELS) == []

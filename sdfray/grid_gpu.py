@@ -75,8 +75,9 @@ PASSES = ("ZERO", "EXTENT", "COUNT", "STATS", "SCAN", "SCAN_ADD", "SCATTER", "SO
 #: the builder of sr.instances / sr.spheres grids (build_instances_grid): "numpy" (build_grid),
 #: "gpu" (build_grid_gpu on the shared GL context, made if need be) or "auto": the GPU where the
 #: shared context already exists, has compute shaders, is not a CPU rasteriser and the set has
-#: at least GPU_MIN_COPIES copies; the NumPy build everywhere else
-BUILDER = os.environ.get("SDFRAY_GRID_BUILDER", "auto")
+#: at least GPU_MIN_COPIES copies; the NumPy build everywhere else. "numpy" by default until
+#: benchmarks/grid_build.py has timed the GPU build on a GPU (on llvmpipe it is no faster)
+BUILDER = os.environ.get("SDFRAY_GRID_BUILDER", "numpy")
 GPU_MIN_COPIES = 20_000
 
 

@@ -200,8 +200,11 @@ def test_a_picture_through_the_gpu_grid_is_the_numpy_grids(gl, monkeypatch):
     assert psnr(pictures["gpu"], pictures["numpy"]) >= 45.0
 
 
-def test_auto_keeps_the_numpy_build_on_a_cpu_rasteriser_and_for_few_copies(gl):
-    pos, rad = cloud(50)
+def test_numpy_builds_everywhere_and_auto_keeps_it_on_a_cpu_rasteriser_and_for_few_copies(
+        gl, monkeypatch):  # fmt: skip
+    monkeypatch.setattr(grid_gpu, "BUILDER", "numpy")
+    assert grid_gpu._gpu_context(10**6) is None
+    monkeypatch.setattr(grid_gpu, "BUILDER", "auto")
     assert grid_gpu._gpu_context(50) is None  # few copies
     if grid_gpu._software(gl.ctx):
         assert grid_gpu._gpu_context(10**6) is None

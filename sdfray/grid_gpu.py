@@ -36,6 +36,7 @@ import dataclasses
 import math
 import os
 import struct
+import threading
 import time
 import weakref
 from importlib import resources
@@ -100,12 +101,22 @@ def build_instances_grid(positions, scales, radius: float, rotations=None, mater
 
 
 def _gpu_context(n: int):
-    from .render.gl import GLRenderer
+    from .render import gl
 
+    if BUILDER not in ("gpu", "auto"):
+        return None
+    shared = gl.GLRenderer._shared
+    if BUILDER == "gpu" and shared is None and threading.current_thread() is \
+            threading.main_thread():
+        shared = gl.GLRenderer.shared()
+    # a GL context is current on one thread at a time, so the shared one builds only on the
+    # thread it was last made current on: a scene file loads on a thread of its own, and the
+    # NumPy build serves there
+    if shared is None or shared.thread != threading.get_ident():
+        return None
     if BUILDER == "gpu":
-        return GLRenderer.shared().ctx
-    shared = GLRenderer._shared
-    if BUILDER != "auto" or n < GPU_MIN_COPIES or shared is None:
+        return shared.ctx
+    if n < GPU_MIN_COPIES:
         return None
     return shared.ctx if shared.has_compute and not _software(shared.ctx) else None
 

@@ -285,3 +285,26 @@ def test_the_build_gives_the_current_context_back(gl, monkeypatch):
     finally:
         gl.make_current()
     assert isinstance(g, grid_gpu.GPUGrid)
+
+
+def test_a_scene_file_loads_on_its_own_thread_with_the_numpy_build_and_renders_after(
+        gl, monkeypatch, tmp_path):  # fmt: skip
+    # a GL context is current on one thread at a time: building on the loader's thread with the
+    # shared context once broke every later frame ("cannot create program")
+    import threading
+
+    from sdfray.loader import load_scene
+
+    monkeypatch.setattr(grid_gpu, "BUILDER", "gpu")
+    path = tmp_path / "balls.py"
+    path.write_text("import numpy as np\nimport sdfray as sr\n"
+                    "rng = np.random.default_rng(3)\n"
+                    "scene = sr.Scene(sr.spheres(rng.uniform(-1, 1, (300, 3)), 0.1)"
+                    " | sr.plane(y=-1.2))\n")  # fmt: skip
+    pictures = [load_scene(str(path)).render(48, 27) for _ in range(2)]
+    assert pictures[0].std() > 5 and np.array_equal(pictures[0], pictures[1])
+    elsewhere = []
+    t = threading.Thread(target=lambda: elsewhere.append(grid_gpu._gpu_context(10**6)))
+    t.start()
+    t.join()
+    assert elsewhere == [None] and grid_gpu._gpu_context(10**6) is gl.ctx

@@ -64,6 +64,7 @@ class GLRenderer:
                 first = str(e).splitlines()[0] if str(e) else repr(e)
                 raise GLUnavailable(NO_GL_HELP.format(first)) from None
         _current.renderer = self   # a new context is made current on the thread that made it
+        self.thread = threading.get_ident()   # the thread it was last made current on
         self.moderngl = moderngl
         self.has_compute = self.ctx.version_code >= 430
         self.programs: dict[str, object] = {}   # source hash -> program
@@ -88,6 +89,7 @@ class GLRenderer:
         if getattr(_current, "renderer", None) is not self:
             self.ctx.__enter__()   # eglMakeCurrent; the matching __exit__ is never needed
             _current.renderer = self
+            self.thread = threading.get_ident()
 
     @property
     def info(self) -> dict:

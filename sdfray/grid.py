@@ -347,6 +347,24 @@ def _empty_space(listed: np.ndarray) -> np.ndarray:
     return gap.reshape(-1)
 
 
+def slots(positions, scales, radius: float, rotations=None, materials=None, blend=0.0):
+    """The copies in Morton order: (order, positions, scales, rotations (w >= 0 as given;
+    identity where none), materials (-1: the shape's own), each ball's radius grown by
+    BLEND_GROW * blend, float64)."""
+    positions = np.asarray(positions, np.float32)
+    scales = np.asarray(scales, np.float32)
+    n = len(positions)
+    order = morton_order(positions)
+    pos, scale = positions[order], scales[order]
+    rot = np.zeros((n, 4), np.float32) if rotations is None else np.asarray(rotations)[order]
+    if rotations is None:
+        rot[:, 3] = 1.0
+    mats = (np.full(n, -1.0, np.float32) if materials is None
+            else np.asarray(materials, np.float32)[order])  # fmt: skip
+    ball = scale.astype(np.float64) * radius + BLEND_GROW * blend
+    return order, pos, scale, rot, mats, ball
+
+
 def build_grid(positions, scales, radius: float, rotations=None, materials=None, *,
                cell: float | None = None, margin: float | None = None,
                solid: bool = False, blend: float = 0.0) -> Grid:
@@ -359,17 +377,9 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
     blend, so bounds are of the grown balls (every copy not listed is at least bound + 3k
     away), and where the nearest copy is within 2k of that the list holds every copy that
     blends: near surfaces, whose nearest copy is within 2k (a fold lowers less), always."""
-    positions = np.asarray(positions, np.float32)
-    scales = np.asarray(scales, np.float32)
     n = len(positions)
-    order = morton_order(positions)
-    pos, scale = positions[order], scales[order]
-    rot = np.zeros((n, 4), np.float32) if rotations is None else np.asarray(rotations)[order]
-    if rotations is None:
-        rot[:, 3] = 1.0
-    mats = (np.full(n, -1.0, np.float32) if materials is None
-            else np.asarray(materials, np.float32)[order])  # fmt: skip
-    ball = scale.astype(np.float64) * radius + BLEND_GROW * blend
+    order, pos, scale, rot, mats, ball = slots(positions, scales, radius, rotations, materials,
+                                               blend)  # fmt: skip
     ball_lo, ball_hi = pos - ball[:, None], pos + ball[:, None]
     box_lo, box_hi = ball_lo.min(axis=0), ball_hi.max(axis=0)
     span = box_hi - box_lo

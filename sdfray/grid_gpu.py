@@ -44,7 +44,6 @@ from importlib import resources
 import numpy as np
 
 from .grid import (
-    BLEND_GROW,
     EXACT,
     MARGINS,
     MAX_CANDIDATES,
@@ -62,7 +61,7 @@ from .grid import (
     _pads,
     build_grid,
     max_cells,
-    morton_order,
+    slots,
 )
 
 GL_NEAREST = 0x2600  # the textures' filter (moderngl.NEAREST; moderngl loads with the renderer)
@@ -322,20 +321,12 @@ def start_grid_gpu(ctx, positions, scales, radius: float, rotations=None, materi
     """build_grid_gpu's GPUGrid, or None where the GPU path cannot serve. outer: how the outer
     grid's lists are found, "gpu" (brute force), "numpy" (build_grid's k-d tree) or "auto"
     (the k-d tree on a CPU rasteriser, where the brute force is slow)."""
-    positions = np.asarray(positions, np.float32)
-    scales = np.asarray(scales, np.float32)
     n = len(positions)
     if n == 0 or not has_compute(ctx):
         return None
     b = _builder(ctx)
-    order = morton_order(positions)
-    pos, scale = positions[order], scales[order]
-    rot = np.zeros((n, 4), np.float32) if rotations is None else np.asarray(rotations)[order]
-    if rotations is None:
-        rot[:, 3] = 1.0
-    mats = (np.full(n, -1.0, np.float32) if materials is None
-            else np.asarray(materials, np.float32)[order])  # fmt: skip
-    ball = scale.astype(np.float64) * radius + BLEND_GROW * blend
+    order, pos, scale, rot, mats, ball = slots(positions, scales, radius, rotations, materials,
+                                               blend)  # fmt: skip
     box_lo = (pos - ball[:, None]).min(axis=0)
     box_hi = (pos + ball[:, None]).max(axis=0)
     span = box_hi - box_lo

@@ -1,6 +1,6 @@
-"""Render the README's animated GIFs: each example in examples/chapter/animated/ names its command in
-its docstring (`sdfray animate ... -o NAME.gif ...`); this runs exactly that command, writing
-docs/images/animated-NAME.gif (frames kept in a temporary folder).
+"""Render the README's animated GIFs: each example in examples/chapter/animated/ names its
+command in its docstring (`sdfray animate ... -o NAME.gif ...`); this runs exactly that
+command, writing docs/images/animated-NAME.gif (frames kept in a temporary folder).
 
     python docs/render_animations.py
 """

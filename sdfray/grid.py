@@ -365,6 +365,23 @@ def slots(positions, scales, radius: float, rotations=None, materials=None, blen
     return order, pos, scale, rot, mats, ball
 
 
+def outer_lists(pos, ball, lo_o, h_o, dims_o, box_lo, box_hi, pad, solid, blend):
+    """The outer grid's nearest lists, sorted nearest first: (bound, cell, slot, near). It
+    serves points outside the inner box, so each bound is at least the inner padding from every
+    ball and at least the cell's distance from the balls' box (the nearest-copy bound of a large
+    cell can be below zero: it must not read as a surface)."""
+    bound_o, cell_o, slot_o, near_o = _nearest_lists(pos, ball, lo_o, h_o, dims_o, solid,
+                                                     blend)  # fmt: skip
+    nx, ny, _ = dims_o
+    cells_o = np.arange(math.prod(dims_o))
+    low = lo_o + np.stack([cells_o % nx, cells_o // nx % ny, cells_o // (nx * ny)], 1) * h_o
+    gap = np.maximum(np.maximum(box_lo - (low + h_o), low - box_hi), 0.0)
+    bound_o = np.maximum(bound_o, np.maximum(np.sqrt((gap * gap).sum(axis=1)),
+                                             pad) * (1 - 1e-6))  # fmt: skip
+    slot_o = _nearest_first(cell_o, slot_o, pos, ball, lo_o, h_o, dims_o)
+    return bound_o, cell_o, slot_o, near_o
+
+
 def build_grid(positions, scales, radius: float, rotations=None, materials=None, *,
                cell: float | None = None, margin: float | None = None,
                solid: bool = False, blend: float = 0.0) -> Grid:
@@ -461,18 +478,8 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
     h_o = float(np.float32(span_o.max() / OUTER_CELLS))
     dims_o = tuple(int(d) for d in np.ceil(span_o / h_o).astype(np.int64) + 2)
     lo_o = (box_lo - reach - h_o).astype(np.float32).astype(np.float64)
-    bound_o, cell_o, slot_o, near_o = _nearest_lists(pos, ball, lo_o, h_o, dims_o, solid,
-                                                     blend)  # fmt: skip
-    # the outer grid serves points outside the inner box: at least the inner padding from every
-    # ball, and at least a cell's distance from the balls' box (the nearest-copy bound of a
-    # large cell can be below zero: it must not read as a surface)
-    nx, ny, _ = dims_o
-    cells_o = np.arange(math.prod(dims_o))
-    low = lo_o + np.stack([cells_o % nx, cells_o // nx % ny, cells_o // (nx * ny)], 1) * h_o
-    gap = np.maximum(np.maximum(box_lo - (low + h_o), low - box_hi), 0.0)
-    bound_o = np.maximum(bound_o, np.maximum(np.sqrt((gap * gap).sum(axis=1)),
-                                             pad) * (1 - 1e-6))  # fmt: skip
-    slot_o = _nearest_first(cell_o, slot_o, pos, ball, lo_o, h_o, dims_o)
+    bound_o, cell_o, slot_o, near_o = outer_lists(pos, ball, lo_o, h_o, dims_o, box_lo, box_hi,
+                                                  pad, solid, blend)  # fmt: skip
     count_o = np.bincount(cell_o, minlength=math.prod(dims_o))
     count = np.concatenate([count, count_o])
     candidates = np.concatenate([slot, slot_o]).astype(np.int32)

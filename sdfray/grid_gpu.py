@@ -56,11 +56,10 @@ from .grid import (
     Grid,
     _dims,
     _image,
-    _nearest_first,
-    _nearest_lists,
     _pads,
     build_grid,
     max_cells,
+    outer_lists,
     slots,
 )
 
@@ -440,16 +439,9 @@ def _software(ctx) -> bool:
 def _outer_numpy(pos, ball, lo_o, h_o, dims_o, box_lo, box_hi, pad, h, solid, blend, first):
     """build_grid's outer grid (its k-d tree's nearest lists): the cells' texels (start from
     first on) and the lists' slots."""
-    bound_o, cell_o, slot_o, near_o = _nearest_lists(pos, ball, lo_o, h_o, dims_o, solid,
-                                                     blend)  # fmt: skip
-    nx, ny, _ = dims_o
-    cells_o = np.arange(math.prod(dims_o))
-    low = lo_o + np.stack([cells_o % nx, cells_o // nx % ny, cells_o // (nx * ny)], 1) * h_o
-    gap = np.maximum(np.maximum(box_lo - (low + h_o), low - box_hi), 0.0)
-    bound_o = np.maximum(bound_o, np.maximum(np.sqrt((gap * gap).sum(axis=1)),
-                                             pad) * (1 - 1e-6))  # fmt: skip
-    slot_o = _nearest_first(cell_o, slot_o, pos, ball, lo_o, h_o, dims_o)
-    count_o = np.bincount(cell_o, minlength=len(cells_o))
+    bound_o, cell_o, slot_o, near_o = outer_lists(pos, ball, lo_o, h_o, dims_o, box_lo, box_hi,
+                                                  pad, solid, blend)  # fmt: skip
+    count_o = np.bincount(cell_o, minlength=math.prod(dims_o))
     start_o = first + np.cumsum(count_o) - count_o
     near_o = np.minimum(near_o, EXACT)
     near_o = (near_o - 1e-6 * np.abs(near_o) - 1e-6 * h).astype(np.float32)

@@ -5,7 +5,7 @@ passes behind, the terminator sweeps across and only a thin rim is left, then th
 comes back from the other edge. Nothing but the light's position changes (a uniform per frame).
 
     sdfray animate examples/chapter/animated/diffuse_orbit.py -o diffuse.gif --size 240x180 --fps 15
-    sdfray view examples/chapter/animated/diffuse_orbit.py      # play, pause and scrub in the browser
+    sdfray view examples/chapter/animated/diffuse_orbit.py   # play, pause and scrub in the browser
 """
 
 from pathlib import Path

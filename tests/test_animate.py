@@ -241,7 +241,8 @@ import time
 import sdfray as sr
 
 def fog(t):
-    time.sleep(0.08)   # a slow frame, so that a kill can land halfway
+    time.sleep(0.25)   # a slow frame, so that a kill lands halfway: frames wait in memory
+    # while the frame writer's Python starts, so a fast render would be done before it
     return 0.02 + 0.05 * t
 
 scene = sr.Scene(sr.sphere(1) | sr.plane(y=-1), fog=sr.Fog(density=fog),

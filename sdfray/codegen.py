@@ -12,7 +12,7 @@ import functools
 import hashlib
 import math
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 
 import jinja2
@@ -213,6 +213,175 @@ def instance_search(j: int, solid: bool, smooth: bool = False) -> str:
                                   declare=declare)
 
 
+#: soft shadows: vec2(step, penumbra). The step is sceneInstances<j>'s distance (the same
+#: lower bound: the nearest listed copy or the cell's bound); the penumbra is the nearest copy
+#: found, an upper bound of the true distance, where the bound alone reads far too low (k*h/t
+#: takes it for a near miss). In the inner grid a cell's list is searched past the bound; an
+#: empty cell beside cells that list copies (its bound is the margin) reads the first copy of
+#: each neighbour's list (the nearest its centre), and one farther out the outer grid's cell's
+#: copies (its 16 nearest): only where its bound is below the caller's limit, the distance
+#: from which on a sample cannot darken the shadow (the empty cells' search is what costs). In
+#: the outer grid, and where nothing is found, it is the step.
+INSTANCE_SHADOW_SEARCH = """\
+vec2 sceneInstancesShadow{j}(vec3 p, float limit) {{
+    // the step as sceneInstances{j}(p).x, and the nearest copy found for the penumbra; an
+    // empty cell looks for one only where its bound is below limit (a sample whose distance
+    // is at least limit cannot darken the shadow: the caller's bound)
+    vec3 lo = u_inst{j}Lo;
+    float h = u_inst{j}Cell;
+    ivec3 dims = u_inst{j}Dims;
+    int first = 0;
+    float inBox = boxDistance(p, u_inst{j}Lo, u_inst{j}Hi);
+    float beyond = -1e30;
+    if (inBox > 0.0) {{
+        float outside = boxDistance(p, u_inst{j}OuterLo, u_inst{j}OuterHi);
+        if (outside > 0.0) return vec2(outside + u_inst{j}OuterPad);
+        lo = u_inst{j}OuterLo;
+        h = u_inst{j}OuterCell;
+        dims = u_inst{j}OuterDims;
+        first = u_inst{j}OuterFirst;
+        beyond = inBox + u_inst{j}Pad;
+    }}
+    ivec3 g = gridCoord(p, lo, h, dims);
+    ivec4 cell = fetchCell(u_inst{j}Cells, first + g.x + dims.x * (g.y + dims.y * g.z));
+    vec3 x = lo + (vec3(g) + 0.5) * h;
+    float sep = length(p - x);
+    float tol = 1e-5 * (abs(x.x) + abs(x.y) + abs(x.z) + h);
+    float bound = max(intBitsToFloat(cell.z), max(intBitsToFloat(cell.w) - sep, beyond) - tol);
+    // the nearest listed copy: in the inner grid searched past the bound; in the outer one
+    // from it (there the bound, of the distance to the copies' box, is the nearer estimate)
+    float found = first == 0 ? 1e30 : bound;
+    int end = cell.x + cell.y;
+    for (int e = cell.x; e < end; e++) {{
+        int slot = fetchCandidate(u_inst{j}List, e);
+        vec4 a = fetchTexel(u_inst{j}Data, 2 * slot);
+        float reach = a.w * u_inst{j}Radius;
+        float key = length(x - a.xyz) - reach;
+        if (key - sep > found + tol + 1e-5 * (abs(key) + abs(found))) break;
+        float ball = length(p - a.xyz) - reach;
+{candidate}    }}
+    if (cell.y == 0 && first == 0 && bound < limit) {{  // empty: the nearest of a few copies
+        float ball = 1e30;
+        vec4 a = vec4(0.0);
+        int slot = -1;
+        if (intBitsToFloat(cell.z) <= u_inst{j}Margin) {{
+            // beside listing cells: the first copy of each neighbour's list
+            for (int dz = -1; dz <= 1; dz++) {{
+                for (int dy = -1; dy <= 1; dy++) {{
+                    for (int dx = -1; dx <= 1; dx++) {{
+                        ivec3 n = g + ivec3(dx, dy, dz);
+                        if (any(lessThan(n, ivec3(0))) || any(greaterThanEqual(n, dims))) continue;
+                        ivec4 c = fetchCell(u_inst{j}Cells, n.x + dims.x * (n.y + dims.y * n.z));
+                        if (c.y == 0) continue;
+                        int s = fetchCandidate(u_inst{j}List, c.x);
+                        vec4 an = fetchTexel(u_inst{j}Data, 2 * s);
+                        float bn = length(p - an.xyz) - an.w * u_inst{j}Radius;
+                        if (bn < ball) {{
+                            ball = bn;
+                            a = an;
+                            slot = s;
+                        }}
+                    }}
+                }}
+            }}
+        }} else {{
+            // farther out: the outer cell's nearest copies, until none can be nearer
+            ivec3 o = gridCoord(p, u_inst{j}OuterLo, u_inst{j}OuterCell, u_inst{j}OuterDims);
+            ivec4 c = fetchCell(u_inst{j}Cells, u_inst{j}OuterFirst + o.x
+                                + u_inst{j}OuterDims.x * (o.y + u_inst{j}OuterDims.y * o.z));
+            vec3 xo = u_inst{j}OuterLo + (vec3(o) + 0.5) * u_inst{j}OuterCell;
+            float so = length(p - xo);
+            float to = 1e-5 * (abs(xo.x) + abs(xo.y) + abs(xo.z) + u_inst{j}OuterCell);
+            for (int e = c.x; e < c.x + c.y; e++) {{
+                int s = fetchCandidate(u_inst{j}List, e);
+                vec4 an = fetchTexel(u_inst{j}Data, 2 * s);
+                float reach = an.w * u_inst{j}Radius;
+                float key = length(xo - an.xyz) - reach;
+                if (key - so > ball + to + 1e-5 * (abs(key) + abs(ball))) break;
+                float bn = length(p - an.xyz) - reach;
+                if (bn < ball) {{
+                    ball = bn;
+                    a = an;
+                    slot = s;
+                }}
+            }}
+        }}
+{neighbour}    }}
+    float step = min(found, bound);
+    return vec2(step, found < 1e29 ? max(found, step) : step);
+}}
+"""
+
+#: a copy of any shape: its distance where its ball could beat the nearest found so far
+INSTANCE_SHADOW_SHAPE = """\
+        if (ball < found) {{
+            vec4 b = fetchTexel(u_inst{j}Data, 2 * slot + 1);
+            found = min(found, max(instanceShape{j}(instanceLocal(a, b, p)).x * a.w, ball));
+        }}
+"""
+INSTANCE_SHADOW_BALL = """\
+        found = min(found, ball);
+"""
+#: the neighbours' nearest ball: its copy's distance (one shape for all the neighbours)
+INSTANCE_SHADOW_NEIGHBOUR_SHAPE = """\
+        if (slot >= 0) {{
+            vec4 b = fetchTexel(u_inst{j}Data, 2 * slot + 1);
+            found = max(instanceShape{j}(instanceLocal(a, b, p)).x * a.w, ball);
+        }}
+"""
+INSTANCE_SHADOW_NEIGHBOUR_BALL = """\
+        found = ball;
+"""
+#: smooth sets: the penumbra is the step (the fold of copies not searched is not known)
+INSTANCE_SHADOW_SMOOTH = """\
+vec2 sceneInstancesShadow{j}(vec3 p, float limit) {{
+    return vec2(sceneInstances{j}(p).x);
+}}
+"""
+
+
+def instance_shadow_search(j: int, solid: bool, smooth: bool = False) -> str:
+    """The GLSL of sceneInstancesShadow<j>: vec2(step, penumbra) of set j for soft shadows."""
+    if smooth:
+        return INSTANCE_SHADOW_SMOOTH.format(j=j)
+    candidate = INSTANCE_SHADOW_BALL if solid else INSTANCE_SHADOW_SHAPE
+    neighbour = INSTANCE_SHADOW_NEIGHBOUR_BALL if solid else INSTANCE_SHADOW_NEIGHBOUR_SHAPE
+    return INSTANCE_SHADOW_SEARCH.format(j=j, candidate=candidate.format(j=j),
+                                         neighbour=neighbour.format(j=j))
+
+
+def shadow_scene_glsl(program: Program) -> str:
+    """sceneShadowSDF(p) -> vec2(step, penumbra) for the soft shadows: sceneSDF's distance
+    twice where the scene has no instance set; else sceneSDF's steps, each instance set's
+    value from sceneInstancesShadow<j>, and every step that reads one written a second time
+    (name + "Pen") on the penumbra values, so the rest of the tree is evaluated once."""
+    head = ("// soft shadows: vec2(step, penumbra); the step is sceneSDF's distance, a lower "
+            "bound; where\n// the step is at least limit the penumbra may be the step\n"
+            "vec2 sceneShadowSDF(vec3 p, float limit) {\n")
+    if not program.instances:
+        return head + "    return vec2(sceneSDF(p).x);\n}\n"
+    function, lines, pen = program.sdf, [], set()
+    for step in function.steps:
+        if step.kind == "instances":
+            j = step.fn[len("sceneInstances"):]
+            lines += [f"vec2 {step.out}s = sceneInstancesShadow{j}(p, limit);",
+                      f"vec2 {step.out} = vec2({step.out}s.x, 0.0);",
+                      f"vec2 {step.out}Pen = vec2({step.out}s.y, 0.0);"]
+            pen.add(step.out)
+            continue
+        lines += _statements(step, function.algebra)
+        if any(isinstance(a, Slot) and a.name in pen for a in step.args):
+            args = tuple(Slot(a.name + "Pen") if isinstance(a, Slot) and a.name in pen else a
+                         for a in step.args)  # fmt: skip
+            lines += _statements(replace(step, args=args, out=step.out + "Pen"),
+                                 function.algebra)
+            pen.add(step.out)
+    result = function.result
+    penumbra = f"{result}Pen" if result in pen else result
+    return head + "".join(f"    {line}\n" for line in lines) \
+        + f"    return vec2({result}.x, {penumbra}.x);\n}}\n"  # fmt: skip
+
+
 def _instance_sets_glsl(program: Program) -> str:
     """Per instance set: its textures and uniforms, the copied shape, and the search."""
     if not program.instances:
@@ -236,9 +405,11 @@ def _instance_sets_glsl(program: Program) -> str:
             f"uniform float u_inst{j}Pad;         // and inside the inner grid's box\n"
             f"uniform int u_inst{j}OuterFirst;    // its first cell in the cells texture\n"
             f"uniform float u_inst{j}Radius;      // a ball this large holds the shape\n"
-            f"uniform float u_inst{j}K;           // the blend of a smooth set (0: hard)\n\n"
+            f"uniform float u_inst{j}K;           // the blend of a smooth set (0: hard)\n"
+            f"uniform float u_inst{j}Margin;      // the bound of an empty cell beside a list\n\n"
             f"vec2 instanceShape{j}(vec3 p) {{\n{_body(s.shape)}}}\n\n"
-            + instance_search(j, s.solid, s.k > 0.0) + "\n")
+            + instance_search(j, s.solid, s.k > 0.0) + "\n"
+            + instance_shadow_search(j, s.solid, s.k > 0.0) + "\n")
     return "".join(out)
 
 
@@ -280,6 +451,7 @@ def compile_sdf(sdf: SDF) -> CompiledScene:
         "}\n\n"
         + _instance_sets_glsl(program)
         + "vec2 sceneSDF(vec3 p) {\n" + _body(program.sdf) + "}\n\n"
+        + shadow_scene_glsl(program) + "\n"
         "Surface sceneMaterial(vec3 p) {\n" + material_body + "}\n"
     )
     return CompiledScene(glsl, program.materials, program.params, program)
@@ -444,5 +616,6 @@ def instance_uniforms(program: Program) -> dict:
                   f"u_inst{j}OuterDims": g.outer_dims, f"u_inst{j}OuterCell": g.outer_cell,
                   f"u_inst{j}OuterPad": g.outer_pad, f"u_inst{j}Pad": g.pad,
                   f"u_inst{j}OuterFirst": g.outer_first,
-                  f"u_inst{j}Radius": s.radius, f"u_inst{j}K": s.k})
+                  f"u_inst{j}Radius": s.radius, f"u_inst{j}K": s.k,
+                  f"u_inst{j}Margin": g.margin})
     return u

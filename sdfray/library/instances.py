@@ -168,3 +168,185 @@ def nearestInstance(p, data: np.ndarray, cells: np.ndarray, candidates: np.ndarr
         b_in[:, 0] = field
     best[inside] = b_in
     return best.reshape(p.shape[:-1] + (2,))
+
+
+def nearestInstanceShadow(p, data: np.ndarray, cells: np.ndarray, candidates: np.ndarray, lo,
+                          hi, dims, h: float, outer_lo, outer_hi, outer_dims, outer_h: float,
+                          outer_pad: float, outer_first: int, pad: float, radius: float,
+                          shape: Callable, solid: bool = False, k: float = 0.0,
+                          margin: float = 0.0, limit=np.inf) -> np.ndarray:
+    """vec2(step, penumbra) at points p (..., 3): the twin of the generated
+    sceneInstancesShadow<j> (codegen.INSTANCE_SHADOW_SEARCH). The step is nearestInstance's
+    distance; the penumbra the nearest copy found: an inner cell's list searched past the bound
+    (nearest first, until no later copy can be nearer); in an empty inner cell the nearest ball
+    of the first copy of each of the 26 neighbours' lists where its bound is the margin (in the
+    shader's loop order, dz, dy, dx: the first of equal balls wins), else of the outer cell's
+    list, its shape evaluated once; an empty cell only where its bound is below limit (one
+    value, or one per point). In the outer grid, where nothing is found, and for smooth sets
+    (k > 0), the penumbra is the step."""
+    box = (lo, hi, dims, h, outer_lo, outer_hi, outer_dims, outer_h, outer_pad, outer_first,
+           pad, radius, shape, solid, k)  # fmt: skip
+    step = nearestInstance(p, data, cells, candidates, *box)[..., 0]
+    if k > 0.0:
+        return np.stack([step, step], axis=-1)
+    flat, step_flat = _f(p).reshape(-1, 3), step.reshape(-1)
+    inner = boxDistance(flat, lo, hi) <= F32(0.0)
+    outside = np.where(inner, F32(-1.0), boxDistance(flat, outer_lo, outer_hi))
+    inside = np.flatnonzero(~(outside > F32(0.0)))
+    q, at_inner = flat[inside], inner[inside]
+    g_lo = np.where(at_inner[:, None], _f(lo), _f(outer_lo))
+    g_h = np.where(at_inner, F32(h), F32(outer_h))[:, None]
+    g_dims = np.where(at_inner[:, None], np.asarray(dims), np.asarray(outer_dims)).astype(np.int64)
+    g = gridCoord(q, g_lo, g_h, g_dims)
+    first = np.where(at_inner, 0, int(outer_first))
+    cell = fetchCell(cells, first + g[:, 0] + g_dims[:, 0] * (g[:, 1] + g_dims[:, 1] * g[:, 2]))
+    x = g_lo + (g.astype(F32) + F32(0.5)) * g_h
+    sep = length(q - x)
+    tol = F32(1e-5) * (np.abs(x).sum(axis=1, dtype=F32) + g_h[:, 0])
+    radius = F32(radius)
+    # in the inner grid searched past the bound, in the outer one from it
+    found = np.where(at_inner, F32(1e30), step_flat[inside]).astype(F32)
+    end = cell[:, 0].astype(np.int64) + cell[:, 1]
+    searching = np.ones(len(q), bool)
+    for n in range(int(cell[:, 1].max(initial=0))):
+        e = cell[:, 0] + n
+        live = np.flatnonzero(searching & (e < end))
+        if len(live) == 0:
+            break
+        slot = fetchCandidate(candidates, e[live]).astype(np.int64)
+        a = fetchTexel(data, 2 * slot)
+        reach = a[:, 3] * radius
+        key = length(x[live] - a[:, :3]) - reach
+        fl = found[live]
+        stop = key - sep[live] > fl + tol[live] + F32(1e-5) * (np.abs(key) + np.abs(fl))
+        searching[live[stop]] = False  # break
+        keep = ~stop
+        live, slot, a, reach = live[keep], slot[keep], a[keep], reach[keep]
+        ball = length(q[live] - a[:, :3]) - reach
+        if not solid:
+            near = ball < found[live]
+            live, slot, a, ball = live[near], slot[near], a[near], ball[near]
+            if len(live) == 0:
+                continue
+            b = fetchTexel(data, 2 * slot + 1)
+            ball = np.maximum(shape(instanceLocal(a, b, q[live]))[:, 0] * a[:, 3], ball)
+        found[live] = np.minimum(found[live], ball)
+    # an empty inner cell: the nearest ball of a few copies, then its copy's distance
+    bound = cell[:, 2].astype(np.int32).view(F32)
+    limit = np.broadcast_to(_f(limit), step.shape).reshape(-1)[inside]
+    # the shader's bound where nothing is listed (found stays 1e30): the step
+    empty = np.flatnonzero((cell[:, 1] == 0) & at_inner & (step_flat[inside] < limit))
+    if len(empty):
+        ge, qe = g[empty], q[empty]
+        ball = np.full(len(empty), F32(1e30), F32)
+        best = np.full(len(empty), -1, np.int64)
+        beside = bound[empty] <= F32(margin)
+        top = np.asarray(dims, np.int64)
+        for dz, dy, dx in np.ndindex(3, 3, 3):  # beside listing cells: each neighbour's first
+            nb = ge + np.array([dx - 1, dy - 1, dz - 1])
+            ok = np.flatnonzero(beside & ((nb >= 0) & (nb < top)).all(axis=1))
+            c = fetchCell(cells, nb[ok, 0] + top[0] * (nb[ok, 1] + top[1] * nb[ok, 2]))
+            ok, c = ok[c[:, 1] > 0], c[c[:, 1] > 0]
+            s = fetchCandidate(candidates, c[:, 0]).astype(np.int64)
+            an = fetchTexel(data, 2 * s)
+            bn = length(qe[ok] - an[:, :3]) - an[:, 3] * radius
+            win = bn < ball[ok]
+            ball[ok[win]], best[ok[win]] = bn[win], s[win]
+        far = np.flatnonzero(~beside)  # farther out: the outer cell's copies, nearest first
+        if len(far):
+            od = np.asarray(outer_dims, np.int64)
+            o = gridCoord(qe[far], outer_lo, outer_h, od)
+            c = fetchCell(cells, int(outer_first) + o[:, 0] + od[0] * (o[:, 1] + od[1] * o[:, 2]))
+            xo = _f(outer_lo) + (o.astype(F32) + F32(0.5)) * F32(outer_h)
+            so = length(qe[far] - xo)
+            to = F32(1e-5) * (np.abs(xo).sum(axis=1, dtype=F32) + F32(outer_h))
+            going = np.ones(len(far), bool)
+            for n in range(int(c[:, 1].max(initial=0))):
+                live = np.flatnonzero(going & (n < c[:, 1]))
+                if len(live) == 0:
+                    break
+                s = fetchCandidate(candidates, c[live, 0] + n).astype(np.int64)
+                an = fetchTexel(data, 2 * s)
+                reach = an[:, 3] * radius
+                key = length(xo[live] - an[:, :3]) - reach
+                bl = ball[far[live]]
+                stop = key - so[live] > bl + to[live] + F32(1e-5) * (np.abs(key) + np.abs(bl))
+                going[live[stop]] = False
+                live, s, an, reach = live[~stop], s[~stop], an[~stop], reach[~stop]
+                bn = length(qe[far[live]] - an[:, :3]) - reach
+                win = bn < ball[far[live]]
+                ball[far[live[win]]], best[far[live[win]]] = bn[win], s[win]
+        got = np.flatnonzero(best >= 0)
+        if not solid and len(got):
+            a, b = fetchTexel(data, 2 * best[got]), fetchTexel(data, 2 * best[got] + 1)
+            d = shape(instanceLocal(a, b, qe[got]))[:, 0] * a[:, 3]
+            ball[got] = np.maximum(d, ball[got])
+        found[empty] = ball
+    pen = step_flat.copy()
+    s_in = step_flat[inside]
+    pen[inside] = np.where(found < F32(1e29), np.maximum(found, s_in), s_in)
+    return np.stack([step_flat, pen], axis=-1).reshape(step.shape + (2,))
+
+
+def shadow_scene(program, g) -> Callable:
+    """The twin of the generated sceneShadowSDF (codegen.shadow_scene_glsl) for the Globals g
+    of scene_globals: points (..., 3) -> vec2(step, penumbra). sceneSDF's distance twice
+    without instance sets; else its steps, each instance set from nearestInstanceShadow, and
+    the steps that read one also on the penumbra values; run(p, limit) as
+    sceneShadowSDF(p, limit)."""
+    from . import evaluate  # evaluate imports this module
+
+    function = program.sdf
+    if not program.instances:
+        sdf = evaluate._executable(function, g)
+
+        def plain(p, limit=np.inf):
+            d = sdf(evaluate._soa(p))[..., 0]
+            return np.stack([d, d], axis=-1)
+
+        return plain
+    sets = {f"sceneInstances{s.index}": _shadow_set(s, g, evaluate) for s in program.instances}
+    calls, pen = [], set()
+    for step in function.steps:
+        slots = tuple(a.name for a in step.args if isinstance(a, evaluate.Slot))
+        values = tuple(evaluate._value(a, g) for a in step.args
+                       if not isinstance(a, evaluate.Slot))  # fmt: skip
+        if step.kind == "instances":
+            calls.append((step.out, sets[step.fn], slots, values, True))
+            pen.add(step.out)
+            continue
+        kernel = evaluate._kernel(step, function.algebra, g)
+        calls.append((step.out, kernel, slots, values, False))
+        if any(s in pen for s in slots):
+            calls.append((step.out + "Pen", kernel,
+                          tuple(s + "Pen" if s in pen else s for s in slots), values, False))
+            pen.add(step.out)
+    result = function.result
+    penumbra = result + "Pen" if result in pen else result
+
+    def run(p, limit=np.inf):
+        r = {"p": evaluate._soa(p)}
+        for out, kernel, ins, values, pair in calls:
+            v = kernel(*[r[i] for i in ins], *values, limit) if pair else kernel(
+                *[r[i] for i in ins], *values)
+            if pair:  # vec2(s.x, 0.0) and vec2(s.y, 0.0)
+                zero = np.zeros_like(v[..., 0])
+                r[out] = np.stack([v[..., 0], zero], axis=-1)
+                r[out + "Pen"] = np.stack([v[..., 1], zero], axis=-1)
+            else:
+                r[out] = v
+        return np.stack([r[result][..., 0], r[penumbra][..., 0]], axis=-1)
+
+    return run
+
+
+def _shadow_set(s, g, evaluate) -> Callable:
+    """nearestInstanceShadow of instance set s with its textures and g's uniforms."""
+    data, cells, candidates = s.grid.textures()
+    j, shape = s.index, evaluate._executable(s.shape, g)
+    box = tuple(getattr(g, f"u_inst{j}{name}") for name in (
+        "Lo", "Hi", "Dims", "Cell", "OuterLo", "OuterHi", "OuterDims", "OuterCell", "OuterPad",
+        "OuterFirst", "Pad"))  # fmt: skip
+    margin = getattr(g, f"u_inst{j}Margin")
+    return lambda p, limit=np.inf: nearestInstanceShadow(
+        p, data, cells, candidates, *box, s.radius, shape, s.solid, s.k, margin, limit)

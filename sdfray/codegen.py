@@ -218,10 +218,10 @@ def instance_search(j: int, solid: bool, smooth: bool = False) -> str:
 #: found, an upper bound of the true distance, where the bound alone reads far too low (k*h/t
 #: takes it for a near miss). In the inner grid a cell's list is searched past the bound; an
 #: empty cell beside cells that list copies (its bound is the margin) reads the first copy of
-#: each neighbour's list (the nearest its centre), and one farther out the outer grid's cell's
-#: copies (its 16 nearest): only where its bound is below the caller's limit, the distance
-#: from which on a sample cannot darken the shadow (the empty cells' search is what costs). In
-#: the outer grid, and where nothing is found, it is the step.
+#: each neighbour's list (the nearest its centre), and one farther out (or whose neighbours
+#: gave none) the outer grid's cell's copies (its 16 nearest): only where its bound is below
+#: the caller's limit, the distance from which on a sample cannot darken the shadow (the empty
+#: cells' search is what costs). In the outer grid, and where nothing is found, it is the step.
 INSTANCE_SHADOW_SEARCH = """\
 vec2 sceneInstancesShadow{j}(vec3 p, float limit) {{
     // the step as sceneInstances{j}(p).x, and the nearest copy found for the penumbra; an
@@ -284,8 +284,10 @@ vec2 sceneInstancesShadow{j}(vec3 p, float limit) {{
                     }}
                 }}
             }}
-        }} else {{
-            // farther out: the outer cell's nearest copies, until none can be nearer
+        }}
+        if (slot < 0) {{
+            // farther out (or no neighbour listed one): the outer cell's nearest copies, until
+            // none can be nearer
             ivec3 o = gridCoord(p, u_inst{j}OuterLo, u_inst{j}OuterCell, u_inst{j}OuterDims);
             ivec4 c = fetchCell(u_inst{j}Cells, u_inst{j}OuterFirst + o.x
                                 + u_inst{j}OuterDims.x * (o.y + u_inst{j}OuterDims.y * o.z));

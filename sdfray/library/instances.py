@@ -180,10 +180,10 @@ def nearestInstanceShadow(p, data: np.ndarray, cells: np.ndarray, candidates: np
     distance; the penumbra the nearest copy found: an inner cell's list searched past the bound
     (nearest first, until no later copy can be nearer); in an empty inner cell the nearest ball
     of the first copy of each of the 26 neighbours' lists where its bound is the margin (in the
-    shader's loop order, dz, dy, dx: the first of equal balls wins), else of the outer cell's
-    list, its shape evaluated once; an empty cell only where its bound is below limit (one
-    value, or one per point). In the outer grid, where nothing is found, and for smooth sets
-    (k > 0), the penumbra is the step."""
+    shader's loop order, dz, dy, dx: the first of equal balls wins), else (or where none of them
+    lists one) of the outer cell's list, its shape evaluated once; an empty cell only where its
+    bound is below limit (one value, or one per point). In the outer grid, where nothing is
+    found, and for smooth sets (k > 0), the penumbra is the step."""
     box = (lo, hi, dims, h, outer_lo, outer_hi, outer_dims, outer_h, outer_pad, outer_first,
            pad, radius, shape, solid, k)  # fmt: skip
     step = nearestInstance(p, data, cells, candidates, *box)[..., 0]
@@ -252,7 +252,7 @@ def nearestInstanceShadow(p, data: np.ndarray, cells: np.ndarray, candidates: np
             bn = length(qe[ok] - an[:, :3]) - an[:, 3] * radius
             win = bn < ball[ok]
             ball[ok[win]], best[ok[win]] = bn[win], s[win]
-        far = np.flatnonzero(~beside)  # farther out: the outer cell's copies, nearest first
+        far = np.flatnonzero(best < 0)  # farther out, or none beside: the outer cell's list
         if len(far):
             od = np.asarray(outer_dims, np.int64)
             o = gridCoord(qe[far], outer_lo, outer_h, od)

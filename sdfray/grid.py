@@ -75,6 +75,7 @@ OUTER_CELLS = 32  # cells along the outer grid's longest side
 EXACT_LIST = 16  # a cell whose possible nearest copies are this few lists just them
 EXACT_CELLS = 1 << 16  # grids of at most this many cells look for such cells (a k-d tree)
 EXACT = np.float32(1e30)  # the bound of a cell whose list is exact
+EDT_CELLS = 1 << 24  # grids of more cells take the empty cells' distance transform in blocks
 LONG = 2 * TARGET_CANDIDATES  # solid balls: the lists longer than this are pruned
 MAX_ENTRIES = 1 << 26  # list entries: 16384 rows of 4096 texels (a GL texture's height limit)
 MARGINS = (1.5, 1.0, 0.5, 0.25)  # m / h, tried widest first
@@ -326,12 +327,13 @@ def _nearest_first(cell_of, slot, pos, ball, lo, h, dims) -> np.ndarray:
 def _empty_space(listed: np.ndarray) -> np.ndarray:
     """Per cell (flat), a lower bound, in cells, on the distance from its points to any point
     of a cell that lists something: max(0, edt - sqrt 3) with edt the distance between cell
-    centres (Euclidean distance transform). Large grids take it over blocks of 2^3 cells
-    (a block lists something if one of its cells does), in blocks: 8 times less work, a bound
-    about a cell looser."""
+    centres (Euclidean distance transform). Grids beyond EDT_CELLS take it over blocks of 2^3
+    cells (a block lists something if one of its cells does), in blocks: 8 times less work and
+    memory, a bound looser by a few cells (a soft shadow's penumbra reads it far from the
+    copies, so the million-ball sheet's 8M cells take the full one: about 1 s)."""
     if listed.all() or not listed.any():
         return np.zeros(listed.size)
-    f = 2 if listed.size > 1 << 20 else 1
+    f = 2 if listed.size > EDT_CELLS else 1
     shape = listed.shape
     if f > 1:
         padded = np.zeros([-(-d // f) * f for d in shape], bool)

@@ -78,7 +78,8 @@ STRENGTH_GRID = tuple(float(v) for v in np.arange(0.25, 4.01, 0.25))  # the chap
 SHADOWS = (
     ("chapter", "chapter soft k·h/t", "chapter", True),
     ("library", "k·h/t, library march", "library-khtt", True),
-    ("improved", "improved soft (2018)", "library", True),
+    ("improved", "improved soft (2018)", "library-outer", True),
+    ("two-sided", "two-sided improved", "library", True),
     ("hard", "hard", "hard", False),
 )
 #: the AO approximations: (name, label, preset, fitted strength?)
@@ -94,6 +95,8 @@ def shading_for(preset: str) -> sr.Shading:
         return sr.Shading.chapter(**on)
     if preset == "library-khtt":   # the library's march fixes, the chapter's k*h/t formula
         return sr.Shading(**on, improved_shadows=False)
+    if preset == "library-outer":  # the improved shadow's penumbra outside the edge only
+        return sr.Shading(**on, two_sided_shadows=False)
     if preset == "hard":
         return sr.Shading(**{**on, "hard_shadows": True})
     return sr.Shading(**on)
@@ -282,7 +285,10 @@ def table(res: dict) -> str:
     lines.append("| fit | " + " | ".join(
         f"k = {f['a']:.2f} r^-{f['b']:.2f}" for f in res["k_fit"].values()) + " |")
     gain = m["shadow"]["improved"] - m["shadow"]["chapter"]
-    lines += ["", f"Improved soft shadow vs the chapter's, corpus mean: {gain:+.1f} dB. "
+    gain2 = m["shadow"]["two-sided"] - m["shadow"]["chapter"]
+    lines += ["", f"Against the chapter's soft shadow, corpus mean: the improved soft shadow "
+              f"{gain:+.1f} dB, the two-sided improved shadow (the library's default) "
+              f"{gain2:+.1f} dB. "
               f"Machine: {res['machine']}; the references took {res['reference_seconds']:.1f} s "
               f"({res['reference_rays'] / max(res['reference_seconds'], 1e-9) / 1e6:.0f} M "
               f"pixel-samples/s)."]

@@ -124,15 +124,17 @@ def test_samples_are_uniform_and_reproducible():
 
 @pytest.mark.usefixtures("gl")
 def test_the_error_view_is_the_approximation_minus_the_reference():
-    """The shadow-error view on GL equals the NumPy twin's, and over the surface it is
-    errorRamp((shadow view - reference) / error_range) with the reference of u_refSamples."""
+    """The shadow-error view on GL equals the NumPy twin's (to one level in a few values: the
+    two-sided shadow's probes divide a distance's last bits by the light's footprint, which
+    is small near contacts), and over the surface it is errorRamp((shadow view - reference) /
+    error_range) with the reference of u_refSamples."""
     from sdfray.library.views import errorRamp
 
     scene = sphere_on_floor(reference_samples=8)
     for view, layer in (("shadow-error", "shadow"), ("ao-error", "ao")):
-        on_gl = render_scene(scene, 48, 27, view=view)
-        np.testing.assert_array_equal(on_gl, render_scene(scene, 48, 27, view=view,
-                                                          backend="numpy"))
+        on_gl = render_scene(scene, 48, 27, view=view).astype(int)
+        off = np.abs(on_gl - render_scene(scene, 48, 27, view=view, backend="numpy"))
+        assert off.max() <= 1 and (off > 0).mean() < 0.005, (view, off.max(), (off > 0).sum())
         ref = monte_carlo(scene, 48, 27, samples=8, layers=(layer,))
         approx = render_scene(scene, 48, 27, view=layer, dtype="float32")[..., 0]
         expect = quantize(errorRamp((approx - ref[layer]) / F32(0.5)))

@@ -43,7 +43,9 @@ def post_scene(**shading):
     return sr.Scene(
         post | sr.plane(y=0),
         camera=sr.Camera(position=(7.0, 40.0, 0.001), target=(7.0, 0.0, 0.0), fov=24),
-        lights=[sr.DirectionalLight(direction=sun, shadow_k=32)],
+        # a sun small enough for the post to hide all of it 12 units away: its angular radius
+        # 1/k is well under the post's half-width seen from there (0.15 / 12.5)
+        lights=[sr.DirectionalLight(direction=sun, shadow_k=256)],
         fog=sr.Fog(density=0.0),
         shading=sr.Shading(**shading) if "preset" not in shading else shading["preset"],
     )
@@ -288,6 +290,32 @@ def test_improved_shadow_does_not_shadow_a_ray_leaving_a_plane_straight_up():
     assert S.softShadowImproved(g, ro, up, F32(0.02), F32(20.0), F32(16.0))[0] == 1.0
 
 
+def test_two_sided_shadow_matches_a_disc_light_across_a_slab_edge():
+    """A sun of angular radius 0.05 overhead, and a slab (heights 2 to 2.5) whose edge runs along
+    z above x = 0. At floor point x the edge that bounds the sky is the slab's top corner outside
+    (x > 0) and its bottom corner inside: the light's centre lies sigma = atan(x / 2.5) or
+    atan(x / 2) from it, and the visible fraction of the sun's disc is the area beyond a chord,
+    discVisible(sigma / 0.05). The two-sided shadow with k = 1 / 0.05 follows it through the
+    whole penumbra; the one-sided improved shadow ends the penumbra at the edge, where half
+    the sun is still seen."""
+    slab = sr.box((20.0, 0.5, 20.0)).translate(x=-10.0, y=2.25)
+    g = globals_of(sr.Scene(slab | sr.plane(y=0)))
+    xs = np.linspace(-0.3, 0.3, 25)
+    sigma = np.where(xs > 0, np.arctan(xs / 2.5), np.arctan(xs / 2.0))
+    c = np.clip(sigma / 0.05, -1.0, 1.0)
+    truth = 0.5 + (np.arcsin(c) + c * np.sqrt(1.0 - c * c)) / math.pi
+    ro = np.column_stack([xs, np.full(25, 0.002), np.zeros(25)]).astype(F32)
+    up = np.repeat(np.array([[0.0, 1.0, 0.0]], F32), 25, axis=0)
+    two = S.softShadowTwoSided(g, ro, up, F32(0.02), F32(20.0), F32(20.0))
+    one = S.softShadowImproved(g, ro, up, F32(0.02), F32(20.0), F32(20.0))
+    assert np.abs(two - truth).max() < 0.06 and np.abs(two - truth).mean() < 0.015
+    assert two[0] == 0.0 and two[-1] == 1.0
+    assert np.abs(one - truth).max() > 0.4  # the edge itself: 0 for 0.5
+    s = np.linspace(-1.0, 1.0, 4001)
+    exact = 0.5 + (np.arcsin(s) + s * np.sqrt(1.0 - s * s)) / math.pi
+    assert np.abs(S.discVisible(s.astype(F32)) - exact).max() < 1e-6
+
+
 def test_tetrahedral_normals_of_a_sphere_are_radial():
     g = globals_of(sr.Scene(sr.sphere(1.0)))
     rng = np.random.default_rng(3)
@@ -339,11 +367,13 @@ void main() {
     if (u_fn == 5) r.xy = march(a, b);
     if (u_fn == 6) r.x = shadowMaxStep(a.x);
     if (u_fn == 7) r.x = pixelCone(normalize(b));
+    if (u_fn == 8) r.x = softShadowTwoSided(a, b, 0.02, inputs[2 * i].w, inputs[2 * i + 1].w);
+    if (u_fn == 9) r.x = discVisible(a.x);
     outputs[i] = r;
 }
 """
 TWIN_FNS = ("getNormalTetra", "softShadowImproved", "ambientOcclusionCone", "linearToSrgb",
-            "toneMap", "march", "shadowMaxStep", "pixelCone")
+            "toneMap", "march", "shadowMaxStep", "pixelCone", "softShadowTwoSided", "discVisible")
 
 TWIN_SCENE = sr.Scene(
     sr.union(sr.sphere(0.8), sr.box(0.9).translate(x=1.0, y=-0.3), k=0.2) | sr.plane(y=-1),
@@ -405,6 +435,10 @@ def test_every_new_glsl_function_agrees_with_its_twin(gl):
         "shadowMaxStep": (np.abs(a) * F32(5.0), b, lambda: S.shadowMaxStep(g, np.abs(a[:, 0])
                                                                            * F32(5.0)), 1e-7),
         "pixelCone": (a, b, lambda: A.pixelCone(g, b), 1e-4),
+        "softShadowTwoSided": (on_surface * F32(1.01), b,
+                               lambda: S.softShadowTwoSided(g, on_surface * F32(1.01), b, F32(0.02),
+                                                            maxt, F32(8.0)), 1e-4),
+        "discVisible": (a * F32(0.6), b, lambda: S.discVisible(a[:, 0] * F32(0.6)), 1e-6),
     }
     for fn, (x, y, twin, tol) in cases.items():
         data = np.zeros((n, 2, 4), F32)
@@ -427,7 +461,7 @@ def test_every_new_glsl_function_agrees_with_its_twin(gl):
             same = got[:, 1] == want[:, 1]
             assert same.mean() > 0.97, fn
             got, want = got[same], want[same]
-        if fn == "softShadowImproved":  # a near-hit may fall on either side of the hit epsilon
+        if fn.startswith("softShadow"):  # a near-hit may fall on either side of a threshold
             close = np.abs(got - want) <= tol
             assert close.mean() > 0.97, (fn, np.abs(got - want).max())
             continue
@@ -450,7 +484,8 @@ def test_anti_aliased_pictures_agree_between_gl_and_numpy(gl):
 
 def test_the_chapter_preset_is_the_chapters_code():
     ch = sr.Shading.chapter()
-    assert (ch.improved_shadows, ch.tetra_normals, ch.cone_ao, ch.srgb) == (False,) * 4
+    assert (ch.improved_shadows, ch.two_sided_shadows, ch.tetra_normals, ch.cone_ao,
+            ch.srgb) == (False,) * 5  # fmt: skip
     assert (ch.march_relax, ch.shadow_step_growth, ch.shadow_offset, ch.aa) == (1.0, 0.0, 0.0, 1)
     assert (ch.shadow_steps, ch.shadow_min_step, ch.shadow_max_step, ch.ao_samples,
             ch.gamma) == (64, 0.02, 0.1, 5, 2.2)  # fmt: skip

@@ -16,6 +16,7 @@ from sdfray import codegen, program
 from sdfray.library import TWINS, evaluate, quantize, render_reference, uniforms, views
 from sdfray.library import march as M
 from sdfray.library import shading as S
+from sdfray.library.operators import normalize
 from sdfray.scene.scene import Shading
 from sdfray.scene.sdf import OPS
 from sdfray.scene.settings import VIEW_MODES, VIEWS
@@ -174,6 +175,37 @@ def _scalar_improved(g, ro, rd, mint, maxt, k):
     return np.clip(res, 0.0, 1.0)
 
 
+def _scalar_two_sided(g, ro, rd, mint, maxt, k):
+    """softShadowTwoSided written out: the improved closest approach outside, the depth h < 0
+    inside and the probes' max h / r - 1 wherever h < the hit epsilon, on until res < -1,
+    then the disc's visible fraction."""
+    res, t, ph, s = F32(1.0), F32(mint), F32(0.0), F32(0.0)
+    for _ in range(g.u_shadowSteps):
+        h = g.sceneSDF((ro + rd * t)[None])[0, 0]
+        y = (F32((h * h - ph * ph + s * s) / (F32(2.0) * s)) if h > 0.0 and 0.0 < s <= ph
+             else F32(0.0))
+        if y <= 0.0 or y >= min(s, h):
+            y = F32(0.0)
+        d = np.sqrt(F32(h * h - y * y)) if h > 0.0 else h
+        res = min(res, F32(k * d / max(F32(t - y), F32(1e-6))))
+        if h < g.u_shadowHitEps:  # probes across the ray, at the light's footprint t / k
+            q, r = ro + rd * t, F32(t / k)
+            axis = np.array([1.0, 0.0, 0.0] if abs(rd[0]) < 0.9 else [0.0, 1.0, 0.0], F32)
+            u = normalize(np.cross(rd, axis)[None].astype(F32))[0]
+            v = np.cross(rd, u).astype(F32)
+            far = max(g.sceneSDF((q + r * (cu * u + cv * v))[None].astype(F32))[0, 0]
+                      for cu, cv in S.SHADOW_PROBE_DIRS)
+            res = min(res, F32(far / r - F32(1.0)))
+        if res < -1.0:
+            break
+        ph = h
+        s = F32(np.clip(h, g.u_shadowMinStep, _max_step(g, t)))
+        t = F32(t + s)
+        if t > maxt:
+            break
+    return S.discVisible(np.array([res], F32))[0]  # checked against asin on its own
+
+
 def _scalar_hard(g, ro, rd, mint, maxt):
     t = F32(mint)
     for _ in range(g.u_shadowSteps):
@@ -211,7 +243,7 @@ def test_relaxed_march_matches_the_loop_ray_by_ray():
         assert (hit[j, 0], hit[j, 1]) == (t, steps), j
 
 
-@pytest.mark.parametrize("kind", ["soft", "hard", "improved"])
+@pytest.mark.parametrize("kind", ["soft", "hard", "improved", "two-sided"])
 def test_shadow_loops_match_the_loop_ray_by_ray(kind):
     hard = kind == "hard"
     g = _g()
@@ -226,6 +258,10 @@ def test_shadow_loops_match_the_loop_ray_by_ray(kind):
     elif kind == "improved":
         got = S.softShadowImproved(g, ro, rd, g.u_shadowMint, maxt, g.u_lightK[0])
         want = [_scalar_improved(g, ro[j], rd[j], g.u_shadowMint, maxt[j], g.u_lightK[0])
+                for j in range(60)]  # fmt: skip
+    elif kind == "two-sided":
+        got = S.softShadowTwoSided(g, ro, rd, g.u_shadowMint, maxt, g.u_lightK[0])
+        want = [_scalar_two_sided(g, ro[j], rd[j], g.u_shadowMint, maxt[j], g.u_lightK[0])
                 for j in range(60)]  # fmt: skip
     else:
         got = S.softShadow(g, ro, rd, g.u_shadowMint, maxt, g.u_lightK[0])

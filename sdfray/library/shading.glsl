@@ -1,7 +1,7 @@
 // The chapter's six techniques, one function each, with the chapter's names and defaults, and
 // beside them the better techniques the library uses by default (each a toggle; off, or
 // Shading.chapter(), gives the chapter's code): getNormalTetra, softShadowImproved,
-// ambientOcclusionCone, exact sRGB output and tone mapping.
+// softShadowTwoSided, ambientOcclusionCone, exact sRGB output and tone mapping.
 
 // Normals from the SDF gradient: central differences, six taps, eps = 0.001.
 #if UNROLL_NORMALS
@@ -129,6 +129,79 @@ float softShadowImproved(vec3 ro, vec3 rd, float mint, float maxt, float k) {
     return clamp(res, 0.0, 1.0);
 }
 
+// The visible fraction of a disc light whose centre lies s radii outside an occluder's edge
+// (1: all of it, 0: half, -1: none), with the edge taken as straight across the disc: the
+// disc's area beyond a chord, (asin s + s sqrt(1 - s^2)) / pi + 1/2. asin is a polynomial
+// (Abramowitz & Stegun 4.4.46: pi/2 - sqrt(1 - a) * poly(a), error <= 2e-8), not the driver's,
+// whose error (1e-4 on llvmpipe) would change pixels between backends.
+float discVisible(float s) {
+    float a = min(abs(s), 1.0);
+    float poly = -0.0012624911;
+    poly = poly * a + 0.0066700901;
+    poly = poly * a - 0.0170881256;
+    poly = poly * a + 0.0308918810;
+    poly = poly * a - 0.0501743046;
+    poly = poly * a + 0.0889789874;
+    poly = poly * a - 0.2145988016;
+    poly = poly * a + 1.5707963050;
+    float asinA = 1.5707963268 - sqrt(1.0 - a) * poly;
+    float f = 0.5 + (asinA + a * sqrt(1.0 - a * a)) * 0.318309886;
+    return s < 0.0 ? 1.0 - f : f;
+}
+
+// Where a shadow ray is inside an occluder at q: SHADOW_PROBES points around q, across the ray,
+// at the radius r of the light's footprint there (t/k). If the occluder's edge crosses that
+// circle at e from q, the probe beyond it by the most is r - e outside, so -e/r is how far
+// inside the edge q lies in units of the light's radius (below -1: all of it hidden; at least
+// -1 - max h / r where every probe is still inside, a thin plate's shadow as well as a block's).
+// The directions are a table, not cos and sin, whose error is the driver's.
+#define SHADOW_PROBES 8
+const vec2 SHADOW_PROBE_DIRS[SHADOW_PROBES] = vec2[SHADOW_PROBES](
+    vec2(1.0, 0.0), vec2(0.70710678, 0.70710678), vec2(0.0, 1.0), vec2(-0.70710678, 0.70710678),
+    vec2(-1.0, 0.0), vec2(-0.70710678, -0.70710678), vec2(0.0, -1.0), vec2(0.70710678, -0.70710678));
+float shadowProbes(vec3 q, vec3 rd, float r) {
+    vec3 u = normalize(cross(rd, abs(rd.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0)));
+    vec3 v = cross(rd, u);
+    float far = -1e30;
+    for (int j = 0; j < SHADOW_PROBES; j++) {
+        vec2 c = SHADOW_PROBE_DIRS[j];
+        far = max(far, sceneSDF(q + r * (c.x * u + c.y * v)).x);
+    }
+    return far / r - 1.0;
+}
+
+// Two-sided soft shadow: the improved shadow's closest approach, but a hit no longer ends the
+// ray. k*h/t clamped at 0 draws the whole penumbra outside the hard shadow's edge, so a point
+// on that edge reads 0 where half an area light is still seen, and the shadow grows too fast.
+// Here res runs down to -1 (the light's radius inside the edge) and maps to the visible
+// fraction of a disc light (discVisible), so a penumbra straddles the edge, as an area light's
+// does. Inside an occluder the ray marches on at the min step, and two measures say how far
+// inside the edge it is: the depth h < 0 (the negative-distance march iq describes in his
+// soft-shadow article), which is right for thick shapes but never reaches the light's radius in
+// a thin plate, and shadowProbes across the ray, which see how far the light's footprint
+// reaches past the occluder.
+float softShadowTwoSided(vec3 ro, vec3 rd, float mint, float maxt, float k) {
+    float res = 1.0;
+    float ph = 0.0;
+    float s = 0.0;
+    float t = mint;
+    for (int i = 0; i < u_shadowSteps; i++) {
+        vec3 q = ro + rd * t;
+        float h = sceneSDF(q).x;
+        float y = h > 0.0 && s > 0.0 && s <= ph ? (h * h - ph * ph + s * s) / (2.0 * s) : 0.0;
+        if (y <= 0.0 || y >= min(s, h)) y = 0.0;
+        float d = h > 0.0 ? sqrt(h * h - y * y) : h;  // inside: the (negative) depth
+        res = min(res, k * d / max(t - y, 1e-6));
+        if (h < u_shadowHitEps) res = min(res, shadowProbes(q, rd, t / k));
+        if (res < -1.0) break;  // all of the light is hidden
+        ph = h;
+        s = clamp(h, u_shadowMinStep, shadowMaxStep(t));
+        t += s;
+        if (t > maxt) break;
+    }
+    return discVisible(res);
+}
+
 // Hard shadow: the same march, but any hit is full shadow.
 float hardShadow(vec3 ro, vec3 rd, float mint, float maxt) {
     float t = mint;
@@ -227,6 +300,8 @@ float shadowFactor(int i, vec3 p, vec3 n, vec4 light) {
     // start just off the surface: the hit point may lie up to u_hitEps inside it
     vec3 ro = p + n * (u_shadowOffset * u_hitEps);
     if (featureOn(FEATURE_HARD_SHADOWS)) return hardShadow(ro, light.xyz, u_shadowMint, light.w);
+    if (featureOn(FEATURE_IMPROVED_SHADOWS) && featureOn(FEATURE_TWO_SIDED_SHADOWS))
+        return softShadowTwoSided(ro, light.xyz, u_shadowMint, light.w, u_lightK[i]);
     if (featureOn(FEATURE_IMPROVED_SHADOWS))
         return softShadowImproved(ro, light.xyz, u_shadowMint, light.w, u_lightK[i]);
     return softShadow(ro, light.xyz, u_shadowMint, light.w, u_lightK[i]);

@@ -1,7 +1,7 @@
 """NumPy twins of sdfray/library/shading.glsl: the chapter's six techniques, one function each,
 with the chapter's names and defaults (the constants are uniforms: ``g.u_normalEps``, ...), and
-the better techniques beside them (getNormalTetra, softShadowImproved, ambientOcclusionCone,
-linearToSrgb, toneMap).
+the better techniques beside them (getNormalTetra, softShadowImproved, softShadowTwoSided,
+ambientOcclusionCone, linearToSrgb, toneMap).
 
 Vectorized over points: ``p``, ``n``, ``rd`` are (N, 3); scalars per point are (N,).
 A GLSL branch on a uniform (``featureOn``, ``u_lightCount``) is a Python ``if``; the shadow
@@ -28,6 +28,7 @@ from .uniforms import (
     FEATURE_SPECULAR,
     FEATURE_SRGB,
     FEATURE_TETRA_NORMALS,
+    FEATURE_TWO_SIDED_SHADOWS,
     ZERO,
     Globals,
     featureOn,
@@ -168,6 +169,90 @@ def softShadowImproved(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
     return clamp(res, 0.0, 1.0)
 
 
+#: asin(a) = pi/2 - sqrt(1 - a) * poly(a) on [0, 1], error <= 2e-8 (Abramowitz & Stegun 4.4.46),
+#: highest power first, as discVisible evaluates it
+ASIN_POLY = (-0.0012624911, 0.0066700901, -0.0170881256, 0.0308918810, -0.0501743046,
+             0.0889789874, -0.2145988016, 1.5707963050)
+
+
+def discVisible(s) -> np.ndarray:
+    """The visible fraction of a disc light whose centre lies s radii outside an occluder's
+    straight edge (1: all of it, 0: half, -1: none): 1/2 + (asin s + s sqrt(1 - s^2)) / pi,
+    asin by the same polynomial as the GLSL (the same bits on every backend)."""
+    s = _f(s)
+    a = np.minimum(np.abs(s), F32(1.0))
+    poly = np.full_like(a, F32(ASIN_POLY[0]))
+    for c in ASIN_POLY[1:]:
+        poly = poly * a + F32(c)
+    asin_a = F32(1.5707963268) - np.sqrt(F32(1.0) - a) * poly
+    f = F32(0.5) + (asin_a + a * np.sqrt(F32(1.0) - a * a)) * F32(0.318309886)
+    return np.where(s < 0.0, F32(1.0) - f, f).astype(F32)
+
+
+#: shadowProbes' directions around the ray, (u, v) pairs, as the GLSL's table
+_D = 0.70710678
+SHADOW_PROBE_DIRS = np.array([(1.0, 0.0), (_D, _D), (0.0, 1.0), (-_D, _D), (-1.0, 0.0),
+                              (-_D, -_D), (0.0, -1.0), (_D, -_D)], F32)
+
+
+def shadowProbes(g: Globals, q, rd, r) -> np.ndarray:
+    """Where a shadow ray is inside an occluder at q: how far inside the occluder's edge q lies
+    in units of the light's footprint radius r, from the points on the circle of
+    radius r across the ray: max h / r - 1 (below -1: the whole light hidden)."""
+    q, rd, r = _f(q), _f(rd), _f(r)
+    axis = np.where(np.abs(rd[:, :1]) < 0.9, np.array([[1.0, 0.0, 0.0]], F32),
+                    np.array([[0.0, 1.0, 0.0]], F32))
+    u = normalize(np.cross(rd, axis).astype(F32))
+    v = np.cross(rd, u).astype(F32)
+    far = np.full(q.shape[0], F32(-1e30))
+    for cu, cv in SHADOW_PROBE_DIRS:
+        far = np.maximum(far, g.sceneSDF(q + r[:, None] * (cu * u + cv * v))[:, 0])
+    return far / r - F32(1.0)
+
+
+def softShadowTwoSided(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
+    """Two-sided soft shadow: the improved shadow's closest approach, but a hit does not end
+    the ray: res runs down to -1 and maps to the visible fraction of a disc light
+    (discVisible), so the penumbra straddles the hard shadow's edge. Inside an occluder the ray
+    marches on; its depth h < 0 and shadowProbes across the ray measure how far inside."""
+    roT, rdT = _rays(ro), _rays(rd)
+    n = rdT.shape[1]
+    rd_rows = np.ascontiguousarray(np.broadcast_to(_f(rd), (n, 3)))
+    maxt = np.broadcast_to(_f(maxt), (n,))
+    res = np.ones(n, F32)
+    ph = np.zeros(n, F32)
+    s = np.zeros(n, F32)
+    t = np.full(n, F32(mint))
+    active = np.arange(n)
+    for _i in range(g.u_shadowSteps):
+        if active.size == 0:
+            break
+        ta = t[active]
+        q = _along(roT, rdT, active, ta)
+        h = g.sceneSDF(q)[:, 0]
+        pa, sa = ph[active], s[active]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            y = np.where((h > 0.0) & (sa > 0.0) & (sa <= pa),
+                         (h * h - pa * pa + sa * sa) / (F32(2.0) * sa), F32(0.0))
+            y = np.where((y <= 0.0) | (y >= np.minimum(sa, h)), F32(0.0), y)
+            d = np.where(h > 0.0, np.sqrt(h * h - y * y), h)  # inside: the (negative) depth
+        r = np.minimum(res[active], k * d / np.maximum(ta - y, F32(1e-6)))
+        near = np.nonzero(h < g.u_shadowHitEps)[0]
+        if near.size:
+            r[near] = np.minimum(r[near], shadowProbes(g, np.asarray(q)[near],
+                                                       rd_rows[active[near]], ta[near] / k))
+        res[active] = r
+        go = ~(r < -1.0)  # if (res < -1.0) break;
+        active, ta, h = active[go], ta[go], h[go]
+        ph[active] = h
+        sa = clamp(h, g.u_shadowMinStep, shadowMaxStep(g, ta))
+        s[active] = sa
+        ta = ta + sa
+        t[active] = ta
+        active = active[~(ta > maxt[active])]  # if (t > maxt) break;
+    return discVisible(res)
+
+
 def hardShadow(g: Globals, ro, rd, mint, maxt) -> np.ndarray:
     """Hard shadow: the same march, but any hit is full shadow."""
     roT, rdT = _rays(ro), _rays(rd)
@@ -276,6 +361,9 @@ def shadowFactor(g: Globals, i: int, p, n, light) -> np.ndarray:
     ro = p + n * (g.u_shadowOffset * g.u_hitEps)
     if featureOn(g, FEATURE_HARD_SHADOWS):
         return hardShadow(g, ro, light[..., :3], g.u_shadowMint, light[..., 3])
+    if featureOn(g, FEATURE_IMPROVED_SHADOWS) and featureOn(g, FEATURE_TWO_SIDED_SHADOWS):
+        return softShadowTwoSided(g, ro, light[..., :3], g.u_shadowMint, light[..., 3],
+                                  g.u_lightK[i])
     if featureOn(g, FEATURE_IMPROVED_SHADOWS):
         return softShadowImproved(g, ro, light[..., :3], g.u_shadowMint, light[..., 3],
                                   g.u_lightK[i])

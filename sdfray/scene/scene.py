@@ -67,6 +67,11 @@ class Shading:
                                     "uses the previous step's distance to place the closest "
                                     "approach between samples (off: the chapter's k*h/t)",
                                     on="improved shadow", off="chapter shadow")
+    two_sided_shadows: bool = toggle(True, "two-sided penumbra",
+                                     "the improved shadow's penumbra reaches inside the hard "
+                                     "shadow's edge, as an area light's does (off: it ends "
+                                     "there, as the chapter's)", on="two-sided penumbra",
+                                     off="outer penumbra")
     tetra_normals: bool = toggle(True, "tetrahedral normals",
                                  "4 taps on a tetrahedron (off: the chapter's 6 central "
                                  "differences)", on="tetra normals", off="central normals")
@@ -237,9 +242,9 @@ Shading.TOGGLES = tuple(f.name for f, _ in toggles_of(Shading))
 
 #: named sets of shading values: the chapter's code literally, and the library's defaults for
 #: the same fields (what `--preset` and the viewer's preset control apply)
-PRESETS = {"chapter": dict(improved_shadows=False, tetra_normals=False, cone_ao=False,
-                           srgb=False, aa_edges=False, march_relax=1.0, shadow_offset=0.0,
-                           shadow_step_growth=0.0, tone_map=0, aa=1)}
+PRESETS = {"chapter": dict(improved_shadows=False, two_sided_shadows=False, tetra_normals=False,
+                           cone_ao=False, srgb=False, aa_edges=False, march_relax=1.0,
+                           shadow_offset=0.0, shadow_step_growth=0.0, tone_map=0, aa=1)}
 PRESETS["library"] = {name: next(f.default for f in dataclasses.fields(Shading)
                                  if f.name == name) for name in PRESETS["chapter"]}
 

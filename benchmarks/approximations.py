@@ -80,6 +80,7 @@ SHADOWS = (
     ("library", "k·h/t, library march", "library-khtt", True),
     ("improved", "improved soft (2018)", "library-outer", True),
     ("two-sided", "two-sided improved", "library", True),
+    ("sized", "two-sided, k from the light's size", "library-sized", False),
     ("hard", "hard", "hard", False),
 )
 #: the AO approximations: (name, label, preset, fitted strength?)
@@ -95,6 +96,8 @@ def shading_for(preset: str) -> sr.Shading:
         return sr.Shading.chapter(**on)
     if preset == "library-khtt":   # the library's march fixes, the chapter's k*h/t formula
         return sr.Shading(**on, improved_shadows=False)
+    if preset == "library-sized":  # the library's defaults, the light given its radius
+        return sr.Shading(**on)
     if preset == "library-outer":  # the improved shadow's penumbra outside the edge only
         return sr.Shading(**on, two_sided_shadows=False)
     if preset == "hard":
@@ -220,7 +223,8 @@ def measure(size, samples, progress=True) -> dict:
         errors = {}
         for key, _label, preset, fitted in SHADOWS:
             k = fits[key]["k_best"][str(TABLE_RADIUS)] if fitted else None
-            approx = view_values(variant(scene, preset, k), size, "shadow")
+            radius = TABLE_RADIUS if preset == "library-sized" else 0.0
+            approx = view_values(variant(scene, preset, k, radius=radius), size, "shadow")
             rmse = math.sqrt(mse(approx, ref, s["lit"]))
             row["shadow"][key] = {"rmse": rmse, "psnr": psnr(rmse), "k": k}
             errors[f"shadow-{key}"] = np.where(s["lit"], approx - ref, 0.0)
@@ -286,9 +290,11 @@ def table(res: dict) -> str:
         f"k = {f['a']:.2f} r^-{f['b']:.2f}" for f in res["k_fit"].values()) + " |")
     gain = m["shadow"]["improved"] - m["shadow"]["chapter"]
     gain2 = m["shadow"]["two-sided"] - m["shadow"]["chapter"]
+    gain3 = m["shadow"]["sized"] - m["shadow"]["chapter"]
     lines += ["", f"Against the chapter's soft shadow, corpus mean: the improved soft shadow "
               f"{gain:+.1f} dB, the two-sided improved shadow (the library's default) "
-              f"{gain2:+.1f} dB. "
+              f"{gain2:+.1f} dB with the fitted k, {gain3:+.1f} dB with k from the light's size "
+              f"(nothing fitted). "
               f"Machine: {res['machine']}; the references took {res['reference_seconds']:.1f} s "
               f"({res['reference_rays'] / max(res['reference_seconds'], 1e-9) / 1e6:.0f} M "
               f"pixel-samples/s)."]

@@ -316,6 +316,27 @@ def test_two_sided_shadow_matches_a_disc_light_across_a_slab_edge():
     assert np.abs(S.discVisible(s.astype(F32)) - exact).max() < 1e-6
 
 
+def test_a_light_with_a_radius_casts_the_penumbra_of_its_size():
+    """The same slab edge, the sun now given its angular radius (0.05) and no k: shadowFactor
+    takes k = 1 / tan(0.05) from it and matches the disc's visible fraction; a point light of
+    radius r at distance D takes k = sqrt(D^2 - r^2) / r, and radius 0 keeps the light's k."""
+    slab = sr.box((20.0, 0.5, 20.0)).translate(x=-10.0, y=2.25)
+    scene = sr.Scene(slab | sr.plane(y=0), lights=[
+        sr.DirectionalLight(direction=(0, -1, 0), radius=0.05),
+        sr.PointLight(position=(0, 5, 0), radius=0.4), sr.PointLight(position=(0, 5, 0))])
+    g = globals_of(scene)
+    xs = np.linspace(-0.3, 0.3, 25)
+    sigma = np.where(xs > 0, np.arctan(xs / 2.5), np.arctan(xs / 2.0))
+    c = np.clip(sigma / math.atan(0.05), -1.0, 1.0)
+    truth = 0.5 + (np.arcsin(c) + c * np.sqrt(1.0 - c * c)) / math.pi
+    p = np.column_stack([xs, np.zeros(25), np.zeros(25)]).astype(F32)
+    n = np.repeat(np.array([[0.0, 1.0, 0.0]], F32), 25, axis=0)
+    got = S.shadowFactor(g, 0, p, n, S.lightDirection(g, 0, p))
+    assert np.abs(got - truth).max() < 0.06
+    assert S.lightK(g, 1, np.array([5.0], F32))[0] == pytest.approx(math.sqrt(25 - 0.16) / 0.4)
+    assert S.lightK(g, 2, np.array([5.0], F32))[0] == g.u_lightK[2] == 8.0
+
+
 def test_tetrahedral_normals_of_a_sphere_are_radial():
     g = globals_of(sr.Scene(sr.sphere(1.0)))
     rng = np.random.default_rng(3)

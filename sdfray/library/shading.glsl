@@ -295,13 +295,23 @@ vec4 lightDirection(int i, vec3 p) {
     return vec4(-normalize(L.xyz), u_shadowMaxDist);
 }
 
+// The two-sided shadow's k for light i seen from `dist` away. A light with a radius casts the
+// penumbra of its size: k = 1 / tan(its angular radius), which maps res = -1..1 onto the
+// light's disc (a directional light's radius is that angle). Radius 0 keeps the light's k.
+float lightK(int i, float dist) {
+    float r = u_lightRadius[i];
+    if (r <= 0.0) return u_lightK[i];
+    if (u_lightPos[i].w > 0.5) return max(sqrt(max(dist * dist - r * r, 0.0)) / r, 1e-3);
+    return 1.0 / tan(r);
+}
+
 float shadowFactor(int i, vec3 p, vec3 n, vec4 light) {
     if (!featureOn(FEATURE_SHADOWS)) return 1.0;
     // start just off the surface: the hit point may lie up to u_hitEps inside it
     vec3 ro = p + n * (u_shadowOffset * u_hitEps);
     if (featureOn(FEATURE_HARD_SHADOWS)) return hardShadow(ro, light.xyz, u_shadowMint, light.w);
     if (featureOn(FEATURE_IMPROVED_SHADOWS) && featureOn(FEATURE_TWO_SIDED_SHADOWS))
-        return softShadowTwoSided(ro, light.xyz, u_shadowMint, light.w, u_lightK[i]);
+        return softShadowTwoSided(ro, light.xyz, u_shadowMint, light.w, lightK(i, light.w));
     if (featureOn(FEATURE_IMPROVED_SHADOWS))
         return softShadowImproved(ro, light.xyz, u_shadowMint, light.w, u_lightK[i]);
     return softShadow(ro, light.xyz, u_shadowMint, light.w, u_lightK[i]);

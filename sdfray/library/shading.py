@@ -219,6 +219,7 @@ def softShadowTwoSided(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
     n = rdT.shape[1]
     rd_rows = np.ascontiguousarray(np.broadcast_to(_f(rd), (n, 3)))
     maxt = np.broadcast_to(_f(maxt), (n,))
+    k = np.broadcast_to(_f(k), (n,))  # one per ray (lightK) or one for all
     res = np.ones(n, F32)
     ph = np.zeros(n, F32)
     s = np.zeros(n, F32)
@@ -236,11 +237,12 @@ def softShadowTwoSided(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
                          (h * h - pa * pa + sa * sa) / (F32(2.0) * sa), F32(0.0))
             y = np.where((y <= 0.0) | (y >= np.minimum(sa, h)), F32(0.0), y)
             d = np.where(h > 0.0, np.sqrt(h * h - y * y), h)  # inside: the (negative) depth
-        r = np.minimum(res[active], k * d / np.maximum(ta - y, F32(1e-6)))
+        ka = k[active]
+        r = np.minimum(res[active], ka * d / np.maximum(ta - y, F32(1e-6)))
         near = np.nonzero(h < g.u_shadowHitEps)[0]
         if near.size:
             r[near] = np.minimum(r[near], shadowProbes(g, np.asarray(q)[near],
-                                                       rd_rows[active[near]], ta[near] / k))
+                                                       rd_rows[active[near]], ta[near] / ka[near]))
         res[active] = r
         go = ~(r < -1.0)  # if (res < -1.0) break;
         active, ta, h = active[go], ta[go], h[go]
@@ -353,6 +355,18 @@ def lightDirection(g: Globals, i: int, p) -> np.ndarray:
     return np.broadcast_to(d, p.shape[:-1] + (4,))
 
 
+def lightK(g: Globals, i: int, dist) -> np.ndarray:
+    """The two-sided shadow's k for light i seen from `dist` away: 1 / tan(the light's angular
+    radius) for a light with a radius (the penumbra of its size), else the light's k."""
+    dist = _f(dist)
+    r = g.u_lightRadius[i]
+    if r <= 0.0:
+        return np.broadcast_to(F32(g.u_lightK[i]), dist.shape)
+    if g.u_lightPos[i][3] > 0.5:
+        return np.maximum(np.sqrt(np.maximum(dist * dist - r * r, F32(0.0))) / r, F32(1e-3))
+    return np.broadcast_to(F32(1.0) / np.tan(F32(r)), dist.shape)
+
+
 def shadowFactor(g: Globals, i: int, p, n, light) -> np.ndarray:
     p, n = _f(p), _f(n)
     if not featureOn(g, FEATURE_SHADOWS):
@@ -363,7 +377,7 @@ def shadowFactor(g: Globals, i: int, p, n, light) -> np.ndarray:
         return hardShadow(g, ro, light[..., :3], g.u_shadowMint, light[..., 3])
     if featureOn(g, FEATURE_IMPROVED_SHADOWS) and featureOn(g, FEATURE_TWO_SIDED_SHADOWS):
         return softShadowTwoSided(g, ro, light[..., :3], g.u_shadowMint, light[..., 3],
-                                  g.u_lightK[i])
+                                  lightK(g, i, light[..., 3]))
     if featureOn(g, FEATURE_IMPROVED_SHADOWS):
         return softShadowImproved(g, ro, light[..., :3], g.u_shadowMint, light[..., 3],
                                   g.u_lightK[i])

@@ -1,7 +1,7 @@
 """Lights: up to four, point or directional, each with its own colour, intensity, shadow k and
 size (``radius``: 0 is the chapter's point light; the Monte Carlo reference, sdfray/render/
-reference.py, treats a larger one as a sphere of light and measures the approximations
-against it)."""
+montecarlo.py, treats a larger one as a sphere of light and measures the approximations
+against it, and the two-sided soft shadow takes its k from it)."""
 
 from __future__ import annotations
 
@@ -41,8 +41,9 @@ class PointLight:
     intensity: float = 1.0
     shadow_k: float | None = None  # soft shadow k; None = shading.shadow_k
     radius: float = setting(0.0, "u_lightRadius", "radius", section="lights", hi=2.0,
-                            help="a sphere of light this large (0: a point); only the Monte "
-                                 "Carlo reference and the error views see it")
+                            help="a sphere of light this large (0: a point): the two-sided "
+                                 "soft shadow takes k from it (the penumbra of its size), as "
+                                 "the Monte Carlo reference does")
 
     kind = "point"
 
@@ -59,8 +60,8 @@ class DirectionalLight:
     shadow_k: float | None = None
     radius: float = setting(0.0, "u_lightRadius", "angular radius", section="lights", hi=0.5,
                             help="the light's disc seen from the scene, in radians (the sun: "
-                                 "0.0047; 0: a point); only the Monte Carlo reference and the "
-                                 "error views see it")
+                                 "0.0047; 0: a point): the two-sided soft shadow takes k from "
+                                 "it, as the Monte Carlo reference does")
 
     kind = "directional"
 

@@ -35,6 +35,7 @@ from ..scene.settings import (
     VIEWS,
     feature_bits,
     glsl_type,
+    settings_of,
     toggles_of,
     view_key,
 )
@@ -191,6 +192,7 @@ def _one_light(i: int, light) -> list[dict]:
         where = _range(f"{p}.direction", "direction", list(light.direction), -1.0, 1.0,
                        f"u_lightPos[{i}].xyz", pos_bind, kind="vec3", group=group,
                        help="the way the light travels")
+    size = next(st for f, st in settings_of(light) if f.name == "radius")
     colour_bind = [{"op": "product", "u": "u_lightColor", "i": i,
                     "paths": [f"{p}.color", f"{p}.intensity"]}]
     return [
@@ -203,6 +205,8 @@ def _one_light(i: int, light) -> list[dict]:
         _range(f"{p}.shadow_k", "shadow k", light.shadow_k, 1.0, 64.0, f"u_lightK[{i}]",
                [_light_k_bind(i)], nullable=True, fallback="shading.shadow_k", group=group,
                help="res = min(res, k*h/t): small k = soft penumbra, large k = sharp edge"),
+        _range(f"{p}.radius", size.label, light.radius, size.lo, size.hi,
+               f"u_lightRadius[{i}]", [_set("u_lightRadius", i)], group=group, help=size.help),
     ]
 
 

@@ -216,12 +216,13 @@ def instance_search(j: int, solid: bool, smooth: bool = False) -> str:
 #: soft shadows: vec2(step, penumbra). The step is sceneInstances<j>'s distance (the same
 #: lower bound: the nearest listed copy or the cell's bound); the penumbra is the nearest copy
 #: found, an upper bound of the true distance, where the bound alone reads far too low (k*h/t
-#: takes it for a near miss). In the inner grid a cell's list is searched past the bound; an
-#: empty cell beside cells that list copies (its bound is the margin) reads the first copy of
-#: each neighbour's list (the nearest its centre), and one farther out (or whose neighbours
-#: gave none) the outer grid's cell's copies (its 16 nearest): only where its bound is below
-#: the caller's limit, the distance from which on a sample cannot darken the shadow (the empty
-#: cells' search is what costs). In the outer grid, and where nothing is found, it is the step.
+#: takes it for a near miss). In the inner grid a cell's list is searched past the bound. An
+#: empty cell (only where its bound is below the caller's limit, the distance from which on a
+#: sample cannot darken the shadow: the empty cells' search is what costs) beside cells that
+#: list copies (its bound is the margin) reads the first copy of each list (the nearest its
+#: centre) of the 2 x 2 x 2 cells nearest p; farther out, or where they list none, the
+#: penumbra is an estimate, the middle of the distances the bound allows. In the outer grid it
+#: is the step (there the bound, of the distance to the copies' box, is close).
 INSTANCE_SHADOW_SEARCH = """\
 vec2 sceneInstancesShadow{j}(vec3 p, float limit) {{
     // the step as sceneInstances{j}(p).x, and the nearest copy found for the penumbra; an
@@ -260,47 +261,22 @@ vec2 sceneInstancesShadow{j}(vec3 p, float limit) {{
         if (key - sep > found + tol + 1e-5 * (abs(key) + abs(found))) break;
         float ball = length(p - a.xyz) - reach;
 {candidate}    }}
-    if (cell.y == 0 && first == 0 && bound < limit) {{  // empty: the nearest of a few copies
+    float step = min(found, bound);  // sceneInstances{j}(p).x
+    if (cell.y == 0 && first == 0 && bound < limit) {{  // an empty inner cell
         float ball = 1e30;
         vec4 a = vec4(0.0);
         int slot = -1;
         if (intBitsToFloat(cell.z) <= u_inst{j}Margin) {{
-            // beside listing cells: the first copy of each neighbour's list
-            for (int dz = -1; dz <= 1; dz++) {{
-                for (int dy = -1; dy <= 1; dy++) {{
-                    for (int dx = -1; dx <= 1; dx++) {{
-                        ivec3 n = g + ivec3(dx, dy, dz);
-                        if (any(lessThan(n, ivec3(0))) || any(greaterThanEqual(n, dims))) continue;
-                        ivec4 c = fetchCell(u_inst{j}Cells, n.x + dims.x * (n.y + dims.y * n.z));
-                        if (c.y == 0) continue;
-                        int s = fetchCandidate(u_inst{j}List, c.x);
-                        vec4 an = fetchTexel(u_inst{j}Data, 2 * s);
-                        float bn = length(p - an.xyz) - an.w * u_inst{j}Radius;
-                        if (bn < ball) {{
-                            ball = bn;
-                            a = an;
-                            slot = s;
-                        }}
-                    }}
-                }}
-            }}
-        }}
-        if (slot < 0) {{
-            // farther out (or no neighbour listed one): the outer cell's nearest copies, until
-            // none can be nearer
-            ivec3 o = gridCoord(p, u_inst{j}OuterLo, u_inst{j}OuterCell, u_inst{j}OuterDims);
-            ivec4 c = fetchCell(u_inst{j}Cells, u_inst{j}OuterFirst + o.x
-                                + u_inst{j}OuterDims.x * (o.y + u_inst{j}OuterDims.y * o.z));
-            vec3 xo = u_inst{j}OuterLo + (vec3(o) + 0.5) * u_inst{j}OuterCell;
-            float so = length(p - xo);
-            float to = 1e-5 * (abs(xo.x) + abs(xo.y) + abs(xo.z) + u_inst{j}OuterCell);
-            for (int e = c.x; e < c.x + c.y; e++) {{
-                int s = fetchCandidate(u_inst{j}List, e);
+            // beside listing cells: the first copy of each list of the 2 x 2 x 2 cells nearest p
+            ivec3 dir = ivec3(greaterThanEqual(p, x)) * 2 - 1;
+            for (int i = 1; i < 8; i++) {{
+                ivec3 n = g + dir * ivec3(i & 1, (i >> 1) & 1, i >> 2);
+                if (any(lessThan(n, ivec3(0))) || any(greaterThanEqual(n, dims))) continue;
+                ivec4 c = fetchCell(u_inst{j}Cells, n.x + dims.x * (n.y + dims.y * n.z));
+                if (c.y == 0) continue;
+                int s = fetchCandidate(u_inst{j}List, c.x);
                 vec4 an = fetchTexel(u_inst{j}Data, 2 * s);
-                float reach = an.w * u_inst{j}Radius;
-                float key = length(xo - an.xyz) - reach;
-                if (key - so > ball + to + 1e-5 * (abs(key) + abs(ball))) break;
-                float bn = length(p - an.xyz) - reach;
+                float bn = length(p - an.xyz) - an.w * u_inst{j}Radius;
                 if (bn < ball) {{
                     ball = bn;
                     a = an;
@@ -308,8 +284,10 @@ vec2 sceneInstancesShadow{j}(vec3 p, float limit) {{
                 }}
             }}
         }}
+        // farther out, or none found: an empty cell's bound lags the distance by up to about
+        // 2 sqrt(3) h plus the margin (sdfray/grid.py): the middle of that
+        found = bound + 1.7320508 * h;
 {neighbour}    }}
-    float step = min(found, bound);
     return vec2(step, found < 1e29 ? max(found, step) : step);
 }}
 """
@@ -332,7 +310,7 @@ INSTANCE_SHADOW_NEIGHBOUR_SHAPE = """\
         }}
 """
 INSTANCE_SHADOW_NEIGHBOUR_BALL = """\
-        found = ball;
+        if (slot >= 0) found = ball;
 """
 #: smooth sets: the penumbra is the step (the fold of copies not searched is not known)
 INSTANCE_SHADOW_SMOOTH = """\

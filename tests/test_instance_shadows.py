@@ -7,6 +7,7 @@ particle heap's shadows match the exact distances' while every step stays a lowe
 
 from __future__ import annotations
 
+import re
 import runpy
 from functools import cache
 from pathlib import Path
@@ -27,9 +28,9 @@ from sdfray.library.shading import _along, _rays, clamp, shadowMaxStep
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 SIZE = (1280, 720)
 F32 = np.float32
-#: the closest approach between two samples can read less than k*h/t: the improved shadows
-#: look for a copy wherever the step is below LIMIT times the distance k*h/t needs to darken
-LIMIT = 2.0
+#: the improved shadows look for a copy wherever the step is below LIMIT times the distance
+#: k*h/t needs to darken (the closest approach between two samples can read a little less)
+LIMIT = 1.0
 
 
 @cache
@@ -174,9 +175,8 @@ def test_the_heaps_soft_shadows_read_true_distances(loop, k):
 
 def test_the_shadow_step_is_scene_sdfs_lower_bound_near_the_heap():
     """At points around the balls (in them, in the gaps, out in the open next to them) the
-    step is sceneSDF's distance, bitwise, so no step passes a surface; the penumbra is never
-    below the step, never below the true distance where it found a copy, and nearer the true
-    distance on average."""
+    step is sceneSDF's distance, bitwise, and below the true distance, so no step passes a
+    surface; the penumbra is never below the step and nearer the true distance."""
     scene, compiled, centres, radius = particles()
     g = evaluate.scene_globals(scene, compiled, width=64, height=36)
     rng = np.random.default_rng(3)
@@ -189,11 +189,30 @@ def test_the_shadow_step_is_scene_sdfs_lower_bound_near_the_heap():
     true = nearest_ball(centres, radius)(q)[:, 0]
     assert (inst[:, 0] <= true + 1e-5).all(), (inst[:, 0] - true).max()
     assert (inst[:, 1] >= inst[:, 0]).all() and (pair[:, 1] >= pair[:, 0]).all()
-    found = inst[:, 1] > inst[:, 0]
-    assert found.mean() > 0.2  # many points read a copy beyond the bound
-    assert (inst[found, 1] >= true[found] - 1e-5).all()
-    off = true > 0.05  # off the surfaces, where the bound is read
-    assert np.abs(inst[off, 1] - true[off]).mean() < 0.5 * np.abs(inst[off, 0] - true[off]).mean()
+    assert_penumbra(s.grid, q, inst, true)
+
+
+def listed(grid, q) -> np.ndarray:
+    """Whether each point lies in a cell of the inner grid that lists copies."""
+    c = np.floor((q - grid.lo) / grid.cell).astype(np.int64)
+    inner = ((c >= 0) & (c < np.asarray(grid.dims))).all(axis=1)
+    nx, ny, _ = grid.dims
+    flat = np.where(inner, c[:, 0] + nx * (c[:, 1] + ny * c[:, 2]), 0)
+    return inner & (grid.count[flat] > 0)
+
+
+def assert_penumbra(grid, q, pair, true, atol=1e-5):
+    """In a cell that lists copies the penumbra is one's distance (never below the true one);
+    off the surfaces, where the bound is read, it is nearer the truth than the step, in empty
+    cells too (where it is an estimate)."""
+    full = listed(grid, q)
+    assert (pair[full, 1] >= true[full] - atol).all()
+    off = true > 0.05
+    assert (pair[off, 1] > pair[off, 0]).mean() > 0.2  # many read more than the bound
+    err_step, err_pen = np.abs(pair[:, 0] - true), np.abs(pair[:, 1] - true)
+    assert err_pen[off].mean() < 0.5 * err_step[off].mean()
+    empty = off & ~full
+    assert empty.sum() > 100 and err_pen[empty].mean() < 0.5 * err_step[empty].mean()
 
 
 def tori(n=60, seed=4, spread=2.0):
@@ -206,8 +225,8 @@ def tori(n=60, seed=4, spread=2.0):
 
 def test_a_shape_sets_penumbra_is_a_copys_distance_and_its_step_a_lower_bound():
     """Copies of a turned torus (not their balls), enough for margin lists: the step is the
-    set's distance, a lower bound of the inline union's; the penumbra, where it found a copy,
-    that copy's distance, so never below the union's."""
+    set's distance, a lower bound of the inline union's; the penumbra a copy's distance where
+    the cell lists copies, and nearer the union's than the step."""
     pos, rot = tori(3000, spread=6.0)
     shape = sr.torus(0.5, 0.12)
     tree = sr.instances(shape, pos, rotations=rot, scales=0.15, inline=False)
@@ -222,11 +241,8 @@ def test_a_shape_sets_penumbra_is_a_copys_distance_and_its_step_a_lower_bound():
     inst = I._shadow_set(s, g, evaluate)(q)
     true = sr.Scene(inline).distance(q).astype(np.float64)
     assert (inst[:, 0] <= true + 1e-4).all(), (inst[:, 0] - true).max()
-    found = inst[:, 1] > inst[:, 0]
-    assert found.mean() > 0.1
-    assert (inst[found, 1] >= true[found] - 1e-4).all()
-    off = true > 0.05
-    assert np.abs(inst[off, 1] - true[off]).mean() < 0.5 * np.abs(inst[off, 0] - true[off]).mean()
+    assert (inst[:, 1] >= inst[:, 0]).all()
+    assert_penumbra(s.grid, q, inst, true, atol=1e-4)
     pair = I.shadow_scene(compiled.program, g)(q)
     np.testing.assert_array_equal(pair[:, 0], g.sceneSDF(q)[:, 0])
 
@@ -268,27 +284,25 @@ def test_steps_reading_a_set_are_written_twice_and_the_rest_once():
 
 
 def wired(text: str) -> str:
-    """shading.glsl with the soft shadows reading sceneShadowSDF: the wiring the shadow loops
-    get (the penumbra h = .y; the step and the hit test .x; the limit as in the loops above)."""
-    def swap(src, old, new, start):
-        i = src.index(start)
-        j = src.index(old, i)
-        return src[:j] + new + src[j + len(old):]
-
-    read = "float h = sceneSDF(ro + rd * t).x;"
-    pair = "vec2 hp = sceneShadowSDF(ro + rd * t, {});\n        float h = hp.y;"
-    near = f"{LIMIT} * max(res, 0.0) * t / k"
-    out = swap(text, read, pair.format("res * t / k"), "float softShadow(")
-    out = swap(out, "t += clamp(h,", "t += clamp(hp.x,", "float softShadow(")
-    out = swap(out, "if (h < u_shadowHitEps ||", "if (hp.x < u_shadowHitEps ||",
-               "float softShadow(")
-    out = swap(out, read, pair.format(near), "float softShadowImproved(")
-    out = swap(out, "if (h < u_shadowHitEps) return 0.0;", "if (hp.x < u_shadowHitEps) return 0.0;",
-               "float softShadowImproved(")
-    out = swap(out, "s = clamp(h,", "s = clamp(hp.x,", "float softShadowImproved(")
-    if "float softShadowTwoSided(" in out:  # the two-sided penumbra: no hit test
-        out = swap(out, read, pair.format(near), "float softShadowTwoSided(")
-        out = swap(out, "s = clamp(h,", "s = clamp(hp.x,", "float softShadowTwoSided(")
+    """shading.glsl with the soft shadows reading sceneShadowSDF, as the loops above do: in
+    each, `float h = sceneSDF(q).x;` becomes `vec2 hp = sceneShadowSDF(q, limit); float h =
+    hp.y;` (the penumbra), and the step (clamp(h, ...)) and the hit test (h < u_shadowHitEps)
+    read hp.x."""
+    limits = {"softShadow": "res * t / k", "softShadowImproved": f"{LIMIT} * res * t / k",
+              "softShadowTwoSided": f"{LIMIT} * max(res, 0.0) * t / k"}
+    out = text
+    for fn, limit in limits.items():
+        if f"float {fn}(" not in out:
+            continue
+        i = out.index(f"float {fn}(")
+        j = out.index("\n}\n", i)
+        body, n = re.subn(r"float h = sceneSDF\((.*?)\)\.x;",
+                          lambda m, limit=limit: f"vec2 hp = sceneShadowSDF({m.group(1)}, {limit});"
+                          "\n        float h = hp.y;", out[i:j])  # fmt: skip
+        assert n == 1, fn
+        body = body.replace("clamp(h, u_shadowMinStep", "clamp(hp.x, u_shadowMinStep")
+        body = body.replace("h < u_shadowHitEps", "hp.x < u_shadowHitEps")
+        out = out[:i] + body + out[j:]
     return out
 
 
@@ -318,7 +332,7 @@ def test_the_wired_shadows_compile_as_glsl_430_and_es_300(tmp_path, wired_librar
     smooth = sr.spheres(pos - 5.0, 0.2, k=0.1, inline=False)
     tree = sr.union(shapes - sr.sphere(1.0), balls, k=0.2) | smooth | sr.plane(y=-3)
     source = codegen.compose(codegen.compile_sdf(tree), entry)
-    assert source.count("sceneShadowSDF(ro + rd * t, ") == source.count("float softShadow")
+    assert source.count("vec2 hp = sceneShadowSDF(") == source.count("float softShadow")
     path = tmp_path / f"shadows.{stage}"
     path.write_text(source)
     glslang_check(path)

@@ -178,12 +178,11 @@ def nearestInstanceShadow(p, data: np.ndarray, cells: np.ndarray, candidates: np
     """vec2(step, penumbra) at points p (..., 3): the twin of the generated
     sceneInstancesShadow<j> (codegen.INSTANCE_SHADOW_SEARCH). The step is nearestInstance's
     distance; the penumbra the nearest copy found: an inner cell's list searched past the bound
-    (nearest first, until no later copy can be nearer); in an empty inner cell the nearest ball
-    of the first copy of each of the 26 neighbours' lists where its bound is the margin (in the
-    shader's loop order, dz, dy, dx: the first of equal balls wins), else (or where none of them
-    lists one) of the outer cell's list, its shape evaluated once; an empty cell only where its
-    bound is below limit (one value, or one per point). In the outer grid, where nothing is
-    found, and for smooth sets (k > 0), the penumbra is the step."""
+    (nearest first, until no later copy can be nearer); in an empty inner cell, where its bound
+    is below limit (one value, or one per point), the copy of the nearest ball among the first
+    of each list of the 2 x 2 x 2 cells nearest p where its bound is the margin, else (or where
+    they list none) the estimate bound + sqrt(3) h. In the outer grid and for smooth sets
+    (k > 0) the penumbra is the step."""
     box = (lo, hi, dims, h, outer_lo, outer_hi, outer_dims, outer_h, outer_pad, outer_first,
            pad, radius, shape, solid, k)  # fmt: skip
     step = nearestInstance(p, data, cells, candidates, *box)[..., 0]
@@ -231,19 +230,19 @@ def nearestInstanceShadow(p, data: np.ndarray, cells: np.ndarray, candidates: np
             b = fetchTexel(data, 2 * slot + 1)
             ball = np.maximum(shape(instanceLocal(a, b, q[live]))[:, 0] * a[:, 3], ball)
         found[live] = np.minimum(found[live], ball)
-    # an empty inner cell: the nearest ball of a few copies, then its copy's distance
-    bound = cell[:, 2].astype(np.int32).view(F32)
-    limit = np.broadcast_to(_f(limit), step.shape).reshape(-1)[inside]
-    # the shader's bound where nothing is listed (found stays 1e30): the step
+    # an empty inner cell: beside listing cells the nearest ball of the first copy of each list
+    # of the 2 x 2 x 2 cells nearest p (in the shader's order; the first of equal balls wins),
+    # then its copy's distance; else the estimate bound + sqrt(3) h
     empty = np.flatnonzero((cell[:, 1] == 0) & at_inner & (step_flat[inside] < limit))
     if len(empty):
         ge, qe = g[empty], q[empty]
         ball = np.full(len(empty), F32(1e30), F32)
         best = np.full(len(empty), -1, np.int64)
-        beside = bound[empty] <= F32(margin)
+        beside = cell[empty, 2].astype(np.int32).view(F32) <= F32(margin)
+        sign = np.where(qe >= x[empty], 1, -1)
         top = np.asarray(dims, np.int64)
-        for dz, dy, dx in np.ndindex(3, 3, 3):  # beside listing cells: each neighbour's first
-            nb = ge + np.array([dx - 1, dy - 1, dz - 1])
+        for i in range(1, 8):
+            nb = ge + sign * np.array([i & 1, (i >> 1) & 1, i >> 2])
             ok = np.flatnonzero(beside & ((nb >= 0) & (nb < top)).all(axis=1))
             c = fetchCell(cells, nb[ok, 0] + top[0] * (nb[ok, 1] + top[1] * nb[ok, 2]))
             ok, c = ok[c[:, 1] > 0], c[c[:, 1] > 0]
@@ -252,36 +251,13 @@ def nearestInstanceShadow(p, data: np.ndarray, cells: np.ndarray, candidates: np
             bn = length(qe[ok] - an[:, :3]) - an[:, 3] * radius
             win = bn < ball[ok]
             ball[ok[win]], best[ok[win]] = bn[win], s[win]
-        far = np.flatnonzero(best < 0)  # farther out, or none beside: the outer cell's list
-        if len(far):
-            od = np.asarray(outer_dims, np.int64)
-            o = gridCoord(qe[far], outer_lo, outer_h, od)
-            c = fetchCell(cells, int(outer_first) + o[:, 0] + od[0] * (o[:, 1] + od[1] * o[:, 2]))
-            xo = _f(outer_lo) + (o.astype(F32) + F32(0.5)) * F32(outer_h)
-            so = length(qe[far] - xo)
-            to = F32(1e-5) * (np.abs(xo).sum(axis=1, dtype=F32) + F32(outer_h))
-            going = np.ones(len(far), bool)
-            for n in range(int(c[:, 1].max(initial=0))):
-                live = np.flatnonzero(going & (n < c[:, 1]))
-                if len(live) == 0:
-                    break
-                s = fetchCandidate(candidates, c[live, 0] + n).astype(np.int64)
-                an = fetchTexel(data, 2 * s)
-                reach = an[:, 3] * radius
-                key = length(xo[live] - an[:, :3]) - reach
-                bl = ball[far[live]]
-                stop = key - so[live] > bl + to[live] + F32(1e-5) * (np.abs(key) + np.abs(bl))
-                going[live[stop]] = False
-                live, s, an, reach = live[~stop], s[~stop], an[~stop], reach[~stop]
-                bn = length(qe[far[live]] - an[:, :3]) - reach
-                win = bn < ball[far[live]]
-                ball[far[live[win]]], best[far[live[win]]] = bn[win], s[win]
         got = np.flatnonzero(best >= 0)
         if not solid and len(got):
             a, b = fetchTexel(data, 2 * best[got]), fetchTexel(data, 2 * best[got] + 1)
             d = shape(instanceLocal(a, b, qe[got]))[:, 0] * a[:, 3]
             ball[got] = np.maximum(d, ball[got])
-        found[empty] = ball
+        est = step_flat[inside][empty] + F32(1.7320508) * F32(h)
+        found[empty] = np.where(best >= 0, ball, est)
     pen = step_flat.copy()
     s_in = step_flat[inside]
     pen[inside] = np.where(found < F32(1e29), np.maximum(found, s_in), s_in)

@@ -215,8 +215,9 @@ def instance_search(j: int, solid: bool, smooth: bool = False) -> str:
 
 #: soft shadows: vec2(step, penumbra). The step is sceneInstances<j>'s distance (the same
 #: lower bound: the nearest listed copy or the cell's bound); the penumbra is the nearest copy
-#: found, an upper bound of the true distance, where the bound alone reads far too low (k*h/t
-#: takes it for a near miss). In the inner grid a cell's list is searched past the bound. An
+#: found (an upper bound of the true distance) or an estimate, where the bound alone reads far
+#: too low (k*h/t takes it for a near miss). In the inner grid a cell's list is searched past
+#: the bound. An
 #: empty cell (only where its bound is below the caller's limit, the distance from which on a
 #: sample cannot darken the shadow: the empty cells' search is what costs) beside cells that
 #: list copies (its bound is the margin) reads the first copy of each list (the nearest its

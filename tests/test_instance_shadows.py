@@ -1,9 +1,10 @@
-"""Soft shadows near instance sets: sceneShadowSDF(p) = vec2(step, penumbra). The step is
-sceneSDF's distance (a lower bound: the grid cell's bound where no listed copy is nearer), the
-penumbra the nearest copy found (sdfray/codegen.py, INSTANCE_SHADOW_SEARCH), close to the true
-distance where the bound reads far below it. The shadow loops here are the library's with the
-step read from .x and the penumbra from .y, as shading.glsl's are to be wired; with them the
-particle heap's shadows match the exact distances' while every step stays a lower bound."""
+"""Soft shadows near instance sets: sceneShadowSDF(p, limit) = vec2(step, penumbra). The step
+is sceneSDF's distance (a lower bound: the grid cell's bound where no listed copy is nearer),
+the penumbra the nearest copy found or, in empty cells far from the lists, an estimate
+(sdfray/codegen.py, INSTANCE_SHADOW_SEARCH): close to the true distance where the bound reads
+far below it. The shadow loops here are the library's with the step read from .x and the
+penumbra from .y, as shading's are to be wired; with them the particle heap's shadows match the
+exact distances' while every step stays a lower bound."""
 
 from __future__ import annotations
 

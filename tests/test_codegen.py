@@ -54,6 +54,12 @@ vec2 sceneSDF(vec3 p) {
     return d7;
 }
 
+// soft shadows: vec2(step, penumbra); the step is sceneSDF's distance, a lower bound; where
+// the step is at least limit the penumbra may be the step
+vec2 sceneShadowSDF(vec3 p, float limit) {
+    return vec2(sceneSDF(p).x);
+}
+
 Surface sceneMaterial(vec3 p) {
     Surface d1 = surfaceOf(sdSphere(p, prm_radius), 1);
     vec3 p2 = opTranslate(p, vec3(1.5, 0.0, 0.0));

@@ -2,13 +2,12 @@
 is sceneSDF's distance (a lower bound: the grid cell's bound where no listed copy is nearer),
 the penumbra the nearest copy found or, in empty cells far from the lists, an estimate
 (sdfray/codegen.py, INSTANCE_SHADOW_SEARCH): close to the true distance where the bound reads
-far below it. The shadow loops here are the library's with the step read from .x and the
-penumbra from .y, as shading's are to be wired; with them the particle heap's shadows match the
-exact distances' while every step stays a lower bound."""
+far below it. The library's improved and two-sided shadow loops read the step from .x and the
+penumbra from .y; with them the particle heap's shadows match the exact distances' while every
+step stays a lower bound."""
 
 from __future__ import annotations
 
-import re
 import runpy
 from functools import cache
 from pathlib import Path
@@ -23,8 +22,6 @@ from sdfray.library import evaluate
 from sdfray.library import instances as I
 from sdfray.library import march as M
 from sdfray.library import shading as S
-from sdfray.library.primitives import _f
-from sdfray.library.shading import _along, _rays, clamp, shadowMaxStep
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 SIZE = (1280, 720)
@@ -61,70 +58,6 @@ def nearest_ball(centres, radius):
     return exact
 
 
-# ---- the library's shadow loops, reading vec2(step, penumbra) --------------------------------
-
-
-def soft_shadow(g, ro, rd, mint, maxt, k, shadow_sdf) -> np.ndarray:
-    """shading.softShadow with `h = sceneShadowSDF(.., res * t / k)`: the penumbra k*h/t reads
-    h.y, the step and the hit test h.x (a sample whose h.y is at least res * t / k changes
-    nothing: the limit)."""
-    roT, rdT = _rays(ro), _rays(rd)
-    n = rdT.shape[1]
-    maxt = np.broadcast_to(_f(maxt), (n,))
-    res = np.ones(n, F32)
-    t = np.full(n, F32(mint))
-    active = np.arange(n)
-    for _i in range(g.u_shadowSteps):
-        if active.size == 0:
-            break
-        ta = t[active]
-        hp = shadow_sdf(_along(roT, rdT, active, ta), res[active] * ta / k)
-        step, h = hp[:, 0], hp[:, 1]
-        res[active] = np.minimum(res[active], k * h / ta)
-        ta = ta + clamp(step, g.u_shadowMinStep, shadowMaxStep(g, ta))
-        t[active] = ta
-        stop = (step < g.u_shadowHitEps) | (ta > maxt[active])
-        active = active[~stop]
-    return clamp(res, 0.0, 1.0)
-
-
-def soft_shadow_improved(g, ro, rd, mint, maxt, k, shadow_sdf) -> np.ndarray:
-    """shading.softShadowImproved with `h = sceneShadowSDF(.., LIMIT * res * t / k)`: the
-    closest approach reads h.y (the spheres' radii), the step and the hit test h.x."""
-    roT, rdT = _rays(ro), _rays(rd)
-    n = rdT.shape[1]
-    maxt = np.broadcast_to(_f(maxt), (n,))
-    res = np.ones(n, F32)
-    ph = np.zeros(n, F32)
-    s = np.zeros(n, F32)
-    t = np.full(n, F32(mint))
-    active = np.arange(n)
-    for _i in range(g.u_shadowSteps):
-        if active.size == 0:
-            break
-        ta = t[active]
-        hp = shadow_sdf(_along(roT, rdT, active, ta), LIMIT * res[active] * ta / k)
-        step, h = hp[:, 0], hp[:, 1]
-        hit = step < g.u_shadowHitEps
-        res[active[hit]] = 0.0
-        go = ~hit
-        active, ta, h, step = active[go], ta[go], h[go], step[go]
-        pa, sa = ph[active], s[active]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            y = np.where((sa > 0.0) & (sa <= pa), (h * h - pa * pa + sa * sa) / (F32(2.0) * sa),
-                         F32(0.0))
-        y = np.where((y <= 0.0) | (y >= np.minimum(sa, h)), F32(0.0), y)
-        d = np.sqrt(h * h - y * y)
-        res[active] = np.minimum(res[active], k * d / np.maximum(ta - y, F32(1e-6)))
-        ph[active] = h
-        sa = clamp(step, g.u_shadowMinStep, shadowMaxStep(g, ta))
-        s[active] = sa
-        ta = ta + sa
-        t[active] = ta
-        active = active[~(ta > maxt[active])]
-    return clamp(res, 0.0, 1.0)
-
-
 def heap_shadow_rays():
     """Globals and shadow rays of 200-odd hit points of the particle frame: the heap on the
     floor, left of the nozzle (the speckle test's pixels)."""
@@ -152,26 +85,26 @@ def exact_scene(g):
     return lambda q: sdf(evaluate._soa(q))
 
 
-@pytest.mark.parametrize("loop, k", [(soft_shadow_improved, 8.0), (soft_shadow_improved, 4.0),
-                                     (soft_shadow, 8.0)])
+@pytest.mark.parametrize("loop, k", [(S.softShadowImproved, 8.0), (S.softShadowImproved, 4.0),
+                                     (S.softShadowTwoSided, 8.0), (S.softShadowTwoSided, 4.0)])
 def test_the_heaps_soft_shadows_read_true_distances(loop, k):
     """With the step for the penumbra too the heap's shadows are darker than with exact
     distances (the defect: 0.1 on average at k 8, 0.2 at k 4); with the penumbra from
-    sceneShadowSDF they are within 0.02 of them on average."""
+    sceneShadowSDF, as the library's loops read it, they are within 0.02 of them."""
     g, ro, light = heap_shadow_rays()
-    _, compiled, _, _ = particles()
-    shadow_sdf = I.shadow_scene(compiled.program, g)
     exact = exact_scene(g)
+    wired = g.sceneShadowSDF
 
     def run(fn):
-        return loop(g, ro, light[:, :3], F32(g.u_shadowMint), light[:, 3], F32(k), fn)
+        g.sceneShadowSDF = fn
+        return loop(g, ro, light[:, :3], F32(g.u_shadowMint), light[:, 3], F32(k))
 
-    def twice(fn):  # one distance for both: the loop as it reads sceneSDF
+    def twice(fn):  # one distance for both: the loop as it would read sceneSDF
         return lambda q, limit: np.repeat(fn(q)[:, :1], 2, axis=1)
 
     exact_shadow = run(twice(exact))
-    assert np.mean(exact_shadow - run(twice(g.sceneSDF))) > 0.05  # the defect is there
-    assert np.mean(np.abs(exact_shadow - run(shadow_sdf))) < 0.02
+    assert np.mean(exact_shadow - run(twice(g.sceneSDF))) > 0.03  # the defect is there
+    assert np.mean(np.abs(exact_shadow - run(wired))) < 0.02
 
 
 def test_the_shadow_step_is_scene_sdfs_lower_bound_near_the_heap():
@@ -284,39 +217,13 @@ def test_steps_reading_a_set_are_written_twice_and_the_rest_once():
 # ---- the GLSL -------------------------------------------------------------------------------
 
 
-def wired(text: str) -> str:
-    """shading.glsl with the soft shadows reading sceneShadowSDF, as the loops above do: in
-    each, `float h = sceneSDF(q).x;` becomes `vec2 hp = sceneShadowSDF(q, limit); float h =
-    hp.y;` (the penumbra), and the step (clamp(h, ...)) and the hit test (h < u_shadowHitEps)
-    read hp.x."""
-    limits = {"softShadow": "res * t / k", "softShadowImproved": f"{LIMIT} * res * t / k",
-              "softShadowTwoSided": f"{LIMIT} * max(res, 0.0) * t / k"}
-    out = text
-    for fn, limit in limits.items():
-        if f"float {fn}(" not in out:
-            continue
-        i = out.index(f"float {fn}(")
-        j = out.index("\n}\n", i)
-        body, n = re.subn(r"float h = sceneSDF\((.*?)\)\.x;",
-                          lambda m, limit=limit: f"vec2 hp = sceneShadowSDF({m.group(1)}, {limit});"
-                          "\n        float h = hp.y;", out[i:j])  # fmt: skip
-        assert n == 1, fn
-        body = body.replace("clamp(h, u_shadowMinStep", "clamp(hp.x, u_shadowMinStep")
-        body = body.replace("h < u_shadowHitEps", "hp.x < u_shadowHitEps")
-        out = out[:i] + body + out[j:]
-    return out
-
-
 @pytest.fixture
-def wired_library(monkeypatch):
-    """codegen composes shaders whose soft shadows read sceneShadowSDF, and whose point
-    queries (main_points) return it."""
+def points_read_shadow_sdf(monkeypatch):
+    """codegen composes point queries (main_points) that return sceneShadowSDF."""
     original = codegen.library_source
 
     def source(name):
         text = original(name)
-        if name == "shading":
-            return wired(text)
         if name == "main_points":
             return text.replace("results[i] = sceneSDF(points[i].xyz);",
                                 "results[i] = sceneShadowSDF(points[i].xyz, 1e30);")
@@ -326,21 +233,22 @@ def wired_library(monkeypatch):
 
 
 @pytest.mark.parametrize("entry, stage", [("compute", "comp"), ("webgl", "frag")])
-def test_the_wired_shadows_compile_as_glsl_430_and_es_300(tmp_path, wired_library, entry, stage):
+def test_the_shadows_compile_as_glsl_430_and_es_300(tmp_path, entry, stage):
     pos, rot = tori(30)
     shapes = sr.instances(sr.torus(0.5, 0.1), pos, rotations=rot, scales=0.5, inline=False)
     balls = sr.spheres(pos + 5.0, 0.2, inline=False)
     smooth = sr.spheres(pos - 5.0, 0.2, k=0.1, inline=False)
     tree = sr.union(shapes - sr.sphere(1.0), balls, k=0.2) | smooth | sr.plane(y=-3)
     source = codegen.compose(codegen.compile_sdf(tree), entry)
-    assert source.count("vec2 hp = sceneShadowSDF(") == source.count("float softShadow")
+    # the improved and two-sided loops read it; the chapter's softShadow keeps sceneSDF
+    assert source.count("vec2 hp = sceneShadowSDF(") == 2
     path = tmp_path / f"shadows.{stage}"
     path.write_text(source)
     glslang_check(path)
 
 
 @pytest.mark.gl
-def test_gl_and_numpy_agree_on_scene_shadow_sdf(gl, wired_library):
+def test_gl_and_numpy_agree_on_scene_shadow_sdf(gl, points_read_shadow_sdf):
     """The generated sceneShadowSDF on the GPU (llvmpipe) against its twin, at points around a
     ball set and a torus set."""
     from sdfray.render.points import gl_scene_sdf

@@ -140,24 +140,18 @@ def test_particles_look_is_set_for_balls_a_few_pixels_wide(gl):
     assert len(speckles(gl, old, PARTICLE_PIXELS)) >= 10
 
 
-# ---- open: soft shadows near instance sets read the grid's bound ------------------------------
+# ---- soft shadows near instance sets read true distances, not the grid's bound ---------------
 
 
-@pytest.mark.xfail(strict=True, reason="open until shading.py's soft shadows read "
-                   "g.sceneShadowSDF (the penumbra from .y, the step from .x): a soft shadow ray "
-                   "through a grid cell that lists no nearer copy reads the cell's bound (its "
-                   "margin) as the distance, a false penumbra; tests/test_instance_shadows.py "
-                   "shows the fix through the loops so wired. Not a speckle source (the dots "
-                   "above stay with exact distances)")
 def test_soft_shadows_near_instances_read_true_distances():
     """The particle heap's soft shadow through the NumPy twin, with the grid's distance and with
-    the exact one (every ball, brute force), at 200 hit points of the frame: the grid's is
-    darker by 0.1 on average (0.2 with the sun's k 4): where a shadow ray leaves the heap, the
-    cells it crosses list no nearer ball and return their margin while the true distance grows,
-    and k*h/t reads that as a near miss. (The million-ball sheet's shadow factor is about 0.35 for
-    about 0.9 with exact distances.) sceneShadowSDF gives the penumbra the nearest copy found
-    instead (sdfray/codegen.py, INSTANCE_SHADOW_SEARCH). Passing means that is fixed: drop the
-    xfail."""
+    the exact one (every ball, brute force), at 200 hit points of the frame: the grid's bound
+    alone was darker by 0.1 on average (0.2 with the sun's k 4): where a shadow ray leaves the
+    heap, the cells it crosses list no nearer ball and return their margin while the true
+    distance grows, and k*h/t reads that as a near miss. (The million-ball sheet's shadow
+    factor was about 0.35 for about 0.9 with exact distances.) The library's soft shadows read
+    sceneShadowSDF, whose penumbra value is the nearest copy found instead (sdfray/codegen.py,
+    INSTANCE_SHADOW_SEARCH); the step stays the bound."""
     from sdfray import codegen
     from sdfray.library import evaluate
     from sdfray.library import instances as I

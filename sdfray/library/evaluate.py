@@ -24,7 +24,7 @@ from ..scene.custom import twins as custom_twins
 from ..scene.params import Param
 from ..scene.sdf import Scaled
 from . import operators, primitives, shapes2d
-from .instances import nearestInstance
+from .instances import nearestInstance, shadow_scene
 from .operators import Surface
 from .primitives import _f, _vec
 from .twins import twins_of
@@ -186,6 +186,7 @@ def scene_globals(
     # points component-major (see primitives._vec): the same values, a faster memory layout
     g.sceneSDF = lambda p: sdf(_soa(p))
     g.sceneMaterial = lambda p: material(_soa(p))
+    g.sceneShadowSDF = shadow_scene(program, g)  # (step, penumbra) for the soft shadows
     return g
 
 

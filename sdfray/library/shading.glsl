@@ -108,21 +108,24 @@ float softShadow(vec3 ro, vec3 rd, float mint, float maxt, float k) {
 // straight away from a surface (h = ph + s) the spheres touch behind the previous sample, d = 0
 // (single shadowed pixels on lit faces). Such a sample counts as the chapter's k*h/t.
 // A hit is full shadow (the chapter's k*h/t leaves k*h_hit/t, a few 1/255 that the output
-// curve lifts into visible dots in contact shadows).
+// curve lifts into visible dots in contact shadows). Near instance sets a step is the grid's
+// lower bound, far below the true distance where a ray leaves a heap, so the penumbra reads
+// sceneShadowSDF's second value, the nearest copy found (the chapter's loop keeps sceneSDF).
 float softShadowImproved(vec3 ro, vec3 rd, float mint, float maxt, float k) {
     float res = 1.0;
     float ph = 0.0;  // no previous sample yet
     float s = 0.0;   // the step from it
     float t = mint;
     for (int i = 0; i < u_shadowSteps; i++) {
-        float h = sceneSDF(ro + rd * t).x;
-        if (h < u_shadowHitEps) return 0.0;
+        vec2 hp = sceneShadowSDF(ro + rd * t, res * t / k);  // (step, penumbra distance)
+        float h = hp.y;
+        if (hp.x < u_shadowHitEps) return 0.0;
         float y = s > 0.0 && s <= ph ? (h * h - ph * ph + s * s) / (2.0 * s) : 0.0;
         if (y <= 0.0 || y >= min(s, h)) y = 0.0;
         float d = sqrt(h * h - y * y);
         res = min(res, k * d / max(t - y, 1e-6));
         ph = h;
-        s = clamp(h, u_shadowMinStep, shadowMaxStep(t));
+        s = clamp(hp.x, u_shadowMinStep, shadowMaxStep(t));
         t += s;
         if (t > maxt) break;
     }
@@ -187,15 +190,16 @@ float softShadowTwoSided(vec3 ro, vec3 rd, float mint, float maxt, float k) {
     float t = mint;
     for (int i = 0; i < u_shadowSteps; i++) {
         vec3 q = ro + rd * t;
-        float h = sceneSDF(q).x;
+        vec2 hp = sceneShadowSDF(q, max(res, 0.0) * t / k);  // (step, penumbra distance)
+        float h = hp.y;
         float y = h > 0.0 && s > 0.0 && s <= ph ? (h * h - ph * ph + s * s) / (2.0 * s) : 0.0;
         if (y <= 0.0 || y >= min(s, h)) y = 0.0;
         float d = h > 0.0 ? sqrt(h * h - y * y) : h;  // inside: the (negative) depth
         res = min(res, k * d / max(t - y, 1e-6));
-        if (h < u_shadowHitEps) res = min(res, shadowProbes(q, rd, t / k));
+        if (hp.x < u_shadowHitEps) res = min(res, shadowProbes(q, rd, t / k));
         if (res < -1.0) break;  // all of the light is hidden
         ph = h;
-        s = clamp(h, u_shadowMinStep, shadowMaxStep(t));
+        s = clamp(hp.x, u_shadowMinStep, shadowMaxStep(t));
         t += s;
         if (t > maxt) break;
     }

@@ -148,11 +148,12 @@ def softShadowImproved(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
         if active.size == 0:
             break
         ta = t[active]
-        h = g.sceneSDF(_along(roT, rdT, active, ta))[:, 0]
-        hit = h < g.u_shadowHitEps  # if (h < u_shadowHitEps) return 0.0;
+        hp = g.sceneShadowSDF(_along(roT, rdT, active, ta), res[active] * ta / k)
+        step, h = hp[:, 0], hp[:, 1]
+        hit = step < g.u_shadowHitEps  # if (hp.x < u_shadowHitEps) return 0.0;
         res[active[hit]] = 0.0
         go = ~hit
-        active, ta, h = active[go], ta[go], h[go]
+        active, ta, h, step = active[go], ta[go], h[go], step[go]
         pa, sa = ph[active], s[active]
         with np.errstate(divide="ignore", invalid="ignore"):
             y = np.where((sa > 0.0) & (sa <= pa), (h * h - pa * pa + sa * sa) / (F32(2.0) * sa),
@@ -161,7 +162,7 @@ def softShadowImproved(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
         d = np.sqrt(h * h - y * y)
         res[active] = np.minimum(res[active], k * d / np.maximum(ta - y, F32(1e-6)))
         ph[active] = h
-        sa = clamp(h, g.u_shadowMinStep, shadowMaxStep(g, ta))
+        sa = clamp(step, g.u_shadowMinStep, shadowMaxStep(g, ta))
         s[active] = sa
         ta = ta + sa
         t[active] = ta
@@ -230,24 +231,25 @@ def softShadowTwoSided(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
             break
         ta = t[active]
         q = _along(roT, rdT, active, ta)
-        h = g.sceneSDF(q)[:, 0]
+        ka = k[active]
+        hp = g.sceneShadowSDF(q, np.maximum(res[active], F32(0.0)) * ta / ka)
+        step, h = hp[:, 0], hp[:, 1]
         pa, sa = ph[active], s[active]
         with np.errstate(divide="ignore", invalid="ignore"):
             y = np.where((h > 0.0) & (sa > 0.0) & (sa <= pa),
                          (h * h - pa * pa + sa * sa) / (F32(2.0) * sa), F32(0.0))
             y = np.where((y <= 0.0) | (y >= np.minimum(sa, h)), F32(0.0), y)
             d = np.where(h > 0.0, np.sqrt(h * h - y * y), h)  # inside: the (negative) depth
-        ka = k[active]
         r = np.minimum(res[active], ka * d / np.maximum(ta - y, F32(1e-6)))
-        near = np.nonzero(h < g.u_shadowHitEps)[0]
+        near = np.nonzero(step < g.u_shadowHitEps)[0]
         if near.size:
             r[near] = np.minimum(r[near], shadowProbes(g, np.asarray(q)[near],
                                                        rd_rows[active[near]], ta[near] / ka[near]))
         res[active] = r
         go = ~(r < -1.0)  # if (res < -1.0) break;
-        active, ta, h = active[go], ta[go], h[go]
+        active, ta, h, step = active[go], ta[go], h[go], step[go]
         ph[active] = h
-        sa = clamp(h, g.u_shadowMinStep, shadowMaxStep(g, ta))
+        sa = clamp(step, g.u_shadowMinStep, shadowMaxStep(g, ta))
         s[active] = sa
         ta = ta + sa
         t[active] = ta

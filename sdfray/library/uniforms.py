@@ -56,6 +56,7 @@ class Globals:
                 setattr(self, name, v[()] if v.ndim == 0 else v)
         self.sceneSDF = None
         self.sceneMaterial = None
+        self.sceneShadowSDF = None
 
 
 def featureOn(g: Globals, bit: int) -> bool:

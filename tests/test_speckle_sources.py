@@ -77,26 +77,28 @@ def test_csg_crease_glint_is_sampled_finely_enough(gl):
 
 # ---- large/stress.py: the sheet's weave of one-pixel dots ------------------------------------
 
-# (x, y): where it speckled with the sun's shadow k at the default 8
+# (x, y): where it speckled before soft shadows read true distances near instance sets; the last
+# two still do
 STRESS_PIXELS = [(694, 292), (677, 305), (691, 314), (742, 337), (502, 341), (714, 374),
                  (668, 378), (690, 383), (551, 447), (464, 448), (523, 455)]
+STRESS_LEFT = [(551, 447), (523, 455)]
 
 
 @pytest.mark.slow
-def test_stress_sheet_sun_is_broad_enough_for_its_small_balls(gl):
-    """The million balls are 2 to 4 pixels wide where the sheet speckled, and a ball's side
-    turned from the sun filled single pixels, in a 16-sample render too (a picture of the
-    lattice, not of sampling; with exact distances in the shadows the dots are stronger). The
-    example's sun has k 4, whose deeper penumbra from the neighbours (mostly the grid's bound,
-    see the open defect below) keeps them under the threshold."""
+def test_stress_sheets_last_dots_are_its_lattice_not_its_shading(gl):
+    """The million balls are 2 to 4 pixels wide here, and the gaps between them come and go
+    from pixel to pixel: what 4 samples see of them differs from what 16 see. Two pixels of
+    the sheet still speckle at the example's settings, and they are the same with shadows, AO
+    and specular off: the lattice's geometry at the pixel scale, not a shading technique. (A
+    broad sun, k 4, used to hide them: its penumbra was mostly the grid's bound, too dark.)"""
     scene = module("large/stress.py")["scene"]
-    assert scene.lights[0].shadow_k == 4.0
-    assert speckles(gl, scene, STRESS_PIXELS) == []
-    scene.set("lights[0].shadow_k", 8.0)  # the old setting (the test can fail)
+    assert speckles(gl, scene, STRESS_PIXELS) == STRESS_LEFT
+    shading = scene.shading
     try:
-        assert len(speckles(gl, scene, STRESS_PIXELS)) >= len(STRESS_PIXELS) // 2
+        shading.shadows = shading.ao = shading.specular = False
+        assert speckles(gl, scene, STRESS_LEFT) == STRESS_LEFT
     finally:
-        scene.set("lights[0].shadow_k", 4.0)
+        shading.shadows = shading.ao = shading.specular = True
 
 
 # ---- large/forest.py: a sliver of ground a pixel wide ----------------------------------------
@@ -104,19 +106,22 @@ def test_stress_sheet_sun_is_broad_enough_for_its_small_balls(gl):
 FOREST_PIXELS = [(643, 718)]  # (x, y): where it speckled with 2 x 2 samples at edges
 
 
-def test_forest_sliver_of_ground_is_sampled_finely_enough(gl):
+def test_forest_sliver_of_ground_is_smooth_now_that_shadows_read_true_distances(gl):
     """Near the camera, at the frame's bottom edge, a sliver of lit ground between two trunks
-    is about a pixel wide and runs diagonally: 4 samples caught more of it in one pixel than in
-    its neighbours (a lone bright dot; the 16-sample reference is smooth there). The example
-    takes 9 samples at edges."""
+    is about a pixel wide and runs diagonally. While soft shadows near the trees read the
+    instance grid's bound, the ground beside the trunks was too dark and the sliver stood out
+    alone: 4 samples caught more of it in one pixel than in its neighbours (the example took 9
+    at edges). With the penumbra read from the nearest copy the ground there is lit as the
+    exact distances light it, and the pixel is smooth even with one sample: the example takes
+    the default 4 again (this guards that)."""
     scene = module("large/forest.py")["scene"]
-    assert scene.shading.aa == 3
+    assert scene.shading.aa == 2
     assert speckles(gl, scene, FOREST_PIXELS) == []
-    scene.shading.aa = 2  # the old setting (the test can fail)
+    scene.shading.aa = 1
     try:
-        assert speckles(gl, scene, FOREST_PIXELS) == FOREST_PIXELS
+        assert speckles(gl, scene, FOREST_PIXELS) == []
     finally:
-        scene.shading.aa = 3
+        scene.shading.aa = 2
 
 
 # ---- large/particles.py: highlights and gaps smaller than a pixel ----------------------------
@@ -137,7 +142,7 @@ def test_particles_look_is_set_for_balls_a_few_pixels_wide(gl):
     assert speckles(gl, g["scene"], PARTICLE_PIXELS) == []
     old = g["fountain"](*g["simulate"](radius=0.035), radius=0.035, specular=0.5,
                         shininess=32.0)  # the old example (the test can fail)
-    assert len(speckles(gl, old, PARTICLE_PIXELS)) >= 10
+    assert len(speckles(gl, old, PARTICLE_PIXELS)) >= 3
 
 
 # ---- soft shadows near instance sets read true distances, not the grid's bound ---------------

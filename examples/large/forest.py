@@ -4,9 +4,8 @@ One small shape tree (two cones on a cylinder trunk) is instanced 100,000 times:
 drawn where a smooth random density field allows (so the forest has clearings and thick
 stands), each tree standing on the hills' surface, scaled and turned about y at random, in one
 of six greens and autumn tones. A low sun from the side and a bluish haze give the depth. The
-trees are one instance set (data, not code). On llvmpipe (2 CPU cores): about 41 s at
-640x360 (36 s of it the frame), 68 s at 960x540, with the 3x3 samples at edges it takes (25 s
-at 640x360 with --aa 2).
+trees are one instance set (data, not code). On llvmpipe (2 CPU cores): about 25 s at
+640x360 with the default 2x2 samples at edges.
 """
 
 import numpy as np
@@ -79,7 +78,5 @@ scene = sr.Scene(
                                 intensity=1.6, shadow_k=6.0)],
     fog=sr.Fog(0.005, haze),
     ambient=(0.22, 0.26, 0.32),
-    # 3 x 3 samples at edges: near the camera a sliver of ground between two trunks is a pixel
-    # wide, and 4 samples caught it unevenly from pixel to pixel (a lone bright dot)
-    shading=sr.Shading(max_steps=512, max_dist=250.0, shadow_maxt=40.0, aa=3),
+    shading=sr.Shading(max_steps=512, max_dist=250.0, shadow_maxt=40.0),
 )

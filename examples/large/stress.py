@@ -55,13 +55,8 @@ def ripple(centres: np.ndarray, colours: np.ndarray, inline=None) -> sr.Scene:
     return sr.Scene(
         balls | floor,
         camera=sr.Camera(position=(5.0, 3.6, 33.0), target=(-2.0, -0.8, 12.0), fov=45),
-        # a broad sun (soft shadow k 4, not the default 8): the balls are 2 to 4 pixels wide at
-        # 1280x720, where a ball's side turned from the sun can fill a pixel alone (one-pixel
-        # dark dots, a 16-sample render's too); k 4 deepens the penumbra each ball reads from its
-        # neighbours, which keeps the dots below the speckle threshold. Most of that penumbra is
-        # the grid's bound read as a near miss (an open defect, tests/test_speckle_sources.py)
         lights=[sr.DirectionalLight(direction=(-0.5, -0.8, -0.4), color=(1.0, 0.95, 0.85),
-                                    intensity=0.85, shadow_k=4.0),
+                                    intensity=0.85),
                 sr.DirectionalLight(direction=(0.6, -0.3, 0.5), color=(0.5, 0.6, 0.8),
                                     intensity=0.3)],
         fog=sr.Fog(0.006, (0.62, 0.68, 0.78)),

@@ -177,32 +177,36 @@ def _scalar_improved(g, ro, rd, mint, maxt, k):
 
 def _scalar_two_sided(g, ro, rd, mint, maxt, k):
     """softShadowTwoSided written out: the improved closest approach outside, the depth h < 0
-    inside and the probes' max h / r - 1 wherever h < the hit epsilon, on until res < -1,
-    then the disc's visible fraction."""
+    inside, on until res < -1; then, where the ray first came within the hit epsilon, the
+    probes' max h / r - 1; then the disc's visible fraction."""
     res, t, ph, s = F32(1.0), F32(mint), F32(0.0), F32(0.0)
+    q_in, t_in = None, F32(-1.0)
     for _ in range(g.u_shadowSteps):
-        h = g.sceneSDF((ro + rd * t)[None])[0, 0]
+        hp = g.sceneShadowSDF((ro + rd * t)[None], np.array([max(res, 0.0) * t / k], F32))[0]
+        step, h = hp[0], hp[1]
         y = (F32((h * h - ph * ph + s * s) / (F32(2.0) * s)) if h > 0.0 and 0.0 < s <= ph
              else F32(0.0))
         if y <= 0.0 or y >= min(s, h):
             y = F32(0.0)
         d = np.sqrt(F32(h * h - y * y)) if h > 0.0 else h
         res = min(res, F32(k * d / max(F32(t - y), F32(1e-6))))
-        if h < g.u_shadowHitEps:  # probes across the ray, at the light's footprint t / k
-            q, r = ro + rd * t, F32(t / k)
-            axis = np.array([1.0, 0.0, 0.0] if abs(rd[0]) < 0.9 else [0.0, 1.0, 0.0], F32)
-            u = normalize(np.cross(rd, axis)[None].astype(F32))[0]
-            v = np.cross(rd, u).astype(F32)
-            far = max(g.sceneSDF((q + r * (cu * u + cv * v))[None].astype(F32))[0, 0]
-                      for cu, cv in S.SHADOW_PROBE_DIRS)
-            res = min(res, F32(far / r - F32(1.0)))
+        if step < g.u_shadowHitEps and t_in < 0.0:
+            q_in, t_in = (ro + rd * t).astype(F32), t
         if res < -1.0:
             break
         ph = h
-        s = F32(np.clip(h, g.u_shadowMinStep, _max_step(g, t)))
+        s = F32(np.clip(step, g.u_shadowMinStep, _max_step(g, t)))
         t = F32(t + s)
         if t > maxt:
             break
+    if t_in > 0.0:  # probes across the ray, at the light's footprint t / k
+        r = F32(t_in / k)
+        axis = np.array([1.0, 0.0, 0.0] if abs(rd[0]) < 0.9 else [0.0, 1.0, 0.0], F32)
+        u = normalize(np.cross(rd, axis)[None].astype(F32))[0]
+        v = np.cross(rd, u).astype(F32)
+        far = max(g.sceneSDF((q_in + r * (cu * u + cv * v))[None].astype(F32))[0, 0]
+                  for cu, cv in S.SHADOW_PROBE_DIRS)
+        res = min(res, F32(far / r - F32(1.0)))
     return S.discVisible(np.array([res], F32))[0]  # checked against asin on its own
 
 

@@ -181,9 +181,11 @@ float shadowProbes(vec3 q, vec3 rd, float r) {
 // does. Inside an occluder the ray marches on at the min step, and two measures say how far
 // inside the edge it is: the depth h < 0 (the negative-distance march iq describes in his
 // soft-shadow article), which is right for thick shapes but never reaches the light's radius in
-// a thin plate, and shadowProbes across the ray, which see how far the light's footprint
-// reaches past the occluder.
+// a thin plate, and shadowProbes across the ray where it first came within the hit epsilon of
+// a surface, which see how far the light's footprint reaches past the occluder.
 float softShadowTwoSided(vec3 ro, vec3 rd, float mint, float maxt, float k) {
+    vec3 qIn = vec3(0.0);  // where the ray first came within the hit epsilon of a surface
+    float tIn = -1.0;
     float res = 1.0;
     float ph = 0.0;
     float s = 0.0;
@@ -196,13 +198,19 @@ float softShadowTwoSided(vec3 ro, vec3 rd, float mint, float maxt, float k) {
         if (y <= 0.0 || y >= min(s, h)) y = 0.0;
         float d = h > 0.0 ? sqrt(h * h - y * y) : h;  // inside: the (negative) depth
         res = min(res, k * d / max(t - y, 1e-6));
-        if (hp.x < u_shadowHitEps) res = min(res, shadowProbes(q, rd, t / k));
+        if (hp.x < u_shadowHitEps && tIn < 0.0) {
+            qIn = q;
+            tIn = t;
+        }
         if (res < -1.0) break;  // all of the light is hidden
         ph = h;
         s = clamp(hp.x, u_shadowMinStep, shadowMaxStep(t));
         t += s;
         if (t > maxt) break;
     }
+    // once per ray, after the march: probes inside the loop, one more loop level around
+    // sceneSDF, came out wrong on llvmpipe for whole 8-pixel rows (the NumPy twin is right)
+    if (tIn > 0.0) res = min(res, shadowProbes(qIn, rd, tIn / k));
     return discVisible(res);
 }
 

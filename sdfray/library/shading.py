@@ -215,7 +215,8 @@ def softShadowTwoSided(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
     """Two-sided soft shadow: the improved shadow's closest approach, but a hit does not end
     the ray: res runs down to -1 and maps to the visible fraction of a disc light
     (discVisible), so the penumbra straddles the hard shadow's edge. Inside an occluder the ray
-    marches on; its depth h < 0 and shadowProbes across the ray measure how far inside."""
+    marches on; its depth h < 0, and shadowProbes across the ray where it first came within
+    the hit epsilon of a surface, measure how far inside."""
     roT, rdT = _rays(ro), _rays(rd)
     n = rdT.shape[1]
     rd_rows = np.ascontiguousarray(np.broadcast_to(_f(rd), (n, 3)))
@@ -225,6 +226,8 @@ def softShadowTwoSided(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
     ph = np.zeros(n, F32)
     s = np.zeros(n, F32)
     t = np.full(n, F32(mint))
+    q_in = np.zeros((n, 3), F32)  # where each ray first came within the hit epsilon
+    t_in = np.full(n, F32(-1.0))
     active = np.arange(n)
     for _i in range(g.u_shadowSteps):
         if active.size == 0:
@@ -241,10 +244,9 @@ def softShadowTwoSided(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
             y = np.where((y <= 0.0) | (y >= np.minimum(sa, h)), F32(0.0), y)
             d = np.where(h > 0.0, np.sqrt(h * h - y * y), h)  # inside: the (negative) depth
         r = np.minimum(res[active], ka * d / np.maximum(ta - y, F32(1e-6)))
-        near = np.nonzero(step < g.u_shadowHitEps)[0]
-        if near.size:
-            r[near] = np.minimum(r[near], shadowProbes(g, np.asarray(q)[near],
-                                                       rd_rows[active[near]], ta[near] / ka[near]))
+        first = np.nonzero((step < g.u_shadowHitEps) & (t_in[active] < 0.0))[0]
+        q_in[active[first]] = np.asarray(q)[first]
+        t_in[active[first]] = ta[first]
         res[active] = r
         go = ~(r < -1.0)  # if (res < -1.0) break;
         active, ta, h, step = active[go], ta[go], h[go], step[go]
@@ -254,6 +256,10 @@ def softShadowTwoSided(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
         ta = ta + sa
         t[active] = ta
         active = active[~(ta > maxt[active])]  # if (t > maxt) break;
+    probed = np.nonzero(t_in > 0.0)[0]  # once per ray, after the march
+    if probed.size:
+        res[probed] = np.minimum(res[probed], shadowProbes(
+            g, q_in[probed], rd_rows[probed], t_in[probed] / k[probed]))
     return discVisible(res)
 
 

@@ -78,9 +78,9 @@ STRENGTH_GRID = tuple(float(v) for v in np.arange(0.25, 4.01, 0.25))  # the chap
 SHADOWS = (
     ("chapter", "chapter soft k·h/t", "chapter", True),
     ("library", "k·h/t, library march", "library-khtt", True),
-    ("improved", "improved soft (2018)", "library-outer", True),
-    ("two-sided", "two-sided improved", "library", True),
-    ("sized", "two-sided, k from the light's size", "library-sized", False),
+    ("improved", "improved soft (2018)", "library", True),
+    ("two-sided", "two-sided improved", "two-sided", True),
+    ("sized", "two-sided, k from the light's size", "two-sided-sized", False),
     ("hard", "hard", "hard", False),
 )
 #: the AO approximations: (name, label, preset, fitted strength?)
@@ -96,10 +96,8 @@ def shading_for(preset: str) -> sr.Shading:
         return sr.Shading.chapter(**on)
     if preset == "library-khtt":   # the library's march fixes, the chapter's k*h/t formula
         return sr.Shading(**on, improved_shadows=False)
-    if preset == "library-sized":  # the library's defaults, the light given its radius
-        return sr.Shading(**on)
-    if preset == "library-outer":  # the improved shadow's penumbra outside the edge only
-        return sr.Shading(**on, two_sided_shadows=False)
+    if preset in ("two-sided", "two-sided-sized"):  # (sized: the light given its radius)
+        return sr.Shading(**on, two_sided_shadows=True)
     if preset == "hard":
         return sr.Shading(**{**on, "hard_shadows": True})
     return sr.Shading(**on)
@@ -223,7 +221,7 @@ def measure(size, samples, progress=True) -> dict:
         errors = {}
         for key, _label, preset, fitted in SHADOWS:
             k = fits[key]["k_best"][str(TABLE_RADIUS)] if fitted else None
-            radius = TABLE_RADIUS if preset == "library-sized" else 0.0
+            radius = TABLE_RADIUS if preset == "two-sided-sized" else 0.0
             approx = view_values(variant(scene, preset, k, radius=radius), size, "shadow")
             rmse = math.sqrt(mse(approx, ref, s["lit"]))
             row["shadow"][key] = {"rmse": rmse, "psnr": psnr(rmse), "k": k}
@@ -292,7 +290,7 @@ def table(res: dict) -> str:
     gain2 = m["shadow"]["two-sided"] - m["shadow"]["chapter"]
     gain3 = m["shadow"]["sized"] - m["shadow"]["chapter"]
     lines += ["", f"Against the chapter's soft shadow, corpus mean: the improved soft shadow "
-              f"{gain:+.1f} dB, the two-sided improved shadow (the library's default) "
+              f"{gain:+.1f} dB, the two-sided improved shadow (two_sided_shadows) "
               f"{gain2:+.1f} dB with the fitted k, {gain3:+.1f} dB with k from the light's size "
               f"(nothing fitted). "
               f"Machine: {res['machine']}; the references took {res['reference_seconds']:.1f} s "

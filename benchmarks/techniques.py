@@ -56,8 +56,10 @@ COMPARISONS = (
     ("aa 16x (4x4) at edges", dict(aa=4), dict(aa=1)),
     ("over-relaxed march 1.6", dict(aa=1, march_relax=1.6), dict(aa=1, march_relax=1.0)),
     ("tetrahedral normals", dict(aa=1, tetra_normals=True), dict(aa=1, tetra_normals=False)),
-    ("improved soft shadow", dict(aa=1, improved_shadows=True),
+    ("improved soft shadow", dict(aa=1, improved_shadows=True, two_sided_shadows=False),
      dict(aa=1, improved_shadows=False)),
+    ("two-sided penumbra", dict(aa=1, two_sided_shadows=True),
+     dict(aa=1, two_sided_shadows=False)),
     ("cone AO", dict(aa=1, cone_ao=True), dict(aa=1, cone_ao=False)),
     ("library defaults", dict(), dict(chapter=True)),
 )

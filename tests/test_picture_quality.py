@@ -323,7 +323,8 @@ def test_a_light_with_a_radius_casts_the_penumbra_of_its_size():
     slab = sr.box((20.0, 0.5, 20.0)).translate(x=-10.0, y=2.25)
     scene = sr.Scene(slab | sr.plane(y=0), lights=[
         sr.DirectionalLight(direction=(0, -1, 0), radius=0.05),
-        sr.PointLight(position=(0, 5, 0), radius=0.4), sr.PointLight(position=(0, 5, 0))])
+        sr.PointLight(position=(0, 5, 0), radius=0.4), sr.PointLight(position=(0, 5, 0))],
+        shading=sr.Shading(two_sided_shadows=True))
     g = globals_of(scene)
     xs = np.linspace(-0.3, 0.3, 25)
     sigma = np.where(xs > 0, np.arctan(xs / 2.5), np.arctan(xs / 2.0))

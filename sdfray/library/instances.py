@@ -233,7 +233,8 @@ def nearestInstanceShadow(p, data: np.ndarray, cells: np.ndarray, candidates: np
     # an empty inner cell: beside listing cells the nearest ball of the first copy of each list
     # of the 2 x 2 x 2 cells nearest p (in the shader's order; the first of equal balls wins),
     # then its copy's distance; else the estimate bound + sqrt(3) h
-    empty = np.flatnonzero((cell[:, 1] == 0) & at_inner & (step_flat[inside] < limit))
+    limit_in = np.broadcast_to(_f(limit), step_flat.shape)[inside]  # one per point inside
+    empty = np.flatnonzero((cell[:, 1] == 0) & at_inner & (step_flat[inside] < limit_in))
     if len(empty):
         ge, qe = g[empty], q[empty]
         ball = np.full(len(empty), F32(1e30), F32)

@@ -14,4 +14,5 @@ scene = sr.Scene(
     shapes,
     lights=[sr.PointLight(position=(2.5, 4.0, 3.0), radius=0.4),
             sr.DirectionalLight(direction=(0.4, -1.0, -0.3), intensity=0.5, radius=0.04)],
+    shading=sr.Shading(two_sided_shadows=True),
 )

@@ -78,18 +78,18 @@ def test_csg_crease_glint_is_sampled_finely_enough(gl):
 # ---- large/stress.py: the sheet's weave of one-pixel dots ------------------------------------
 
 # (x, y): where it speckled before soft shadows read true distances near instance sets; the last
-# two still do
+# one still does
 STRESS_PIXELS = [(694, 292), (677, 305), (691, 314), (742, 337), (502, 341), (714, 374),
                  (668, 378), (690, 383), (551, 447), (464, 448), (523, 455)]
-STRESS_LEFT = [(551, 447), (523, 455)]
+STRESS_LEFT = [(523, 455)]
 
 
 @pytest.mark.slow
 def test_stress_sheets_last_dots_are_its_lattice_not_its_shading(gl):
     """The million balls are 2 to 4 pixels wide here, and the gaps between them come and go
-    from pixel to pixel: what 4 samples see of them differs from what 16 see. Two pixels of
-    the sheet still speckle at the example's settings, and they are the same with shadows, AO
-    and specular off: the lattice's geometry at the pixel scale, not a shading technique. (A
+    from pixel to pixel: what 4 samples see of them differs from what 16 see. One of these
+    pixels still speckles at the example's settings, and it does with shadows, AO and
+    specular off too: the lattice's geometry at the pixel scale, not a shading technique. (A
     broad sun, k 4, used to hide them: its penumbra was mostly the grid's bound, too dark.)"""
     scene = module("large/stress.py")["scene"]
     assert speckles(gl, scene, STRESS_PIXELS) == STRESS_LEFT

@@ -130,6 +130,17 @@ def softShadow(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
     return clamp(res, 0.0, 1.0)
 
 
+def _advance(g: Globals, active, ta, h, step, ph, s, t, maxt) -> np.ndarray:
+    """The closest-approach shadow loops' step, in place: ph = h; s = clamp(step, min step,
+    max step); t += s; the rays still in the loop (if (t > maxt) break;)."""
+    ph[active] = h
+    sa = clamp(step, g.u_shadowMinStep, shadowMaxStep(g, ta))
+    s[active] = sa
+    ta = ta + sa
+    t[active] = ta
+    return active[~(ta > maxt[active])]
+
+
 def softShadowImproved(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
     """Improved soft shadow: the closest approach between two samples, where the spheres of
     the previous sample (radius ph, a step s back) and this one meet, y = (h^2 - ph^2 + s^2) /
@@ -161,12 +172,7 @@ def softShadowImproved(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
         y = np.where((y <= 0.0) | (y >= np.minimum(sa, h)), F32(0.0), y)
         d = np.sqrt(h * h - y * y)
         res[active] = np.minimum(res[active], k * d / np.maximum(ta - y, F32(1e-6)))
-        ph[active] = h
-        sa = clamp(step, g.u_shadowMinStep, shadowMaxStep(g, ta))
-        s[active] = sa
-        ta = ta + sa
-        t[active] = ta
-        active = active[~(ta > maxt[active])]  # if (t > maxt) break;
+        active = _advance(g, active, ta, h, step, ph, s, t, maxt)
     return clamp(res, 0.0, 1.0)
 
 
@@ -250,12 +256,7 @@ def softShadowTwoSided(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
         res[active] = r
         go = ~(r < -1.0)  # if (res < -1.0) break;
         active, ta, h, step = active[go], ta[go], h[go], step[go]
-        ph[active] = h
-        sa = clamp(step, g.u_shadowMinStep, shadowMaxStep(g, ta))
-        s[active] = sa
-        ta = ta + sa
-        t[active] = ta
-        active = active[~(ta > maxt[active])]  # if (t > maxt) break;
+        active = _advance(g, active, ta, h, step, ph, s, t, maxt)
     probed = np.nonzero(t_in > 0.0)[0]  # once per ray, after the march
     if probed.size:
         res[probed] = np.minimum(res[probed], shadowProbes(

@@ -83,20 +83,15 @@ def _vec2(d: np.ndarray) -> np.ndarray:
     return np.stack([d, np.zeros_like(d)], axis=-1)
 
 
-def nearestInstance(p, data: np.ndarray, cells: np.ndarray, candidates: np.ndarray, lo, hi,
-                    dims, h: float, outer_lo, outer_hi, outer_dims, outer_h: float,
-                    outer_pad: float, outer_first: int, pad: float, radius: float,
-                    shape: Callable, solid: bool = False, k: float = 0.0) -> np.ndarray:
-    """vec2(distance, material id) of the nearest copy at points p (..., 3), or with k > 0 of
-    the smooth union of the copies: the twin of the generated sceneInstances<j>; shape(q) is
-    the copied shape's vec2 function; solid: the shape is its ball (the search codegen writes
-    for sr.spheres)."""
-    p = _f(p)
-    flat = p.reshape(-1, 3)
-    radius, K = F32(radius), F32(k)
+def _cells_of(flat, cells, lo, hi, dims, h, outer_lo, outer_hi, outer_dims, outer_h,
+              outer_first):
+    """Where the points (N, 3) are in an instance set's grids, as sceneInstances<j> finds it:
+    outside (the outer box's distance, -1 in the inner box), the indices of the points inside
+    the outer box, and for those: the points, whether in the inner grid, their grid's corner,
+    cell edge and dims, cell coordinates, cell texel, cell centre, distance to it and the
+    rounding tolerance."""
     inner = boxDistance(flat, lo, hi) <= F32(0.0)
     outside = np.where(inner, F32(-1.0), boxDistance(flat, outer_lo, outer_hi))
-    best = np.stack([outside + F32(outer_pad) + K, np.zeros_like(outside)], axis=-1)
     inside = np.flatnonzero(~(outside > F32(0.0)))
     q, at_inner = flat[inside], inner[inside]
     # the grid of each point: the inner one in its box, else the outer one
@@ -109,6 +104,23 @@ def nearestInstance(p, data: np.ndarray, cells: np.ndarray, candidates: np.ndarr
     x = g_lo + (g.astype(F32) + F32(0.5)) * g_h
     sep = length(q - x)
     tol = F32(1e-5) * (np.abs(x).sum(axis=1, dtype=F32) + g_h[:, 0])
+    return outside, inside, q, at_inner, g_lo, g_h, g_dims, g, cell, x, sep, tol
+
+
+def nearestInstance(p, data: np.ndarray, cells: np.ndarray, candidates: np.ndarray, lo, hi,
+                    dims, h: float, outer_lo, outer_hi, outer_dims, outer_h: float,
+                    outer_pad: float, outer_first: int, pad: float, radius: float,
+                    shape: Callable, solid: bool = False, k: float = 0.0) -> np.ndarray:
+    """vec2(distance, material id) of the nearest copy at points p (..., 3), or with k > 0 of
+    the smooth union of the copies: the twin of the generated sceneInstances<j>; shape(q) is
+    the copied shape's vec2 function; solid: the shape is its ball (the search codegen writes
+    for sr.spheres)."""
+    p = _f(p)
+    flat = p.reshape(-1, 3)
+    radius, K = F32(radius), F32(k)
+    outside, inside, q, at_inner, g_lo, g_h, g_dims, g, cell, x, sep, tol = _cells_of(
+        flat, cells, lo, hi, dims, h, outer_lo, outer_hi, outer_dims, outer_h, outer_first)
+    best = np.stack([outside + F32(outer_pad) + K, np.zeros_like(outside)], axis=-1)
     beyond = np.where(at_inner, F32(-1e30), boxDistance(q, lo, hi) + F32(pad))
     bound = np.maximum(cell[:, 2].astype(np.int32).view(F32),
                        np.maximum(cell[:, 3].astype(np.int32).view(F32) - sep, beyond) - tol)
@@ -189,19 +201,8 @@ def nearestInstanceShadow(p, data: np.ndarray, cells: np.ndarray, candidates: np
     if k > 0.0:
         return np.stack([step, step], axis=-1)
     flat, step_flat = _f(p).reshape(-1, 3), step.reshape(-1)
-    inner = boxDistance(flat, lo, hi) <= F32(0.0)
-    outside = np.where(inner, F32(-1.0), boxDistance(flat, outer_lo, outer_hi))
-    inside = np.flatnonzero(~(outside > F32(0.0)))
-    q, at_inner = flat[inside], inner[inside]
-    g_lo = np.where(at_inner[:, None], _f(lo), _f(outer_lo))
-    g_h = np.where(at_inner, F32(h), F32(outer_h))[:, None]
-    g_dims = np.where(at_inner[:, None], np.asarray(dims), np.asarray(outer_dims)).astype(np.int64)
-    g = gridCoord(q, g_lo, g_h, g_dims)
-    first = np.where(at_inner, 0, int(outer_first))
-    cell = fetchCell(cells, first + g[:, 0] + g_dims[:, 0] * (g[:, 1] + g_dims[:, 1] * g[:, 2]))
-    x = g_lo + (g.astype(F32) + F32(0.5)) * g_h
-    sep = length(q - x)
-    tol = F32(1e-5) * (np.abs(x).sum(axis=1, dtype=F32) + g_h[:, 0])
+    outside, inside, q, at_inner, g_lo, g_h, g_dims, g, cell, x, sep, tol = _cells_of(
+        flat, cells, lo, hi, dims, h, outer_lo, outer_hi, outer_dims, outer_h, outer_first)
     radius = F32(radius)
     # in the inner grid searched past the bound, in the outer one from it
     found = np.where(at_inner, F32(1e30), step_flat[inside]).astype(F32)

@@ -285,9 +285,14 @@ vec2 sceneInstancesShadow{j}(vec3 p, float limit) {{
                 }}
             }}
         }}
-        // farther out, or none found: an empty cell's bound lags the distance by up to about
-        // 2 sqrt(3) h plus the margin (sdfray/grid.py): the middle of that
-        found = bound + 1.7320508 * h;
+        // farther out, or none found: the first copy of the nearest cell that lists one (an
+        // empty cell's start is that cell's), a copy's true distance rather than a guess
+        // from the bound, so it moves with p and not in steps from cell to cell
+        if (slot < 0) {{
+            slot = fetchCandidate(u_inst{j}List, cell.x);
+            a = fetchTexel(u_inst{j}Data, 2 * slot);
+            ball = length(p - a.xyz) - a.w * u_inst{j}Radius;
+        }}
 {neighbour}    }}
     return vec2(step, found < 1e29 ? max(found, step) : step);
 }}
@@ -303,15 +308,13 @@ INSTANCE_SHADOW_SHAPE = """\
 INSTANCE_SHADOW_BALL = """\
         found = min(found, ball);
 """
-#: the neighbours' nearest ball: its copy's distance (one shape for all the neighbours)
+#: the chosen copy's distance (one shape: the neighbours' nearest ball or the nearest list's)
 INSTANCE_SHADOW_NEIGHBOUR_SHAPE = """\
-        if (slot >= 0) {{
-            vec4 b = fetchTexel(u_inst{j}Data, 2 * slot + 1);
-            found = max(instanceShape{j}(instanceLocal(a, b, p)).x * a.w, ball);
-        }}
+        vec4 b = fetchTexel(u_inst{j}Data, 2 * slot + 1);
+        found = max(instanceShape{j}(instanceLocal(a, b, p)).x * a.w, ball);
 """
 INSTANCE_SHADOW_NEIGHBOUR_BALL = """\
-        if (slot >= 0) found = ball;
+        found = ball;
 """
 #: smooth sets: the penumbra is the step (the fold of copies not searched is not known)
 INSTANCE_SHADOW_SMOOTH = """\

@@ -96,7 +96,8 @@ class Grid:
     of the outer grid, whose cells follow the inner's from outer_first on;
     the instance slots in Morton order: positions (N, 3), scales (N,), rotations (N, 4) unit
     quaternions with w >= 0, materials (N,) (-1: the shape's own), index (N,) the instance each
-    slot holds; per cell (x + nx * (y + ny * z)): start, count into candidates, bound, and
+    slot holds; per cell (x + nx * (y + ny * z)): start, count into candidates (a cell that
+    lists nothing: the start of the nearest inner cell that does, _nearest_listing), bound, and
     near (a lower bound on the distance from the cell's centre to every copy it does not list);
     candidates: the slots of each cell's list, one cell after another, nearest first
     (_nearest_first)."""
@@ -349,6 +350,19 @@ def _empty_space(listed: np.ndarray) -> np.ndarray:
     return gap.reshape(-1)
 
 
+def _nearest_listing(listed: np.ndarray) -> np.ndarray:
+    """Per cell (flat), the flat index of the nearest cell (by centres) that lists something:
+    itself where it does. An empty cell's texel keeps that cell's start, so its first copy
+    (nearest that cell's centre) is the soft shadows' estimate of the nearest copy there."""
+    if listed.all() or not listed.any():
+        return np.arange(listed.size)
+    from scipy.ndimage import distance_transform_edt
+
+    z, y, x = distance_transform_edt(~listed, return_distances=False, return_indices=True)
+    nz, ny, nx = listed.shape
+    return (x + nx * (y + ny * z)).reshape(-1)
+
+
 def slots(positions, scales, radius: float, rotations=None, materials=None, blend=0.0):
     """The copies in Morton order: (order, positions, scales, rotations (w >= 0 as given;
     identity where none), materials (-1: the shape's own), each ball's radius grown by
@@ -486,6 +500,8 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
     count = np.concatenate([count, count_o])
     candidates = np.concatenate([slot, slot_o]).astype(np.int32)
     start = (np.cumsum(count) - count).astype(np.int32)
+    inner = math.prod(dims)
+    start[:inner] = start[_nearest_listing(count[:inner].reshape(dims[::-1]) > 0)]
     bound = np.concatenate([bound, np.minimum(bound_o, EXACT)]).astype(np.float32)
     # a little under, so that rounding to float32 cannot raise it past the true bound
     near = np.minimum(np.concatenate([near, near_o]), EXACT)

@@ -385,15 +385,18 @@ def start_grid_gpu(ctx, positions, scales, radius: float, rotations=None, materi
     b.run("SCATTER", n, u_count=n, u_radius=float(radius), **common)
     b.bind(b1=counts, b3=starts, b5=lists, b6=keys)
     b.run("SORT", cells, u_count=cells)
-    # the distance transform, one axis after another: counts -> A -> B -> A
+    # the distance transform, one axis after another: counts -> A -> B -> A, each distance
+    # with the cell it is to (near_a, near_b)
     edt_a, edt_b = b.buffer("edt_a", 4 * cells), b.buffer("edt_b", 4 * cells)
+    near_a, near_b = b.buffer("near_a", 4 * cells), b.buffer("near_b", 4 * cells)
     b.bind(b1=counts, b10=b.buffer("edt_v", 4 * cells), b11=b.buffer("edt_z", 4 * cells))
     for axis, (src, dst) in enumerate([(edt_b, edt_a), (edt_a, edt_b), (edt_b, edt_a)]):
-        b.bind(b8=src, b9=dst)
+        b.bind(b8=src, b9=dst, b13=near_b if src is edt_b else near_a,
+               b14=near_a if dst is edt_a else near_b)
         lines = cells // dims[axis]
         b.run("EDT", lines, u_count=lines, u_axis=axis, u_dims=dims)
     texels = b.buffer("cells", 16 * _rows(cells + cells_o))
-    b.bind(b1=counts, b3=starts, b8=edt_a, b12=texels)
+    b.bind(b1=counts, b3=starts, b8=edt_a, b12=texels, b13=near_a)
     b.run("CELLS", cells, u_count=cells, u_margin=float(m), u_h=h)
 
     if not on_gpu:  # the k-d tree of build_grid, on the CPU while the GPU builds the lists

@@ -187,6 +187,44 @@ def test_the_lists_hold_build_grids_margin_lists_and_the_bounds_are_no_lower(gl)
     np.testing.assert_allclose(bg, br, rtol=1e-4, atol=1e-4 * g.outer_cell)
 
 
+def nearest_listing_gap(g) -> np.ndarray:
+    """Per empty inner cell, the distance (in cells, between centres) to the cell whose start
+    its texel holds, less the distance to the nearest cell that lists something."""
+    from scipy.ndimage import distance_transform_edt
+
+    inner = g.outer_first
+    count, start = g.count[:inner], g.start[:inner]
+    listing = np.flatnonzero(count > 0)
+    owner = dict(zip(start[listing].tolist(), listing.tolist()))  # distinct: counts > 0
+    empty = np.flatnonzero(count == 0)
+    chosen = np.array([owner[s] for s in start[empty].tolist()])
+    nx, ny, nz = g.dims
+
+    def xyz(flat):
+        return np.stack([flat % nx, flat // nx % ny, flat // (nx * ny)], axis=1)
+
+    got = np.linalg.norm(xyz(chosen) - xyz(empty), axis=1)
+    want = distance_transform_edt(count.reshape(nz, ny, nx) == 0).reshape(-1)[empty]
+    return got - want
+
+
+@pytest.mark.parametrize("builder", ["numpy", "gpu"])
+def test_an_empty_cells_start_is_the_nearest_listing_cells(gl, builder):
+    """The soft shadows read an empty cell's start as the first copy of the nearest cell that
+    lists one: in both builds that cell is at the distance transform's distance (ties may
+    pick different cells), and the listing cells keep their own starts."""
+    pos, rad = cloud(3000, seed=6, r=(0.03, 0.06))
+    build = build_grid if builder == "numpy" else (
+        lambda *a: grid_gpu.build_grid_gpu(gl.ctx, *a))
+    g = build(pos, rad, 1.0)
+    gap = nearest_listing_gap(g)
+    assert len(gap) > 1000
+    np.testing.assert_allclose(gap, 0.0, atol=1e-9)
+    inner = g.outer_first
+    listing = g.count[:inner] > 0
+    assert (np.diff(g.start[:inner][listing]) == g.count[:inner][listing][:-1]).all()
+
+
 def test_a_picture_through_the_gpu_grid_is_the_numpy_grids(gl, monkeypatch):
     pos, rad = cloud(4000, seed=8, spread=2.2, r=(0.04, 0.09))
     palette = np.array([[0.8, 0.3, 0.1], [0.2, 0.5, 0.8]])

@@ -211,17 +211,23 @@ void main() {
 #ifdef PASS_EDT
 // one line of the grid along u_axis: the squared distance (in cells) to the nearest cell
 // that lists something, from the previous axis's (Felzenszwalb and Huttenlocher's lower
-// envelope of parabolas, exact); the first axis starts from the counts. v and z: scratch
-// along the same line.
+// envelope of parabolas, exact); the first axis starts from the counts. Beside each distance
+// the flat index of the cell it is measured to (the nearest listing cell: grid.py's
+// _nearest_listing; -1 while none is on the line). v and z: scratch along the same line.
 uniform int u_axis;
 layout(std430, binding = 1) readonly buffer Counts { uint counts[]; };
 layout(std430, binding = 8) readonly buffer Src { float src[]; };
 layout(std430, binding = 9) writeonly buffer Dst { float dst[]; };
 layout(std430, binding = 10) buffer V { int vs[]; };
 layout(std430, binding = 11) buffer Z { float zs[]; };
+layout(std430, binding = 13) readonly buffer SrcNearest { int srcNearest[]; };
+layout(std430, binding = 14) writeonly buffer DstNearest { int dstNearest[]; };
 const float FAR = 1e20;  // no cell on the line lists anything (yet)
 float edtSample(uint at) {
     return u_axis == 0 ? (counts[at] > 0u ? 0.0 : FAR) : src[at];
+}
+int edtNearest(uint at) {
+    return u_axis == 0 ? (counts[at] > 0u ? int(at) : -1) : srcNearest[at];
 }
 void main() {
     uint line = threadIndex();
@@ -255,7 +261,10 @@ void main() {
         if (k > 0) zs[base + uint(k - 1) * stride] = s;
     }
     if (k < 0) {
-        for (uint q = 0u; q < n; q++) dst[base + q * stride] = FAR;
+        for (uint q = 0u; q < n; q++) {
+            dst[base + q * stride] = FAR;
+            dstNearest[base + q * stride] = -1;
+        }
         return;
     }
     int last = k, j = 0;
@@ -264,18 +273,20 @@ void main() {
         int vj = vs[base + uint(j) * stride];
         float d = float(int(q) - vj);
         dst[base + q * stride] = d * d + edtSample(base + uint(vj) * stride);
+        dstNearest[base + q * stride] = edtNearest(base + uint(vj) * stride);
     }
 }
 #endif
 
 #ifdef PASS_CELLS
 // per inner cell: its texel (start, count, bound, near). bound = m + (edt - sqrt 3) h,
-// near = m + h/2 for a cell that lists something, its bound for one that does not
-// (grid.py's), each a little under
+// near = m + h/2 for a cell that lists something, its bound for one that does not, and the
+// start of an empty cell the nearest listing cell's (grid.py's), each a little under
 uniform float u_margin;
 layout(std430, binding = 1) readonly buffer Counts { uint counts[]; };
 layout(std430, binding = 3) readonly buffer Starts { uint starts[]; };
 layout(std430, binding = 8) readonly buffer Edt { float edt2[]; };
+layout(std430, binding = 13) readonly buffer Nearest { int nearest[]; };
 layout(std430, binding = 12) writeonly buffer Cells { ivec4 cells[]; };
 const float EXACT = 1e30;
 void main() {
@@ -286,7 +297,8 @@ void main() {
     float bound = min((u_margin + gap * u_h) * (1.0 - 2e-6), EXACT);
     float near = c > 0u ? u_margin + 0.5 * u_h : bound;
     near = near - 2e-6 * abs(near) - 1e-6 * u_h;
-    cells[i] = ivec4(int(starts[i]), int(c), floatBitsToInt(bound), floatBitsToInt(near));
+    uint from = c > 0u || nearest[i] < 0 ? i : uint(nearest[i]);
+    cells[i] = ivec4(int(starts[from]), int(c), floatBitsToInt(bound), floatBitsToInt(near));
 }
 #endif
 

@@ -193,7 +193,8 @@ def nearestInstanceShadow(p, data: np.ndarray, cells: np.ndarray, candidates: np
     (nearest first, until no later copy can be nearer); in an empty inner cell, where its bound
     is below limit (one value, or one per point), the copy of the nearest ball among the first
     of each list of the 2 x 2 x 2 cells nearest p where its bound is the margin, else (or where
-    they list none) the estimate bound + sqrt(3) h. In the outer grid and for smooth sets
+    they list none) the first copy of the nearest cell that lists one (an empty cell's start
+    is that cell's: grid._nearest_listing). In the outer grid and for smooth sets
     (k > 0) the penumbra is the step."""
     box = (lo, hi, dims, h, outer_lo, outer_hi, outer_dims, outer_h, outer_pad, outer_first,
            pad, radius, shape, solid, k)  # fmt: skip
@@ -233,7 +234,7 @@ def nearestInstanceShadow(p, data: np.ndarray, cells: np.ndarray, candidates: np
         found[live] = np.minimum(found[live], ball)
     # an empty inner cell: beside listing cells the nearest ball of the first copy of each list
     # of the 2 x 2 x 2 cells nearest p (in the shader's order; the first of equal balls wins),
-    # then its copy's distance; else the estimate bound + sqrt(3) h
+    # then its copy's distance; else the first copy of the nearest cell that lists one
     limit_in = np.broadcast_to(_f(limit), step_flat.shape)[inside]  # one per point inside
     empty = np.flatnonzero((cell[:, 1] == 0) & at_inner & (step_flat[inside] < limit_in))
     if len(empty):
@@ -253,13 +254,15 @@ def nearestInstanceShadow(p, data: np.ndarray, cells: np.ndarray, candidates: np
             bn = length(qe[ok] - an[:, :3]) - an[:, 3] * radius
             win = bn < ball[ok]
             ball[ok[win]], best[ok[win]] = bn[win], s[win]
-        got = np.flatnonzero(best >= 0)
-        if not solid and len(got):
-            a, b = fetchTexel(data, 2 * best[got]), fetchTexel(data, 2 * best[got] + 1)
-            d = shape(instanceLocal(a, b, qe[got]))[:, 0] * a[:, 3]
-            ball[got] = np.maximum(d, ball[got])
-        est = step_flat[inside][empty] + F32(1.7320508) * F32(h)
-        found[empty] = np.where(best >= 0, ball, est)
+        far = np.flatnonzero(best < 0)  # the first copy of the nearest list (its start)
+        best[far] = fetchCandidate(candidates, cell[empty[far], 0]).astype(np.int64)
+        an = fetchTexel(data, 2 * best[far])
+        ball[far] = length(qe[far] - an[:, :3]) - an[:, 3] * radius
+        if not solid:
+            a, b = fetchTexel(data, 2 * best), fetchTexel(data, 2 * best + 1)
+            d = shape(instanceLocal(a, b, qe))[:, 0] * a[:, 3]
+            ball = np.maximum(d, ball)
+        found[empty] = ball
     pen = step_flat.copy()
     s_in = step_flat[inside]
     pen[inside] = np.where(found < F32(1e29), np.maximum(found, s_in), s_in)

@@ -488,7 +488,8 @@ def test_every_uniform_the_library_declares_gets_a_value():
     for line in compiled.glsl.splitlines():
         if line.startswith("uniform "):
             declared.add(line.split()[2].split("[")[0].rstrip(";"))
-    per_tile = {"u_tileOffset", "u_tileSize", "u_output"}  # set by the renderer per tile
+    # set by the renderer per tile and per pass
+    per_tile = {"u_tileOffset", "u_tileSize", "u_output", "u_aaPass"}
     assert declared - per_tile == set(u)
 
 

@@ -30,7 +30,8 @@ NO_TWIN = {
     "main",
     # grid_build.glsl: the compute passes that build the instances grid; their NumPy
     # counterpart is build_grid as a whole (tests/test_grid_gpu.py checks the grids it makes)
-    "threadIndex", "ballCells", "cellIndex", "cellCentre", "edtSample", "keepNearest",
+    "threadIndex", "ballCells", "cellIndex", "cellCentre", "edtSample", "edtNearest",
+    "keepNearest",
 }
 
 

@@ -72,24 +72,38 @@ bool pixelHasEdge(vec2 fragCoord, float coneT) {
     return edge || (anyHit && anyMiss);
 }
 
-// The pixel's colour: renderPixel at the centre (aa 1), else the mean of its n x n samples, or
-// one centre sample where aa_edges finds no edge. Only the beauty view is anti-aliased: the
-// other views read back as the number at the pixel's centre. One call of renderPixel in one
-// loop, so the compiler inlines the scene's shading once.
-vec3 renderAA(vec2 fragCoord) {
-    int n = u_view == VIEW_BEAUTY ? u_aa : 1;
-    bool refine = false;
-    if (n > 1) {
-        float coneT = pixelCone(cameraRay(fragCoord));
-        refine = !featureOn(FEATURE_AA_EDGES) || pixelHasEdge(fragCoord, coneT);
-        marchStart = coneT;
-    }
-    int count = refine ? n * n : 1;
-    vec3 color = vec3(0.0);
-    for (int k = 0; k < count; k++) {
+// How many samples per side a pixel takes (u_aa in the beauty view, 1 in the others: they
+// read back as the number at the pixel's centre), and for n > 1 where its samples start
+// marching (coneT) and whether all n x n are shaded (refine) or one centre sample stands in.
+int aaSide() {
+    return u_view == VIEW_BEAUTY ? u_aa : 1;
+}
+bool aaRefine(vec2 fragCoord, int n, out float coneT) {
+    coneT = 0.0;
+    if (n == 1) return false;
+    coneT = pixelCone(cameraRay(fragCoord));
+    return !featureOn(FEATURE_AA_EDGES) || pixelHasEdge(fragCoord, coneT);
+}
+
+// Samples k0 .. k1 - 1 of the pixel added to color: one call of renderPixel in one loop, so
+// the compiler inlines the scene's shading once.
+vec3 aaSamples(vec2 fragCoord, int n, bool refine, float coneT, int k0, int k1, vec3 color) {
+    marchStart = coneT;
+    for (int k = k0; k < k1; k++) {
         vec2 offset = refine ? aaOffset(k % n, k / n, n) : vec2(0.0);
         color += renderPixel(fragCoord + offset);
     }
     marchStart = 0.0;
-    return color / float(count);
+    return color;
+}
+
+// The pixel's colour: renderPixel at the centre (aa 1), else the mean of its n x n samples, or
+// one centre sample where aa_edges finds no edge (main_compute.glsl may instead take these
+// steps one dispatch at a time).
+vec3 renderAA(vec2 fragCoord) {
+    int n = aaSide();
+    float coneT;
+    bool refine = aaRefine(fragCoord, n, coneT);
+    int count = refine ? n * n : 1;
+    return aaSamples(fragCoord, n, refine, coneT, 0, count, vec3(0.0)) / float(count);
 }

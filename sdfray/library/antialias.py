@@ -87,29 +87,46 @@ def pixelHasEdge(g: Globals, fragCoord, coneT) -> np.ndarray:
     return edge | (anyHit & anyMiss)
 
 
+def aaSide(g: Globals) -> int:
+    """Samples per side: u_aa in the beauty view, 1 in the others."""
+    return g.u_aa if g.u_view == VIEW_BEAUTY else 1
+
+
+def aaRefine(g: Globals, fragCoord, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """(refine (N,) bool, coneT (N,)): for n > 1 where each pixel's samples start marching and
+    whether all n x n are shaded; for n = 1 none and 0."""
+    fragCoord = _f(fragCoord)
+    if n == 1:
+        return np.zeros(fragCoord.shape[0], bool), np.zeros(fragCoord.shape[0], F32)
+    coneT = pixelCone(g, cameraRay(g, fragCoord))
+    if not featureOn(g, FEATURE_AA_EDGES):
+        return np.ones(fragCoord.shape[0], bool), coneT
+    return pixelHasEdge(g, fragCoord, coneT), coneT
+
+
+def aaSamples(g: Globals, fragCoord, n: int, refine, coneT, k0: int, k1: int,
+              color) -> np.ndarray:
+    """color (N, 3) plus samples k0 .. k1 - 1 of each pixel (the offsets where refine, else
+    the centre): the mean's sum, in the GLSL loop's order."""
+    fragCoord, color = _f(fragCoord), _f(color).copy()
+    for k in range(k0, k1):
+        offset = np.where(np.asarray(refine)[:, None], aaOffset(k % n, k // n, n), F32(0.0))
+        g.marchStart = coneT
+        color += renderPixel(g, fragCoord + offset)
+    g.marchStart = F32(0.0)
+    return color
+
+
 def renderAA(g: Globals, fragCoord) -> np.ndarray:
     """The pixels' colours, (N, 3): renderPixel at the centre (aa 1), else the mean of n x n
-    samples, or one centre sample where aa_edges finds no edge."""
+    samples, or one centre sample where aa_edges finds no edge. Refined and plain pixels go
+    to aaSamples apart (the plain ones take one sample, the GLSL loop's count)."""
     fragCoord = _f(fragCoord)
-    n = g.u_aa if g.u_view == VIEW_BEAUTY else 1  # only the beauty view is anti-aliased
-    count = np.ones(fragCoord.shape[0], np.int32)
-    start = np.zeros(fragCoord.shape[0], F32)
-    if n > 1:
-        coneT = pixelCone(g, cameraRay(g, fragCoord))
-        refine = (np.ones(fragCoord.shape[0], bool) if not featureOn(g, FEATURE_AA_EDGES)
-                  else pixelHasEdge(g, fragCoord, coneT))  # fmt: skip
-        count[refine] = n * n
-        start = coneT
+    n = aaSide(g)
+    refine, coneT = aaRefine(g, fragCoord, n)
     color = np.zeros((fragCoord.shape[0], 3), F32)
-    one = count == 1
-    if one.any():  # one centre sample
-        g.marchStart = start[one]
-        color[one] = renderPixel(g, fragCoord[one])
-    many = ~one
-    if many.any():
-        for k in range(n * n):  # color += renderPixel(fragCoord + offset) for each sample
-            g.marchStart = start[many]
-            color[many] += renderPixel(g, fragCoord[many] + aaOffset(k % n, k // n, n))
-        color[many] /= F32(n * n)
-    g.marchStart = F32(0.0)
+    for rows, count in ((~refine, 1), (refine, n * n)):
+        if rows.any():
+            color[rows] = aaSamples(g, fragCoord[rows], n, refine[rows], coneT[rows], 0, count,
+                                    color[rows]) / F32(count)  # fmt: skip
     return color

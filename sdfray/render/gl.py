@@ -67,6 +67,11 @@ class GLRenderer:
         self.thread = threading.get_ident()   # the thread it was last made current on
         self.moderngl = moderngl
         self.has_compute = self.ctx.version_code >= 430
+        # llvmpipe cuts every loop of an invocation short once its loops have run 65535
+        # iterations in all, so there the compute path shades a pixel's samples one dispatch
+        # each (main_compute.glsl)
+        name = self.ctx.info.get("GL_RENDERER", "").lower()
+        self.split_samples = "llvmpipe" in name or "softpipe" in name
         self.programs: dict[str, object] = {}   # source hash -> program
         self.compile_count = 0
         self._textures: dict[tuple[int, int], object] = {}
@@ -168,7 +173,11 @@ class GLRenderer:
         self.bind_instances(compiled.program)
         tiles = [(x0, y0, min(TILE, width - x0), min(TILE, height - y0))
                  for y0 in range(0, height, TILE) for x0 in range(0, width, TILE)]
-        return Frame(self, prog, mode, tiles)
+        frame = Frame(self, prog, mode, tiles)
+        side = int(uniforms.get("u_aa", 1)) if view == "beauty" else 1
+        if mode == "compute" and self.split_samples and side > 1:
+            frame.aa_passes = side * side + 1
+        return frame
 
     def bind_instances(self, program) -> None:
         """Bind each instance set's three textures (data, grid cells, candidate lists) to the
@@ -202,11 +211,13 @@ class GLRenderer:
         del self._instance_textures[4:]
         return textures
 
-    def _texture(self, w, h, dtype="f1"):
-        tex = self._textures.get((w, h, dtype))
+    def _texture(self, w, h, dtype="f1", role="target"):
+        """An RGBA texture per size, texel type and role (the target; the split samples'
+        plan and sum)."""
+        tex = self._textures.get((w, h, dtype, role))
         if tex is None:
             tex = self.ctx.texture((w, h), 4, dtype=dtype)
-            self._textures[(w, h, dtype)] = tex
+            self._textures[(w, h, dtype, role)] = tex
         return tex
 
     def _framebuffer(self, w, h, dtype="f1"):
@@ -233,6 +244,7 @@ class Frame:
     RGBA8 (height, width, 4), row 0 = top."""
 
     dtype = "f1"   # the target's texel type; "f4" (RGBA32F, fragment path only): render_float
+    aa_passes = 0  # compute path: 0, one dispatch per tile; else this many (split samples)
 
     def __init__(self, renderer: GLRenderer, prog, mode: str, tiles: list):
         self.renderer, self.prog, self.mode, self.tiles = renderer, prog, mode, tiles
@@ -255,7 +267,18 @@ class Frame:
             prog["u_tileOffset"].value = (x0, y0)
         if self.mode == "compute":
             r._texture(w, h).bind_to_image(0, read=False, write=True)
-            prog.run((w + LOCAL_SIZE - 1) // LOCAL_SIZE, (h + LOCAL_SIZE - 1) // LOCAL_SIZE)
+            groups = ((w + LOCAL_SIZE - 1) // LOCAL_SIZE, (h + LOCAL_SIZE - 1) // LOCAL_SIZE)
+            if "u_aaPass" in prog:
+                prog["u_aaPass"].value = -1
+            if not self.aa_passes:
+                prog.run(*groups)
+                return
+            r._texture(w, h, "f4", "plan").bind_to_image(1, read=True, write=True)
+            r._texture(w, h, "f4", "sum").bind_to_image(2, read=True, write=True)
+            for p in range(self.aa_passes):
+                prog["u_aaPass"].value = p
+                prog.run(*groups)
+                r.ctx.memory_barrier()  # the next pass reads what this one stored
             return
         if "u_tileSize" in prog:
             prog["u_tileSize"].value = (w, h)

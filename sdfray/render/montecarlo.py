@@ -35,6 +35,9 @@ REF_SHADOW, REF_AO = 1, 2  # main_reference's u_refLayers bits (montecarlo.glsl 
 TILE = 2048          # largest tile edge of one dispatch
 PIXEL_SAMPLES_PER_DISPATCH = 1 << 21   # pixels x samples per dispatch (GL)
 MAX_BATCH = 64
+#: llvmpipe ends an invocation's loops after 65535 iterations in all (render/gl.py), which 64
+#: exactly marched shadow rays through an instance set's searches can reach
+MAX_BATCH_SOFTWARE = 8
 
 
 def _bits(layers) -> int:
@@ -113,7 +116,8 @@ def _gl_sums(scene, width, height, samples, bits, batch, progress) -> np.ndarray
              for y0 in range(0, height, TILE) for x0 in range(0, width, TILE)]
     done, total = 0, len(tiles) * samples
     for x0, y0, w, h in tiles:
-        per = batch or max(1, min(MAX_BATCH, PIXEL_SAMPLES_PER_DISPATCH // (w * h)))
+        most = MAX_BATCH_SOFTWARE if r.split_samples else MAX_BATCH
+        per = batch or max(1, min(most, PIXEL_SAMPLES_PER_DISPATCH // (w * h)))
         accum = r.ctx.texture((w, h), 4, dtype="f4")
         try:
             accum.bind_to_image(0, read=True, write=True)

@@ -115,3 +115,22 @@ def test_sixteen_samples_of_the_forest_are_the_twins(gl):
         return
     assert (np.abs(whole - twin).max(axis=2) > 8).mean() > 0.3  # the defect, on llvmpipe
     assert np.abs(split - twin).max() <= 1
+
+
+@pytest.mark.parametrize("aa", [1, 2])
+def test_float_output_split_is_the_fragment_paths_values(gl, aa):
+    """On llvmpipe float output (.exr, .npy) takes the split samples too; the values are the
+    fragment path's (one invocation per pixel, which the loop budget may cut on a heavy
+    scene), and quantized they are render()'s bytes."""
+    if not gl.split_samples:
+        pytest.skip(f"not a CPU rasteriser: {gl.info['renderer']}")
+    scene = default_scene()
+    scene.shading.aa = aa
+    split = gl.render_float(scene, 96, 54)
+    frame = gl.prepare(scene, 96, 54, mode="fragment")
+    frame.dtype = "f4"
+    fragment = frame.draw_all(96, 54, np.float32)
+    assert split.std() > 0.05
+    np.testing.assert_allclose(split, fragment, atol=1e-6)
+    np.testing.assert_array_equal(np.round(np.clip(split, 0, 1) * 255).astype(np.uint8),
+                                  gl.render(scene, 96, 54, mode="compute"))

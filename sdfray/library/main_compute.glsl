@@ -3,7 +3,8 @@
 //
 // u_aaPass < 0: a pixel's whole colour in one dispatch (renderAA). Else its samples one
 // dispatch each: pass 0 plans the pixel (coneT, refine) into u_plan, pass p shades sample
-// p - 1 into the running sum in u_sum, and pass n * n stores the mean. The arithmetic and its
+// p - 1 into the running sum in u_sum, and pass n * n stores the mean (in u_output, or for
+// float output in u_sum). The arithmetic and its
 // order are renderAA's, so the picture is the same bytes. Why: llvmpipe ends every loop of a
 // shader invocation (8 lanes) once all its loops together have run 65535 iterations (Mesa's
 // LP_MAX_TGSI_LOOP_ITERATIONS, shared by every loop), which 16 samples of a large scene
@@ -14,6 +15,7 @@ layout(rgba32f, binding = 1) uniform highp image2D u_plan;  // x: coneT, y: refi
 layout(rgba32f, binding = 2) uniform highp image2D u_sum;   // rgb: the samples' running sum
 uniform ivec2 u_tileOffset;     // tile origin in the image, row 0 = top
 uniform int u_aaPass;           // -1: all at once; else the pass (above)
+uniform int u_aaFloat;          // 1: the last pass leaves the mean in u_sum (float output)
 
 void main() {
     ivec2 local = ivec2(gl_GlobalInvocationID.xy);
@@ -43,6 +45,7 @@ void main() {
     int k1 = all ? count : min(k0 + 1, count);
     vec3 color = all || k0 == 0 ? vec3(0.0) : imageLoad(u_sum, local).rgb;
     color = aaSamples(fragCoord, n, refine, coneT, k0, k1, color);
-    if (all || u_aaPass == n * n) imageStore(u_output, local, vec4(color / float(count), 1.0));
-    else imageStore(u_sum, local, vec4(color, 0.0));
+    bool last = all || u_aaPass == n * n;
+    if (last && u_aaFloat == 0) imageStore(u_output, local, vec4(color / float(count), 1.0));
+    else imageStore(u_sum, local, last ? vec4(color / float(count), 1.0) : vec4(color, 0.0));
 }

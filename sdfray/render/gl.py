@@ -174,9 +174,9 @@ class GLRenderer:
         tiles = [(x0, y0, min(TILE, width - x0), min(TILE, height - y0))
                  for y0 in range(0, height, TILE) for x0 in range(0, width, TILE)]
         frame = Frame(self, prog, mode, tiles)
-        side = int(uniforms.get("u_aa", 1)) if view == "beauty" else 1
-        if mode == "compute" and self.split_samples and side > 1:
-            frame.aa_passes = side * side + 1
+        frame.aa_side = int(uniforms.get("u_aa", 1)) if view == "beauty" else 1
+        if mode == "compute" and self.split_samples and frame.aa_side > 1:
+            frame.aa_passes = frame.aa_side ** 2 + 1
         return frame
 
     def bind_instances(self, program) -> None:
@@ -220,11 +220,11 @@ class GLRenderer:
             self._textures[(w, h, dtype, role)] = tex
         return tex
 
-    def _framebuffer(self, w, h, dtype="f1"):
-        fbo = self._framebuffers.get((w, h, dtype))
+    def _framebuffer(self, w, h, dtype="f1", role="target"):
+        fbo = self._framebuffers.get((w, h, dtype, role))
         if fbo is None:
-            fbo = self.ctx.framebuffer(color_attachments=[self._texture(w, h, dtype)])
-            self._framebuffers[(w, h, dtype)] = fbo
+            fbo = self.ctx.framebuffer(color_attachments=[self._texture(w, h, dtype, role)])
+            self._framebuffers[(w, h, dtype, role)] = fbo
         return fbo
 
     # ---- float output (.exr, .npy): the values before the 8-bit store ---------------------
@@ -232,10 +232,14 @@ class GLRenderer:
                      specialize: bool = False, progress=None) -> np.ndarray:
         """float32 (height, width, 3), row 0 = top: what render() would store as RGBA8,
         unquantized. Drawn by the fragment path into an RGBA32F framebuffer (same GLSL), since
-        the compute entry point's image format is fixed at rgba8."""
-        frame = self.prepare(scene, width, height, view=view, mode="fragment",
-                             specialize=specialize)
+        the compute entry point's output image is rgba8; on llvmpipe by the compute path's
+        split samples (even one), whose last pass leaves the mean in its RGBA32F sum."""
+        split = self.split_samples and self.has_compute
+        frame = self.prepare(scene, width, height, view=view,
+                             mode="compute" if split else "fragment", specialize=specialize)
         frame.dtype = "f4"
+        if split:
+            frame.aa_passes = frame.aa_side ** 2 + 1
         return frame.draw_all(width, height, np.float32, progress)
 
 
@@ -243,7 +247,8 @@ class Frame:
     """One prepared image: draw(i) runs tile i on the GPU, read(i) brings it to the host as
     RGBA8 (height, width, 4), row 0 = top."""
 
-    dtype = "f1"   # the target's texel type; "f4" (RGBA32F, fragment path only): render_float
+    dtype = "f1"   # the target's texel type; "f4" (RGBA32F): render_float
+    aa_side = 1    # samples per side of a pixel
     aa_passes = 0  # compute path: 0, one dispatch per tile; else this many (split samples)
 
     def __init__(self, renderer: GLRenderer, prog, mode: str, tiles: list):
@@ -270,6 +275,8 @@ class Frame:
             groups = ((w + LOCAL_SIZE - 1) // LOCAL_SIZE, (h + LOCAL_SIZE - 1) // LOCAL_SIZE)
             if "u_aaPass" in prog:
                 prog["u_aaPass"].value = -1
+                # float output: the last pass leaves the mean in the sum
+                prog["u_aaFloat"].value = int(bool(self.aa_passes) and self.dtype == "f4")
             if not self.aa_passes:
                 prog.run(*groups)
                 return
@@ -304,6 +311,7 @@ class Frame:
         # 1080p where glGetTexImage (texture.read) took 3.1 ms
         if self.mode == "compute":
             r.ctx.memory_barrier()
-        r._framebuffer(w, h, self.dtype).read_into(rgba, components=4, dtype=self.dtype)
+        role = "sum" if self.mode == "compute" and self.dtype == "f4" else "target"
+        r._framebuffer(w, h, self.dtype, role).read_into(rgba, components=4, dtype=self.dtype)
         # compute writes image row 0 = top; a fragment pass stores the bottom row first
         return rgba if self.mode == "compute" else rgba[::-1]

@@ -434,9 +434,10 @@ def start_grid_gpu(ctx, positions, scales, radius: float, rotations=None, materi
 
 
 def _software(ctx) -> bool:
-    """A CPU rasteriser (Mesa llvmpipe, softpipe): its brute force is far slower than a k-d tree."""
-    name = ctx.info.get("GL_RENDERER", "").lower()
-    return "llvmpipe" in name or "softpipe" in name
+    """A CPU rasteriser: its brute force is far slower than a k-d tree."""
+    from .render.gl import software_rasteriser
+
+    return software_rasteriser(ctx)
 
 
 def _outer_numpy(pos, ball, lo_o, h_o, dims_o, box_lo, box_hi, pad, h, solid, blend, first):

@@ -27,6 +27,12 @@ NO_GL_HELP = ("no OpenGL context could be created through EGL ({}). Install Mesa
               "or render with --backend numpy")
 
 
+def software_rasteriser(ctx) -> bool:
+    """A CPU rasteriser (Mesa llvmpipe, softpipe)."""
+    name = ctx.info.get("GL_RENDERER", "").lower()
+    return "llvmpipe" in name or "softpipe" in name
+
+
 class GLUnavailable(SceneError):
     """No usable GL context on this machine (a setup problem, reported as one line)."""
 
@@ -70,8 +76,7 @@ class GLRenderer:
         # llvmpipe cuts every loop of an invocation short once its loops have run 65535
         # iterations in all, so there the compute path shades a pixel's samples one dispatch
         # each (main_compute.glsl)
-        name = self.ctx.info.get("GL_RENDERER", "").lower()
-        self.split_samples = "llvmpipe" in name or "softpipe" in name
+        self.split_samples = software_rasteriser(self.ctx)
         self.programs: dict[str, object] = {}   # source hash -> program
         self.compile_count = 0
         self._textures: dict[tuple[int, int], object] = {}

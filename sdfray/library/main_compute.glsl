@@ -4,11 +4,11 @@
 // u_aaPass < 0: a pixel's whole colour in one dispatch (renderAA). Else its samples one
 // dispatch each: pass 0 plans the pixel (coneT, refine) into u_plan, pass p shades sample
 // p - 1 into the running sum in u_sum, and pass n * n stores the mean (in u_output, or for
-// float output in u_sum). The arithmetic and its
-// order are renderAA's, so the picture is the same bytes. Why: llvmpipe ends every loop of a
-// shader invocation (8 lanes) once all its loops together have run 65535 iterations (Mesa's
-// LP_MAX_TGSI_LOOP_ITERATIONS, shared by every loop), which 16 samples of a large scene
-// exceed: whole blocks of pixels came out with their shadow searches cut short.
+// float output in u_sum). The arithmetic and its order are renderAA's, so the picture is the
+// same bytes. Why: llvmpipe ends every loop of a shader invocation (8 lanes) once all its
+// loops together have run 65535 iterations (Mesa's LP_MAX_TGSI_LOOP_ITERATIONS, shared by
+// every loop), which 16 samples of a large scene exceed: whole blocks of pixels came out with
+// their shadow searches cut short.
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(rgba8, binding = 0) writeonly uniform highp image2D u_output;
 layout(rgba32f, binding = 1) uniform highp image2D u_plan;  // x: coneT, y: refine (1 or 0)

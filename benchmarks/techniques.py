@@ -8,7 +8,8 @@ over-relaxation, and isolated-pixel (speckle) counts of every example.
 The frame is the default scene (every technique on) at 1920x1080 through the compute shader
 with uniforms (not specialised): one frame per toggle flipped from the library's defaults.
   aa          4x (aa=2, 2x2 rotated grid) refined at edges, 4x on every pixel, 16x (aa=4) at
-              edges, against one ray per pixel (aa=1); target: 4x at edges <= 2x the time
+              edges, against one ray per pixel (aa=1); target: 4x at edges <= 2x the time.
+              Each with the outlier pass (on by default), and the pass against none at aa 2
   relax       march_relax 1.6 against 1.0 (plain sphere tracing): the steps come from the NumPy
               twin of the same loop at 480x270 (identical arithmetic), the time and PSNR from GL;
               target: >= 25% fewer steps at >= 45 dB
@@ -54,6 +55,7 @@ COMPARISONS = (
     ("aa 4x (2x2) at edges", dict(aa=2), dict(aa=1)),
     ("aa 4x (2x2) every pixel", dict(aa=2, aa_edges=False), dict(aa=1)),
     ("aa 16x (4x4) at edges", dict(aa=4), dict(aa=1)),
+    ("outlier pass (4x4)", dict(aa=2), dict(aa=2, aa_outliers=False)),
     ("over-relaxed march 1.6", dict(aa=1, march_relax=1.6), dict(aa=1, march_relax=1.0)),
     ("tetrahedral normals", dict(aa=1, tetra_normals=True), dict(aa=1, tetra_normals=False)),
     ("improved soft shadow", dict(aa=1, improved_shadows=True, two_sided_shadows=False),

@@ -489,7 +489,8 @@ def test_every_uniform_the_library_declares_gets_a_value():
         if line.startswith("uniform "):
             declared.add(line.split()[2].split("[")[0].rstrip(";"))
     # set by the renderer per tile and per pass
-    per_tile = {"u_tileOffset", "u_tileSize", "u_output", "u_aaPass", "u_aaFloat"}
+    per_tile = {"u_tileOffset", "u_tileSize", "u_output", "u_aaPass", "u_aaFloat", "u_aaStage",
+                "u_first"}
     assert declared - per_tile == set(u)
 
 

@@ -173,6 +173,17 @@ def test_speckle_with_a_reference_skips_edges():
     assert not speckle_mask(img, reference=img)[2, 5]
 
 
+def test_speckle_with_a_reference_skips_the_scenes_own_dots():
+    """A dot the reference has too, at a contrast below its 2 * threshold smoothness bound (a
+    sphere as wide as a pixel), is the scene's detail, not a speckle; the same dot missing
+    from the reference is one."""
+    img = np.full((9, 9, 3), 100, np.uint8)
+    img[4, 4] = 140
+    assert speckle_mask(img)[4, 4]
+    assert not speckle_mask(img, reference=img)[4, 4]
+    assert speckle_mask(img, reference=np.full_like(img, 100))[4, 4]
+
+
 def test_the_default_scene_has_no_speckle(gl):
     """The default scene with default settings: no isolated pixels where a 16-sample render
     is smooth (the target, measured at 1280x720 in benchmarks/techniques.py, is the same)."""
@@ -196,6 +207,7 @@ def test_the_chapters_soft_shadow_speckles_in_contact_shadows(gl):
         camera=sr.Camera(position=(0, 2.2, 7), target=(0, 0.8, 0), fov=40),
         lights=[sr.PointLight(position=(3, 5, 4))],
     )
+    scene.shading.aa_outliers = False   # the shadow's dots, not what more samples make of them
     counts = {}
     for improved in (False, True):
         scene.shading.improved_shadows = improved

@@ -96,7 +96,8 @@ def test_sixteen_samples_of_the_forest_are_the_twins(gl):
     dispatch on llvmpipe most of it is darker than the twin (loops cut short); split, every
     pixel is within 1/255 of it."""
     scene = load_scene(str(FOREST))
-    scene.shading.aa, scene.shading.aa_edges = 4, False
+    # the outlier pass would look at the tile alone: this compares renderAA's pixels
+    scene.shading.aa, scene.shading.aa_edges, scene.shading.aa_outliers = 4, False, False
     x0, y0, w, h = 708, 240, 16, 8
     compiled = codegen.compile_sdf(scene.sdf)
     g = evaluate.scene_globals(scene, compiled, width=1280, height=720)

@@ -191,6 +191,34 @@ def test_default_scene_matches_headless(browser):
         running.stop()
 
 
+def test_the_outlier_pass_runs_in_the_browser(browser):
+    """The default scene's outlier pass (float targets, two rounds): where it changes the
+    headless picture, the browser's is the headless picture with the pass, not the one
+    without."""
+    from sdfray.default_scene import default_scene
+
+    running = start_in_thread(Viewer(None))
+    p = Page(new_context(browser), running.url + f"#size={W}x{H}")
+    try:
+        assert p.js("window.sdfray.outlierPass") is True
+        with_pass = p.capture().astype(int)
+        p.js("window.sdfray.setValue('shading.aa_outliers', false)")
+        without = p.capture().astype(int)
+        scene = default_scene()
+        on = scene.render(W, H).astype(int)
+        scene.shading.aa_outliers = False
+        off = scene.render(W, H).astype(int)
+        changed = np.abs(on - off).max(axis=-1) > 8
+        assert changed.sum() > 20
+        assert_matches("outliers_on", with_pass.astype(np.uint8), on.astype(np.uint8))
+        assert_matches("outliers_off", without.astype(np.uint8), off.astype(np.uint8))
+        assert np.abs(with_pass - on)[changed].mean() < 0.25 * np.abs(without - on)[changed].mean()
+        assert p.errors == []
+    finally:
+        p.close()
+        running.stop()
+
+
 def test_browser_uniforms_equal_the_scenes(page, scene_file):
     """Every uniform the page sets equals what scene_uniforms gives for the Scene with the
     page's saved values applied (float32-exact): the browser state maps back exactly."""

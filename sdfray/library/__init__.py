@@ -13,8 +13,8 @@ runtimes, the engine of ``Scene.distance`` / ``Scene.material_at``, and the no-G
     shading.glsl      shading.py      getNormal, softShadow, ambientOcclusion, ...
     montecarlo.glsl   montecarlo.py   referenceSums, visibleTo, sampleLight, ...
     views.glsl        views.py        renderPixel, heatRamp, materialColor, errorRamp
-    antialias.glsl    antialias.py    renderAA, pixelCone, pixelHasEdge, aaOffset
-    main_compute.glsl render_reference below: one renderAA per pixel, RGBA8 output
+    antialias.glsl    antialias.py    renderAA, pixelCone, pixelHasEdge, aaOffset, aaNearOutlier
+    main_compute.glsl render_reference below: one renderAA per pixel, the outlier pass, RGBA8
 
 How close to GL (Mesa llvmpipe, measured): llvmpipe does not contract a*b+c into an FMA and
 divides exactly, as NumPy does; its RGBA8 store rounds ties to even (``quantize``). What still
@@ -76,21 +76,33 @@ def render_reference(scene, width: int, height: int, view: str = "beauty",
     compiled = codegen.compile_sdf(scene.sdf)
     u = codegen.scene_uniforms(scene, compiled, width, height, view)
     g = evaluate.scene_globals(scene, compiled, u)
-    floats = np.dtype(dtype) == np.float32
-    out = np.empty((height, width, 3), F32 if floats else np.uint8)
+    outliers = antialias.aaOutlierPass(g)
+    picture = np.empty((height, width, 3), F32)
     xs = np.arange(width, dtype=F32)
     rows = max(1, TILE_RAYS // width)
+    # row 0 of the image is the top row; fragCoord counts from the bottom as gl_FragCoord
+    centres = np.stack([xs[None, :] + F32(0.5) + np.zeros((height, 1), F32),
+                        g.u_resolution[1] - np.arange(height, dtype=F32)[:, None] - F32(0.5)
+                        + np.zeros((1, width), F32)], axis=-1)  # fmt: skip
     for y0 in range(0, height, rows):
-        ys = np.arange(y0, min(height, y0 + rows), dtype=F32)
-        px, py = np.meshgrid(xs, ys)
-        # row 0 of the image is the top row; fragCoord counts from the bottom as gl_FragCoord
-        fragCoord = np.stack([px + 0.5, g.u_resolution[1] - py - 0.5], axis=-1).reshape(-1, 2)
-        color = antialias.renderAA(g, fragCoord)
-        stored = color if floats else quantize(color)
-        out[y0 : y0 + len(ys)] = stored.reshape(len(ys), width, 3)
+        y1 = min(height, y0 + rows)
+        color = antialias.renderAA(g, centres[y0:y1].reshape(-1, 2))
+        picture[y0:y1] = color.reshape(y1 - y0, width, 3)
         if progress is not None:
-            progress((y0 + len(ys)) / height)
-    return out
+            progress(y1 / height * (0.95 if outliers else 1.0))
+    # main_compute's rounds of the outlier pass, over the whole picture (GL: each tile); a
+    # pixel a round shaded keeps its colour after (GL: alpha 2)
+    shaded = np.zeros((height, width), bool)
+    for _round in range(g.u_aaOutlierRounds if outliers else 0):
+        near = antialias.aaNearOutlier(g, picture) & ~shaded
+        at = np.nonzero(near)
+        for i in range(0, len(at[0]), TILE_RAYS):
+            part = tuple(a[i : i + TILE_RAYS] for a in at)
+            picture[part] = antialias.renderAA(g, centres[part], True)
+        shaded |= near
+    if progress is not None and outliers:
+        progress(1.0)
+    return picture if np.dtype(dtype) == np.float32 else quantize(picture)
 
 
 def _points(points, where: str) -> np.ndarray:

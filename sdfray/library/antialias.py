@@ -1,5 +1,5 @@
 """NumPy twin of antialias.glsl: n x n samples per pixel on a rotated grid, refined at edges
-only when aa_edges is on.
+only when aa_edges is on, and the outlier pass over the finished picture.
 
 Vectorized over pixels; a per-pixel branch (edge or not) becomes two index sets. The GLSL
 global ``marchStart`` is ``g.marchStart``: 0, or one start t per ray of the next march.
@@ -12,7 +12,7 @@ import numpy as np
 from .march import cameraRay, farDistance, march, pixelAngle
 from .primitives import _f, dot
 from .shading import getNormal
-from .uniforms import FEATURE_AA_EDGES, VIEW_BEAUTY, Globals, featureOn
+from .uniforms import FEATURE_AA_EDGES, FEATURE_AA_OUTLIERS, VIEW_BEAUTY, Globals, featureOn
 from .views import renderPixel
 
 F32 = np.float32
@@ -117,13 +117,54 @@ def aaSamples(g: Globals, fragCoord, n: int, refine, coneT, k0: int, k1: int,
     return color
 
 
-def renderAA(g: Globals, fragCoord) -> np.ndarray:
+def aaOutlierPass(g: Globals) -> bool:
+    """Whether the outlier pass runs: aa > 1 in the beauty view, aa_outliers on."""
+    return aaSide(g) > 1 and featureOn(g, FEATURE_AA_OUTLIERS)
+
+
+def aaIsolated(g: Globals, first) -> np.ndarray:
+    """(h, w) bool: the pixels of the first picture (h, w, 3) that differ from all 8 of their
+    neighbours by more than u_aaOutlier in their most different channel (never one on the
+    border)."""
+    first = _f(first)
+    h, w = first.shape[:2]
+    out = np.zeros((h, w), bool)
+    if h < 3 or w < 3:
+        return out
+    centre = first[1:-1, 1:-1]
+    inner = np.ones((h - 2, w - 2), bool)
+    for k in range(9):
+        if k == 4:
+            continue
+        dy, dx = k // 3 - 1, k % 3 - 1
+        d = np.abs(centre - first[1 + dy : h - 1 + dy, 1 + dx : w - 1 + dx]).max(axis=-1)
+        inner &= ~(d <= g.u_aaOutlier)
+    out[1:-1, 1:-1] = inner
+    return out
+
+
+def aaNearOutlier(g: Globals, first) -> np.ndarray:
+    """(h, w) bool: the pixels that are an outlier or beside one (shaded again)."""
+    isolated = aaIsolated(g, first)
+    h, w = isolated.shape
+    padded = np.pad(isolated, 1)
+    near = np.zeros((h, w), bool)
+    for k in range(9):
+        dy, dx = k // 3 - 1, k % 3 - 1
+        near |= padded[1 + dy : 1 + dy + h, 1 + dx : 1 + dx + w]
+    return near
+
+
+def renderAA(g: Globals, fragCoord, outlier: bool = False) -> np.ndarray:
     """The pixels' colours, (N, 3): renderPixel at the centre (aa 1), else the mean of n x n
-    samples, or one centre sample where aa_edges finds no edge. Refined and plain pixels go
-    to aaSamples apart (the plain ones take one sample, the GLSL loop's count)."""
+    samples, or one centre sample where aa_edges finds no edge; outliers' (all N are) the mean
+    of u_aaOutlierSide x u_aaOutlierSide samples. Refined and plain pixels go to aaSamples
+    apart (the plain ones take one sample, the GLSL loop's count)."""
     fragCoord = _f(fragCoord)
     n = aaSide(g)
     refine, coneT = aaRefine(g, fragCoord, n)
+    if outlier:
+        n, refine = g.u_aaOutlierSide, np.ones_like(refine)
     color = np.zeros((fragCoord.shape[0], 3), F32)
     for rows, count in ((~refine, 1), (refine, n * n)):
         if rows.any():

@@ -1,21 +1,29 @@
 // Headless entry point: one invocation per pixel of a tile. NOT PORTABLE to GLSL ES 3.00
 // (compute shaders and images need ES 3.10); the browser uses main_fragment.glsl.
 //
-// u_aaPass < 0: a pixel's whole colour in one dispatch (renderAA). Else its samples one
-// dispatch each: pass 0 plans the pixel (coneT, refine) into u_plan, pass p shades sample
-// p - 1 into the running sum in u_sum, and pass n * n stores the mean (in u_output, or for
-// float output in u_sum). The arithmetic and its order are renderAA's, so the picture is the
-// same bytes. Why: llvmpipe ends every loop of a shader invocation (8 lanes) once all its
-// loops together have run 65535 iterations (Mesa's LP_MAX_TGSI_LOOP_ITERATIONS, shared by
-// every loop), which 16 samples of a large scene exceed: whole blocks of pixels came out with
-// their shadow searches cut short.
+// u_aaPass < 0: a pixel's whole colour in one dispatch. Else its samples one dispatch each:
+// pass 0 plans the pixel (coneT, refine) into u_plan, pass p shades sample p - 1 into the
+// running sum in u_sum, and pass n * n stores the mean (in u_output unless the output is float,
+// and in u_sum). The arithmetic and its order are renderAA's, so the picture is the same bytes.
+// Why: llvmpipe ends every loop of a shader invocation (8 lanes) once all its loops together
+// have run 65535 iterations (Mesa's LP_MAX_TGSI_LOOP_ITERATIONS, shared by every loop), which
+// 16 samples of a large scene exceed: whole blocks of pixels came out with their shadow
+// searches cut short.
+//
+// u_aaStage 1 is a round of the outlier pass (antialias.glsl) over the picture in u_sum (rgb,
+// and a = 2 where an earlier round shaded it), in the same passes: pass 0 (or the one
+// dispatch) finds the outliers' neighbourhoods (u_plan.z) and copies the other pixels to
+// u_next, and only the outliers' pixels shade samples, in u_next, and store again. The host
+// swaps u_sum and u_next between rounds.
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(rgba8, binding = 0) writeonly uniform highp image2D u_output;
-layout(rgba32f, binding = 1) uniform highp image2D u_plan;  // x: coneT, y: refine (1 or 0)
+layout(rgba32f, binding = 1) uniform highp image2D u_plan;  // x: coneT, y: refine, z: outlier
 layout(rgba32f, binding = 2) uniform highp image2D u_sum;   // rgb: the samples' running sum
+layout(rgba32f, binding = 3) uniform highp image2D u_next;  // a round's picture
 uniform ivec2 u_tileOffset;     // tile origin in the image, row 0 = top
 uniform int u_aaPass;           // -1: all at once; else the pass (above)
-uniform int u_aaFloat;          // 1: the last pass leaves the mean in u_sum (float output)
+uniform int u_aaFloat;          // 1: the output is float: the picture images hold it
+uniform int u_aaStage;          // 0: the picture; 1: a round of the outlier pass
 
 void main() {
     ivec2 local = ivec2(gl_GlobalInvocationID.xy);
@@ -26,26 +34,50 @@ void main() {
     vec2 fragCoord = vec2(float(pixel.x) + 0.5, u_resolution.y - float(pixel.y) - 0.5);
     // one call each of aaRefine and aaSamples (each inlines the scene's code)
     bool all = u_aaPass < 0;
+    bool outliers = u_aaStage == 1;
     int n = aaSide();
     float coneT;
     bool refine;
-    if (all || u_aaPass == 0) {
+    if (outliers) {
+        vec4 plan = imageLoad(u_plan, local);
+        coneT = plan.x;
+        refine = plan.z > 0.5;
+        if (all || u_aaPass == 0) {
+            vec3 block[25];
+            for (int k = 0; k < 25; k++) {
+                ivec2 q = clamp(local + ivec2(k % 5 - 2, k / 5 - 2), ivec2(0), size - 1);
+                block[k] = imageLoad(u_sum, q).rgb;
+            }
+            vec4 own = imageLoad(u_sum, local);
+            refine = own.a < 1.5 && aaNearOutlier(block, local, size);
+            if (!refine) imageStore(u_next, local, own);   // it keeps its colour
+            plan.z = refine ? 1.0 : 0.0;
+            if (!all) imageStore(u_plan, local, plan);
+        }
+        if (!refine || u_aaPass == 0) return;
+        n = u_aaOutlierSide;
+    } else if (all || u_aaPass == 0) {
         refine = aaRefine(fragCoord, n, coneT);
     } else {
         vec4 plan = imageLoad(u_plan, local);
         coneT = plan.x;
         refine = plan.y > 0.5;
     }
-    if (u_aaPass == 0) {
+    bool keep = all && !outliers && aaOutlierPass();   // what the outlier pass reads
+    if (u_aaPass == 0 || keep) {
         imageStore(u_plan, local, vec4(coneT, refine ? 1.0 : 0.0, 0.0, 0.0));
-        return;
+        if (u_aaPass == 0) return;
     }
     int count = refine ? n * n : 1;
     int k0 = all ? 0 : u_aaPass - 1;
     int k1 = all ? count : min(k0 + 1, count);
-    vec3 color = all || k0 == 0 ? vec3(0.0) : imageLoad(u_sum, local).rgb;
+    vec3 color = vec3(0.0);
+    if (!all && k0 > 0) color = outliers ? imageLoad(u_next, local).rgb
+                                         : imageLoad(u_sum, local).rgb;
     color = aaSamples(fragCoord, n, refine, coneT, k0, k1, color);
     bool last = all || u_aaPass == n * n;
-    if (last && u_aaFloat == 0) imageStore(u_output, local, vec4(color / float(count), 1.0));
-    else imageStore(u_sum, local, last ? vec4(color / float(count), 1.0) : vec4(color, 0.0));
+    vec4 stored = last ? vec4(color / float(count), outliers ? 2.0 : 1.0) : vec4(color, 0.0);
+    if (last && u_aaFloat == 0) imageStore(u_output, local, vec4(stored.rgb, 1.0));
+    if (outliers) imageStore(u_next, local, stored);
+    else if (!all || keep) imageStore(u_sum, local, stored);
 }

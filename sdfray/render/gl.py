@@ -10,6 +10,8 @@ import numpy as np
 
 from .. import codegen
 from ..scene.errors import SceneError
+from ..scene.scene import Shading
+from ..scene.settings import feature_bits
 
 TILE = 4096          # largest tile edge: bounds GPU memory per dispatch and watchdog time
 LOCAL_SIZE = 8       # main_compute.glsl's local_size_x/y
@@ -182,6 +184,11 @@ class GLRenderer:
         frame.aa_side = int(uniforms.get("u_aa", 1)) if view == "beauty" else 1
         if mode == "compute" and self.split_samples and frame.aa_side > 1:
             frame.aa_passes = frame.aa_side ** 2 + 1
+        # the outlier pass (antialias.glsl): its condition is aaOutlierPass()'s
+        bit = feature_bits(Shading)["aa_outliers"]
+        if frame.aa_side > 1 and uniforms["u_features"] & bit:
+            frame.outlier_side = int(uniforms["u_aaOutlierSide"])
+            frame.outlier_rounds = int(uniforms["u_aaOutlierRounds"])
         return frame
 
     def bind_instances(self, program) -> None:
@@ -255,6 +262,9 @@ class Frame:
     dtype = "f1"   # the target's texel type; "f4" (RGBA32F): render_float
     aa_side = 1    # samples per side of a pixel
     aa_passes = 0  # compute path: 0, one dispatch per tile; else this many (split samples)
+    outlier_side = 0   # the outlier pass's samples per side; 0: no outlier pass
+    outlier_rounds = 0  # ... and its rounds
+    picture = "sum"     # compute path: the float image the last pass left the picture in
 
     def __init__(self, renderer: GLRenderer, prog, mode: str, tiles: list):
         self.renderer, self.prog, self.mode, self.tiles = renderer, prog, mode, tiles
@@ -275,32 +285,53 @@ class Frame:
         x0, y0, w, h = self.tiles[i]
         if "u_tileOffset" in prog:
             prog["u_tileOffset"].value = (x0, y0)
+        rounds = self.outlier_rounds if self.outlier_side else 0
+        # the picture's float images: stage 0 writes picture 0, round r of the outlier pass
+        # reads picture (r - 1) % 2 and writes picture r % 2
+        pictures = ("sum", "next")
         if self.mode == "compute":
             r._texture(w, h).bind_to_image(0, read=False, write=True)
             groups = ((w + LOCAL_SIZE - 1) // LOCAL_SIZE, (h + LOCAL_SIZE - 1) // LOCAL_SIZE)
             if "u_aaPass" in prog:
-                prog["u_aaPass"].value = -1
-                # float output: the last pass leaves the mean in the sum
+                # float output: the last pass leaves the mean in the picture image
                 prog["u_aaFloat"].value = int(bool(self.aa_passes) and self.dtype == "f4")
-            if not self.aa_passes:
-                prog.run(*groups)
-                return
-            r._texture(w, h, "f4", "plan").bind_to_image(1, read=True, write=True)
-            r._texture(w, h, "f4", "sum").bind_to_image(2, read=True, write=True)
-            for p in range(self.aa_passes):
-                prog["u_aaPass"].value = p
-                prog.run(*groups)
-                r.ctx.memory_barrier()  # the next pass reads what this one stored
+                r._texture(w, h, "f4", "plan").bind_to_image(1, read=True, write=True)
+            for stage in range(rounds + 1):
+                if "u_aaStage" in prog:
+                    prog["u_aaStage"].value = min(stage, 1)
+                if "u_aaPass" in prog:
+                    read = max(stage - 1, 0) % 2   # stage 0 writes picture 0 (its u_sum)
+                    for binding, k in ((2, read), (3, 1 - read)):
+                        r._texture(w, h, "f4", pictures[k]).bind_to_image(binding, read=True,
+                                                                         write=True)
+                side = self.outlier_side if stage else self.aa_side
+                passes = side ** 2 + 1 if self.aa_passes else 0
+                for p in range(passes) if passes else (-1,):
+                    if "u_aaPass" in prog:
+                        prog["u_aaPass"].value = p
+                    prog.run(*groups)
+                    r.ctx.memory_barrier()  # the next pass reads what this one stored
+            self.picture = pictures[rounds % 2]
             return
         if "u_tileSize" in prog:
             prog["u_tileSize"].value = (w, h)
-        fbo = r._framebuffer(w, h, self.dtype)
-        fbo.use()
-        r.ctx.viewport = (0, 0, w, h)
         vao = r._vaos.get(id(prog))
         if vao is None:
             vao = r._vaos[id(prog)] = r.ctx.vertex_array(prog, [])
-        vao.render(r.moderngl.TRIANGLES, vertices=3)
+        # an outlier pass's pictures go to float targets, the last draw to the target
+        unit = r.ctx.info["GL_MAX_TEXTURE_IMAGE_UNITS"] - 1   # the instance sets start at 0
+        for stage in range(rounds + 1):
+            if "u_aaStage" in prog:
+                prog["u_aaStage"].value = min(stage, 1)
+            if stage:
+                r._texture(w, h, "f4", pictures[(stage + 1) % 2]).use(location=unit)
+                prog["u_first"].value = unit
+            last = stage == rounds
+            fbo = r._framebuffer(w, h, self.dtype if last else "f4",
+                                 "target" if last else pictures[stage % 2])
+            fbo.use()
+            r.ctx.viewport = (0, 0, w, h)
+            vao.render(r.moderngl.TRIANGLES, vertices=3)
 
     def read(self, i: int = 0, out: np.ndarray | None = None) -> np.ndarray:
         """Tile i as RGBA (h, w, 4), read into `out` if given (compute path: a C-contiguous
@@ -316,7 +347,7 @@ class Frame:
         # 1080p where glGetTexImage (texture.read) took 3.1 ms
         if self.mode == "compute":
             r.ctx.memory_barrier()
-        role = "sum" if self.mode == "compute" and self.dtype == "f4" else "target"
+        role = self.picture if self.mode == "compute" and self.dtype == "f4" else "target"
         r._framebuffer(w, h, self.dtype, role).read_into(rgba, components=4, dtype=self.dtype)
         # compute writes image row 0 = top; a fragment pass stores the bottom row first
         return rgba if self.mode == "compute" else rgba[::-1]

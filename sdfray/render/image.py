@@ -334,17 +334,36 @@ def speckle_mask(image: np.ndarray, threshold: int = SPECKLE_THRESHOLD,
     """Where the isolated pixels are: True at each pixel (not on the border) that differs from
     all 8 of its neighbours by more than `threshold` (of 255) in its most different channel.
     With a `reference` picture of the same view (a better-sampled render), only where the
-    reference is smooth there (its 3x3 neighbourhood varies by at most 2 * threshold): an
+    reference is smooth there: its 3x3 neighbourhood varies by at most 2 * threshold (an
     anti-aliased high-contrast edge or a hard shadow edge changes by more than the threshold
-    from pixel to pixel along its length, but it is an edge, not a speckle.
+    from pixel to pixel along its length, but it is an edge, not a speckle), and its pixel is
+    not isolated itself (then the detail is the scene's, a sphere or a gap as wide as a pixel,
+    which the image shows as the reference does).
     `image` is uint8 (height, width, 3) or (height, width)."""
-    a = np.asarray(image).astype(np.int16)
-    if a.ndim == 2:
-        a = a[..., None]
+    a = _channels(image)
     h, w = a.shape[:2]
     mask = np.zeros((h, w), bool)
     if h < 3 or w < 3:
         return mask
+    isolated = _isolated(a, threshold)
+    if reference is not None:
+        ref = _channels(reference)
+        if ref.shape[:2] != (h, w):
+            raise ValueError(f"reference is {ref.shape[:2]}, the image {(h, w)}")
+        isolated &= (_neighbour_range(ref) <= 2 * threshold) & ~_isolated(ref, threshold)
+    mask[1:-1, 1:-1] = isolated
+    return mask
+
+
+def _channels(image) -> np.ndarray:
+    a = np.asarray(image).astype(np.int16)
+    return a if a.ndim == 3 else a[..., None]
+
+
+def _isolated(a: np.ndarray, threshold: int) -> np.ndarray:
+    """(h-2, w-2): the inner pixels that differ from all 8 neighbours by more than threshold
+    in their most different channel."""
+    h, w = a.shape[:2]
     centre = a[1:-1, 1:-1]
     isolated = np.ones((h - 2, w - 2), bool)
     for dy in (-1, 0, 1):
@@ -352,13 +371,7 @@ def speckle_mask(image: np.ndarray, threshold: int = SPECKLE_THRESHOLD,
             if dy or dx:
                 neighbour = a[1 + dy : h - 1 + dy, 1 + dx : w - 1 + dx]
                 isolated &= np.abs(centre - neighbour).max(axis=-1) > threshold
-    if reference is not None:
-        ref = np.asarray(reference).astype(np.int16)
-        if ref.shape[:2] != (h, w):
-            raise ValueError(f"reference is {ref.shape[:2]}, the image {(h, w)}")
-        isolated &= _neighbour_range(ref if ref.ndim == 3 else ref[..., None]) <= 2 * threshold
-    mask[1:-1, 1:-1] = isolated
-    return mask
+    return isolated
 
 
 def speckle_count(image: np.ndarray, threshold: int = SPECKLE_THRESHOLD,

@@ -89,6 +89,10 @@ class Shading:
                             "supersample only pixels whose samples differ in depth, plane or "
                             "material (off: every pixel)", on="AA edges only",
                             off="AA every pixel")
+    aa_outliers: bool = toggle(True, "AA outliers",
+                               "a pixel that differs from all 8 neighbours is shaded again, "
+                               "with them, at 'outlier samples' (aa > 1)",
+                               on="AA outliers", off="no outlier pass")
     # sphere tracing
     max_steps: int = setting(256, "u_maxSteps", "steps", lo=8, hi=1024,
                              help="sphere-tracing iteration cap", **_MARCH)
@@ -158,6 +162,18 @@ class Shading:
                                  "fit)")
     aa: int = setting(2, "u_aa", "anti-aliasing", lo=1, hi=4, group="Output", positive=True,
                       help="n x n samples per pixel (rotated grid); 1 = one ray per pixel")
+    outlier_aa: int = setting(4, "u_aaOutlierSide", "outlier samples", lo=1, hi=8,
+                              group="Output", positive=True,
+                              help="n x n samples of an outlier pixel and of its 8 neighbours")
+    outlier_rounds: int = setting(2, "u_aaOutlierRounds", "outlier rounds", lo=1, hi=4,
+                                  group="Output", positive=True,
+                                  help="how often the pass looks again: a pixel beside one "
+                                       "shaded again can stand out in turn")
+    outlier_contrast: float = setting(0.06, "u_aaOutlier", "outlier contrast", lo=0.01, hi=0.5,
+                                      log=True, group="Output", positive=True,
+                                      help="a pixel is an outlier where it differs from all 8 "
+                                           "neighbours by more than this (0-1, its most "
+                                           "different channel)")
     depth_max: float = setting(20.0, "u_depthMax", "depth white at", lo=1.0, hi=200.0, log=True,
                                help="the distance the depth view shows as white", **_OUTPUT)
     # the Monte Carlo reference (sdfray reference) and the error views that compare with it
@@ -210,8 +226,8 @@ class Shading:
                 if v > 100000:
                     raise SceneError(f"must be at most 100000, got {v}", w)
             setattr(self, f.name, v if isinstance(f.default, int) else float(v))
-        for name, lo, hi in (("aa", 1, 8), ("tone_map", 0, len(TONE_MAPS) - 1),
-                             ("slice_axis", 0, 2)):
+        for name, lo, hi in (("aa", 1, 8), ("outlier_aa", 1, 8), ("outlier_rounds", 1, 8),
+                             ("tone_map", 0, len(TONE_MAPS) - 1), ("slice_axis", 0, 2)):
             if not lo <= getattr(self, name) <= hi:
                 raise SceneError(f"must be {lo} to {hi}, got {getattr(self, name)}",
                                  f"{where}.{name}")
@@ -245,7 +261,8 @@ Shading.TOGGLES = tuple(f.name for f, _ in toggles_of(Shading))
 #: named sets of shading values: the chapter's code literally, and the library's defaults for
 #: the same fields (what `--preset` and the viewer's preset control apply)
 PRESETS = {"chapter": dict(improved_shadows=False, two_sided_shadows=False, tetra_normals=False,
-                           cone_ao=False, srgb=False, aa_edges=False, march_relax=1.0,
+                           cone_ao=False, srgb=False, aa_edges=False, aa_outliers=False,
+                           march_relax=1.0,
                            shadow_offset=0.0, shadow_step_growth=0.0, tone_map=0, aa=1)}
 PRESETS["library"] = {name: next(f.default for f in dataclasses.fields(Shading)
                                  if f.name == name) for name in PRESETS["chapter"]}

@@ -378,16 +378,55 @@ function pollFrame(frame) {
   beginFrame();   // the next one, if any, now: waiting for the display's next frame costs fps
 }
 
+// The outlier pass (sdfray/library/antialias.glsl): with aa > 1 in the beauty view the picture
+// is drawn into a float texture first (u_aaStage 0), and each round (u_aaStage 1) reads the
+// picture so far from u_first, on the last texture unit (the instance sets take theirs from 0
+// up), into the other texture, the last round onto the canvas. Without EXT_color_buffer_float
+// the picture is drawn once, without the pass.
+const floatTargets = !!gl && !!gl.getExtension('EXT_color_buffer_float');
+const PICTURES = { w: 0, h: 0, tex: [], fbo: [], unit: gl ? gl.getParameter(gl.MAX_TEXTURE_IMAGE_UNITS) - 1 : 0 };
+function pictureTarget(k, w, h) {   // bind picture k's framebuffer, sized w x h
+  if (!PICTURES.tex.length) {
+    for (let i = 0; i < 2; i++) { PICTURES.tex.push(gl.createTexture()); PICTURES.fbo.push(gl.createFramebuffer()); }
+  }
+  if (PICTURES.w !== w || PICTURES.h !== h) {
+    for (let i = 0; i < 2; i++) {
+      gl.bindTexture(gl.TEXTURE_2D, PICTURES.tex[i]);
+      gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, w, h, 0, gl.RGBA, gl.FLOAT, null);
+      for (const p of [gl.TEXTURE_MIN_FILTER, gl.TEXTURE_MAG_FILTER]) gl.texParameteri(gl.TEXTURE_2D, p, gl.NEAREST);
+      gl.bindTexture(gl.TEXTURE_2D, null);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, PICTURES.fbo[i]);
+      gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, PICTURES.tex[i], 0);
+    }
+    PICTURES.w = w; PICTURES.h = h;
+  }
+  gl.bindFramebuffer(gl.FRAMEBUFFER, PICTURES.fbo[k]);
+}
+
 function submit(scale) {
   const [w, h] = bufferSize(scale);
   if (canvas.width !== w || canvas.height !== h) { canvas.width = w; canvas.height = h; }
   gl.viewport(0, 0, w, h);
   gl.useProgram(P.prog);
   const u = computeUniforms(w, h);
+  // the shader skips the rounds where aa_outliers is off (aaOutlierPass)
+  const pass = floatTargets && u.u_aa > 1 && u.u_view === 0 && 'u_aaStage' in P.uniforms;
+  const rounds = pass ? u.u_aaOutlierRounds : 0;
+  u.u_aaStage = 0;
+  u.u_first = PICTURES.unit;
   for (const [name, info] of Object.entries(P.uniforms)) if (name in u) setUniform(info, u[name]);
   bindInstances();
   const t0 = performance.now();
-  gl.drawArrays(gl.TRIANGLES, 0, 3);
+  for (let stage = 0; stage <= rounds; stage++) {
+    if (stage < rounds) pictureTarget(stage % 2, w, h);
+    else gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    // round r reads picture (r - 1) % 2; stage 0 reads none (nor holds the one it writes)
+    gl.activeTexture(gl.TEXTURE0 + PICTURES.unit);
+    gl.bindTexture(gl.TEXTURE_2D, stage ? PICTURES.tex[(stage + 1) % 2] : null);
+    gl.activeTexture(gl.TEXTURE0);
+    if (stage === 1) setUniform(P.uniforms.u_aaStage, 1);
+    gl.drawArrays(gl.TRIANGLES, 0, 3);
+  }
   F.started += 1;
   F.maxInFlight = Math.max(F.maxInFlight, F.started - F.finished);
   return { scale, w, h, t0, sync: null };
@@ -1029,6 +1068,7 @@ function toBase64(bytes) {
 
 const api = {
   webgl2: !!gl,
+  outlierPass: floatTargets,   // whether the outlier pass can run here (float targets)
   version: 0,
   saved: 0,
   meshes: 0,        // meshes downloaded (the "mesh" button, or api.downloadMesh)

@@ -83,6 +83,7 @@ class GLRenderer:
         self.compile_count = 0
         self._textures: dict[tuple[int, int], object] = {}
         self._framebuffers: dict[tuple[int, int], object] = {}
+        self._lists: dict[tuple[int, int], object] = {}   # the outlier pass's, per tile size
         self._vaos: dict[int, object] = {}      # id(program) -> empty vertex array
         # (grid, textures, whether they are the grid's own), newest first
         self._instance_textures: list[tuple[object, tuple, bool]] = []
@@ -232,6 +233,15 @@ class GLRenderer:
             self._textures[(w, h, dtype, role)] = tex
         return tex
 
+    def _outlier_list(self, w, h):
+        """The outlier pass's list of pixels of a w x h tile (main_compute.glsl's OutlierList:
+        the dispatch's group counts, the count, then an ivec2 per pixel), bound to binding 4."""
+        buf = self._lists.get((w, h))
+        if buf is None:
+            buf = self._lists[(w, h)] = self.ctx.buffer(reserve=16 + 8 * w * h)
+        buf.bind_to_storage_buffer(4)
+        return buf
+
     def _framebuffer(self, w, h, dtype="f1", role="target"):
         fbo = self._framebuffers.get((w, h, dtype, role))
         if fbo is None:
@@ -304,9 +314,18 @@ class Frame:
                     for binding, k in ((2, read), (3, 1 - read)):
                         r._texture(w, h, "f4", pictures[k]).bind_to_image(binding, read=True,
                                                                          write=True)
-                side = self.outlier_side if stage else self.aa_side
-                passes = side ** 2 + 1 if self.aa_passes else 0
-                for p in range(passes) if passes else (-1,):
+                if stage:   # pass 0 over the tile lists the outliers' pixels
+                    listed = r._outlier_list(w, h)
+                    listed.write(np.array([0, 1, 1, 0], np.uint32).tobytes())
+                    prog["u_aaPass"].value = 0
+                    prog.run(*groups)
+                    r.ctx.memory_barrier()
+                    for p in range(1, self.outlier_side ** 2 + 1) if self.aa_passes else (-1,):
+                        prog["u_aaPass"].value = p
+                        prog.run_indirect(listed)   # the listed pixels alone
+                        r.ctx.memory_barrier()
+                    continue
+                for p in range(self.aa_side ** 2 + 1) if self.aa_passes else (-1,):
                     if "u_aaPass" in prog:
                         prog["u_aaPass"].value = p
                     prog.run(*groups)

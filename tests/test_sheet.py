@@ -72,6 +72,7 @@ def test_contact_sheet_has_every_view_then_every_toggle(still_life_sheet):
         "beauty: chapter AO",
         "beauty: pow(1/gamma) output",
         "beauty: AA every pixel",
+        "beauty: no outlier pass",
     ]
     toggled = ["beauty"] * len(sr.Shading.TOGGLES)
     assert [c.view for c in still_life_sheet.cells] == list(VIEWS) + toggled

@@ -3,7 +3,8 @@ test per cause. Each renders a few small tiles of the example's own 1280x720 fra
 pixels as the full picture: a tile is a region of that frame, not a smaller image), around the
 pixels that speckled, together with the 16-sample reference tiles the speckle count uses, and
 asserts that they are smooth now; the same tiles with the old setting still speckle, so each
-test can fail."""
+test can fail. All without the outlier pass (tests/test_aa_outliers.py), which now also
+shades such pixels again, at 16 samples."""
 
 from __future__ import annotations
 
@@ -37,10 +38,13 @@ def tile(gl, scene, x: int, y: int) -> np.ndarray:
 
 def speckles(gl, scene, pixels) -> list[tuple[int, int]]:
     """The pixels of `pixels` that speckle in the scene's frame, against the 16-sample
-    reference (aa 4 on every pixel) as benchmarks/techniques.py counts them."""
+    reference (aa 4 on every pixel) as benchmarks/techniques.py counts them, without the
+    outlier pass: each cause here is one the pass would cover up (and it looks at a tile
+    alone, these 9 pixels wide)."""
     shading = scene.shading
-    aa, edges = shading.aa, shading.aa_edges
+    aa, edges, outliers = shading.aa, shading.aa_edges, shading.aa_outliers
     found = []
+    shading.aa_outliers = False
     for x, y in pixels:
         shading.aa, shading.aa_edges = aa, edges
         img = tile(gl, scene, x, y)
@@ -48,7 +52,7 @@ def speckles(gl, scene, pixels) -> list[tuple[int, int]]:
         ref = tile(gl, scene, x, y)
         if speckle_mask(img, reference=ref)[R, R]:
             found.append((x, y))
-    shading.aa, shading.aa_edges = aa, edges
+    shading.aa, shading.aa_edges, shading.aa_outliers = aa, edges, outliers
     return found
 
 

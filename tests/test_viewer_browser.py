@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 from _browser import ViewerPage
 from _util import FAILURES, Pinhole, assert_picture, psnr
+from scipy import ndimage
 
 from sdfray import codegen, viewfile
 from sdfray.cli import main
@@ -308,7 +309,11 @@ def test_material_slider_changes_only_that_material(page, scene_file):
     ball = (ids == ids[row, col]).all(axis=2)
     changed = np.abs(after.astype(int) - before).max(axis=2) > 6
     assert changed.sum() > 100
-    assert changed[~ball].sum() == 0, "pixels off the ball changed"
+    # the outlier pass may shade again what lies within its reach of a changed pixel: 2
+    # pixels a round (an outlier's neighbours, and the neighbours an outlier is judged by)
+    reach = 2 * scene.shading.outlier_rounds
+    near_ball = ndimage.binary_dilation(ball, iterations=reach)
+    assert changed[~near_ball].sum() == 0, "pixels off the ball changed"
 
 
 def test_param_slider_grows_the_shape(page, scene_file):

@@ -253,11 +253,15 @@ def test_toggle_changes_only_its_own_views(gl, still_life_views, toggle):
         assert np.array_equal(render(gl, flipped, view), base[view]), view
 
 
-def test_turning_shadows_off_never_darkens_a_pixel(gl, still_life_views):
-    _, base = still_life_views
-    off = default_scene()
-    off.shading.shadows = False
-    img = render(gl, off, "beauty")
+def test_turning_shadows_off_never_darkens_a_pixel(gl):
+    # pixel by pixel: the outlier pass picks its pixels from each picture's neighbourhoods,
+    # so a pixel may take 16 samples in one picture and its own few in the other
+    pictures = {}
+    for shadows in (True, False):
+        scene = default_scene()
+        scene.shading.shadows, scene.shading.aa_outliers = shadows, False
+        pictures[shadows] = render(gl, scene, "beauty")
+    img, base = pictures[False], {"beauty": pictures[True]}
     assert np.all(img >= base["beauty"])
     assert np.any(img > base["beauty"] + 10)
 

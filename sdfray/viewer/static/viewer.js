@@ -390,6 +390,7 @@ function pictureTarget(k, w, h) {   // bind picture k's framebuffer, sized w x h
     for (let i = 0; i < 2; i++) { PICTURES.tex.push(gl.createTexture()); PICTURES.fbo.push(gl.createFramebuffer()); }
   }
   if (PICTURES.w !== w || PICTURES.h !== h) {
+    gl.activeTexture(gl.TEXTURE0 + PICTURES.unit);   // not an instance set's unit
     for (let i = 0; i < 2; i++) {
       gl.bindTexture(gl.TEXTURE_2D, PICTURES.tex[i]);
       gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, w, h, 0, gl.RGBA, gl.FLOAT, null);
@@ -398,6 +399,7 @@ function pictureTarget(k, w, h) {   // bind picture k's framebuffer, sized w x h
       gl.bindFramebuffer(gl.FRAMEBUFFER, PICTURES.fbo[i]);
       gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, PICTURES.tex[i], 0);
     }
+    gl.activeTexture(gl.TEXTURE0);
     PICTURES.w = w; PICTURES.h = h;
   }
   gl.bindFramebuffer(gl.FRAMEBUFFER, PICTURES.fbo[k]);

@@ -67,8 +67,9 @@ class Shading:
                                     "uses the previous step's distance to place the closest "
                                     "approach between samples (off: the chapter's k*h/t)",
                                     on="improved shadow", off="chapter shadow")
-    # off by default for now: 9 dB closer to the Monte Carlo reference, but it speckles in
-    # detailed instanced scenes (README "Picture quality")
+    # off by default for now: 9 dB closer to the Monte Carlo reference, but a softer look than
+    # the chapter's; its dots in detailed instanced scenes the outlier pass now takes (README
+    # "Picture quality")
     two_sided_shadows: bool = toggle(False, "two-sided penumbra",
                                      "the improved shadow's penumbra reaches inside the hard "
                                      "shadow's edge, as an area light's does (off: it ends "

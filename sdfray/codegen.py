@@ -444,10 +444,16 @@ def compile_sdf(sdf: SDF) -> CompiledScene:
 # ---- composing whole shaders from the library files --------------------------------------
 
 LIBRARY = ("conventions", "settings", "uniforms", "primitives", "operators", "shapes2d",
-           "instances", "{scene}", "march", "shading", "montecarlo", "views", "antialias")
-ENTRIES = {"compute": ("430", "main_compute"), "fragment": ("430", "main_fragment"),
-           "webgl": ("300 es", "main_fragment"), "points": ("430", "main_points"),
-           "bricks": ("430", "main_bricks"), "reference": ("430", "main_reference")}
+           "instances", "{scene}", "march", "shading", "montecarlo", "views", "outliers",
+           "antialias")
+#: entry point -> (GLSL version, the parts after the library)
+ENTRIES = {"compute": ("430", ("pixel_list", "main_compute")),
+           "fragment": ("430", ("main_fragment",)), "webgl": ("300 es", ("main_fragment",)),
+           "points": ("430", ("main_points",)), "bricks": ("430", ("main_bricks",)),
+           "reference": ("430", ("main_reference",))}
+#: the outlier pass's pass 0 (render/gl.py): image work alone, no scene
+OUTLIERS_PROGRAM = ("conventions", "settings", "uniforms", "outliers", "pixel_list",
+                    "main_outliers")
 
 _env = jinja2.Environment(undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
                           autoescape=False)
@@ -481,14 +487,23 @@ def compose(compiled: CompiledScene, entry: str = "compute",
     if entry not in ENTRIES:
         raise ShaderComposeError(f"Cannot compose shader: unknown entry {entry!r}")
     check_shader_budget(compiled.program)   # a one-line refusal, not a GL compiler run out
-    version, main = ENTRIES[entry]
+    version, mains = ENTRIES[entry]
     parts = [("scene", compiled.glsl) if n == "{scene}" else (n, library_source(n))
-             for n in LIBRARY + (main,)]
+             for n in LIBRARY + mains]
+    source = _render(version, parts)
+    return bake_constants(source, constants) if constants else source
+
+
+def outliers_source() -> str:
+    """The outlier pass's pass 0 program: the same for every scene."""
+    return _render("430", [(n, library_source(n)) for n in OUTLIERS_PROGRAM])
+
+
+def _render(version: str, parts: list) -> str:
     try:
-        source = _TEMPLATE.render(version=version, parts=parts)
+        return _TEMPLATE.render(version=version, parts=parts)
     except jinja2.UndefinedError as e:
         raise ShaderComposeError(f"Cannot compose shader: {e}") from None
-    return bake_constants(source, constants) if constants else source
 
 
 def bake_constants(source: str, constants: dict) -> str:

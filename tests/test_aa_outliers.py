@@ -1,4 +1,5 @@
-"""The outlier pass (antialias.glsl, main_compute.glsl, main_fragment.glsl, render/gl.py): after
+"""The outlier pass (outliers.glsl, main_outliers.glsl, main_compute.glsl, main_fragment.glsl,
+render/gl.py): after
 the picture, a pixel that differs from all 8 neighbours by more than outlier_contrast is shaded
 again with outlier_aa x outlier_aa samples, with its 8 neighbours. Every other pixel keeps its
 bytes, and a pixel shaded again is the aa = outlier_aa render's pixel, on every path."""
@@ -14,7 +15,7 @@ import sdfray as sr
 from sdfray import codegen
 from sdfray.default_scene import default_scene
 from sdfray.library import evaluate, quantize, render_reference
-from sdfray.library.antialias import aaIsolated, aaNearOutlier
+from sdfray.library.outliers import aaIsolated, aaNearOutlier
 from sdfray.render.image import speckle_count
 
 W, H = 160, 90

@@ -390,7 +390,9 @@ def test_compose_orders_the_library_and_sets_the_version():
         "shading",
         "montecarlo",
         "views",
+        "outliers",
         "antialias",
+        "pixel_list",
         "main_compute",
     ]
     assert compiled.glsl in compute

@@ -32,6 +32,9 @@ NO_TWIN = {
     # counterpart is build_grid as a whole (tests/test_grid_gpu.py checks the grids it makes)
     "threadIndex", "ballCells", "cellIndex", "cellCentre", "edtSample", "edtNearest",
     "keepNearest",
+    # pixel_list.glsl: the compute passes' list of the pixels they shade; the twin shades
+    # those pixels directly (render_reference)
+    "listPixel",
 }
 
 

@@ -13,8 +13,10 @@ runtimes, the engine of ``Scene.distance`` / ``Scene.material_at``, and the no-G
     shading.glsl      shading.py      getNormal, softShadow, ambientOcclusion, ...
     montecarlo.glsl   montecarlo.py   referenceSums, visibleTo, sampleLight, ...
     views.glsl        views.py        renderPixel, heatRamp, materialColor, errorRamp
-    antialias.glsl    antialias.py    renderAA, pixelCone, pixelHasEdge, aaOffset, aaNearOutlier
+    outliers.glsl     outliers.py     aaIsolated, aaNearOutlier
+    antialias.glsl    antialias.py    renderAA, pixelCone, pixelHasEdge, aaOffset
     main_compute.glsl render_reference below: one renderAA per pixel, the outlier pass, RGBA8
+    (pixel_list.glsl, main_outliers.glsl: the compute passes' lists; the twin shades directly)
 
 How close to GL (Mesa llvmpipe, measured): llvmpipe does not contract a*b+c into an FMA and
 divides exactly, as NumPy does; its RGBA8 store rounds ties to even (``quantize``). What still
@@ -38,6 +40,7 @@ from . import (
     march,
     montecarlo,
     operators,
+    outliers,
     primitives,
     shading,
     shapes2d,
@@ -54,7 +57,8 @@ TILE_RAYS = 65536
 
 #: every twin by its GLSL name (functions defined in the twin modules)
 TWINS: dict[str, Callable] = twins_of(uniforms, primitives, operators, shapes2d, instances,
-                                      evaluate, march, shading, montecarlo, views, antialias)
+                                      evaluate, march, shading, montecarlo, views, outliers,
+                                      antialias)
 
 
 def quantize(color) -> np.ndarray:
@@ -76,7 +80,7 @@ def render_reference(scene, width: int, height: int, view: str = "beauty",
     compiled = codegen.compile_sdf(scene.sdf)
     u = codegen.scene_uniforms(scene, compiled, width, height, view)
     g = evaluate.scene_globals(scene, compiled, u)
-    outliers = antialias.aaOutlierPass(g)
+    outlier_pass = antialias.aaOutlierPass(g)
     picture = np.empty((height, width, 3), F32)
     xs = np.arange(width, dtype=F32)
     rows = max(1, TILE_RAYS // width)
@@ -89,18 +93,18 @@ def render_reference(scene, width: int, height: int, view: str = "beauty",
         color = antialias.renderAA(g, centres[y0:y1].reshape(-1, 2))
         picture[y0:y1] = color.reshape(y1 - y0, width, 3)
         if progress is not None:
-            progress(y1 / height * (0.95 if outliers else 1.0))
+            progress(y1 / height * (0.95 if outlier_pass else 1.0))
     # main_compute's rounds of the outlier pass, over the whole picture (GL: each tile); a
     # pixel a round shaded keeps its colour after (GL: alpha 2)
     shaded = np.zeros((height, width), bool)
-    for _round in range(g.u_aaOutlierRounds if outliers else 0):
-        near = antialias.aaNearOutlier(g, picture) & ~shaded
+    for _round in range(g.u_aaOutlierRounds if outlier_pass else 0):
+        near = outliers.aaNearOutlier(g, picture) & ~shaded
         at = np.nonzero(near)
         for i in range(0, len(at[0]), TILE_RAYS):
             part = tuple(a[i : i + TILE_RAYS] for a in at)
             picture[part] = antialias.renderAA(g, centres[part], True)
         shaded |= near
-    if progress is not None and outliers:
+    if progress is not None and outlier_pass:
         progress(1.0)
     return picture if np.dtype(dtype) == np.float32 else quantize(picture)
 

@@ -122,39 +122,6 @@ def aaOutlierPass(g: Globals) -> bool:
     return aaSide(g) > 1 and featureOn(g, FEATURE_AA_OUTLIERS)
 
 
-def aaIsolated(g: Globals, first) -> np.ndarray:
-    """(h, w) bool: the pixels of the first picture (h, w, 3) that differ from all 8 of their
-    neighbours by more than u_aaOutlier in their most different channel (never one on the
-    border)."""
-    first = _f(first)
-    h, w = first.shape[:2]
-    out = np.zeros((h, w), bool)
-    if h < 3 or w < 3:
-        return out
-    centre = first[1:-1, 1:-1]
-    inner = np.ones((h - 2, w - 2), bool)
-    for k in range(9):
-        if k == 4:
-            continue
-        dy, dx = k // 3 - 1, k % 3 - 1
-        d = np.abs(centre - first[1 + dy : h - 1 + dy, 1 + dx : w - 1 + dx]).max(axis=-1)
-        inner &= ~(d <= g.u_aaOutlier)
-    out[1:-1, 1:-1] = inner
-    return out
-
-
-def aaNearOutlier(g: Globals, first) -> np.ndarray:
-    """(h, w) bool: the pixels that are an outlier or beside one (shaded again)."""
-    isolated = aaIsolated(g, first)
-    h, w = isolated.shape
-    padded = np.pad(isolated, 1)
-    near = np.zeros((h, w), bool)
-    for k in range(9):
-        dy, dx = k // 3 - 1, k % 3 - 1
-        near |= padded[1 + dy : 1 + dy + h, 1 + dx : 1 + dx + w]
-    return near
-
-
 def renderAA(g: Globals, fragCoord, outlier: bool = False) -> np.ndarray:
     """The pixels' colours, (N, 3): renderPixel at the centre (aa 1), else the mean of n x n
     samples, or one centre sample where aa_edges finds no edge; outliers' (all N are) the mean

@@ -83,7 +83,7 @@ class GLRenderer:
         self.compile_count = 0
         self._textures: dict[tuple[int, int], object] = {}
         self._framebuffers: dict[tuple[int, int], object] = {}
-        self._lists: dict[tuple[int, int], object] = {}   # the outlier pass's, per tile size
+        self._lists: dict[tuple[int, int], object] = {}   # pixel lists, per tile size
         self._vaos: dict[int, object] = {}      # id(program) -> empty vertex array
         # (grid, textures, whether they are the grid's own), newest first
         self._instance_textures: list[tuple[object, tuple, bool]] = []
@@ -190,6 +190,7 @@ class GLRenderer:
         if frame.aa_side > 1 and uniforms["u_features"] & bit:
             frame.outlier_side = int(uniforms["u_aaOutlierSide"])
             frame.outlier_rounds = int(uniforms["u_aaOutlierRounds"])
+            frame.outlier_contrast = float(uniforms["u_aaOutlier"])
         return frame
 
     def bind_instances(self, program) -> None:
@@ -233,9 +234,17 @@ class GLRenderer:
             self._textures[(w, h, dtype, role)] = tex
         return tex
 
-    def _outlier_list(self, w, h):
-        """The outlier pass's list of pixels of a w x h tile (main_compute.glsl's OutlierList:
-        the dispatch's group counts, the count, then an ivec2 per pixel), bound to binding 4."""
+    def outliers_program(self):
+        """The outlier pass's pass 0 (main_outliers.glsl), one per context."""
+        prog = self.programs.get("outliers")
+        if prog is None:
+            prog = self.programs["outliers"] = self.ctx.compute_shader(codegen.outliers_source())
+        return prog
+
+    def _pixel_list(self, w, h):
+        """A list of pixels of a w x h tile, for the passes that shade only some (the split
+        samples, the outlier pass: main_compute.glsl's PixelList: the dispatch's group counts,
+        the count, then an ivec2 per pixel), bound to binding 4."""
         buf = self._lists.get((w, h))
         if buf is None:
             buf = self._lists[(w, h)] = self.ctx.buffer(reserve=16 + 8 * w * h)
@@ -273,7 +282,8 @@ class Frame:
     aa_side = 1    # samples per side of a pixel
     aa_passes = 0  # compute path: 0, one dispatch per tile; else this many (split samples)
     outlier_side = 0   # the outlier pass's samples per side; 0: no outlier pass
-    outlier_rounds = 0  # ... and its rounds
+    outlier_rounds = 0  # ... its rounds
+    outlier_contrast = 0.0  # ... and u_aaOutlier
     picture = "sum"     # compute path: the float image the last pass left the picture in
 
     def __init__(self, renderer: GLRenderer, prog, mode: str, tiles: list):
@@ -314,21 +324,28 @@ class Frame:
                     for binding, k in ((2, read), (3, 1 - read)):
                         r._texture(w, h, "f4", pictures[k]).bind_to_image(binding, read=True,
                                                                          write=True)
-                if stage:   # pass 0 over the tile lists the outliers' pixels
-                    listed = r._outlier_list(w, h)
-                    listed.write(np.array([0, 1, 1, 0], np.uint32).tobytes())
-                    prog["u_aaPass"].value = 0
+                if not stage and not self.aa_passes:   # the picture in one dispatch
+                    if "u_aaPass" in prog:
+                        prog["u_aaPass"].value = -1
                     prog.run(*groups)
                     r.ctx.memory_barrier()
-                    for p in range(1, self.outlier_side ** 2 + 1) if self.aa_passes else (-1,):
-                        prog["u_aaPass"].value = p
-                        prog.run_indirect(listed)   # the listed pixels alone
-                        r.ctx.memory_barrier()
                     continue
-                for p in range(self.aa_side ** 2 + 1) if self.aa_passes else (-1,):
-                    if "u_aaPass" in prog:
-                        prog["u_aaPass"].value = p
+                # pass 0 over the tile lists the pixels with samples left (the outlier pass's
+                # by a program of its own); then those alone
+                listed = r._pixel_list(w, h)
+                listed.write(np.array([0, 1, 1, 0], np.uint32).tobytes())
+                if stage:
+                    first = r.outliers_program()
+                    first["u_aaOutlier"].value = self.outlier_contrast
+                    first.run(*groups)
+                else:
+                    prog["u_aaPass"].value = 0
                     prog.run(*groups)
+                r.ctx.memory_barrier()
+                side = self.outlier_side if stage else self.aa_side
+                for p in range(1, side ** 2 + 1) if self.aa_passes else (-1,):
+                    prog["u_aaPass"].value = p
+                    prog.run_indirect(listed)
                     r.ctx.memory_barrier()  # the next pass reads what this one stored
             self.picture = pictures[rounds % 2]
             return

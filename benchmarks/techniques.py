@@ -138,7 +138,7 @@ def speckles(name: str, size) -> dict:
             "render_s": seconds}
 
 
-def run(size, repeats, quick, save) -> dict:
+def run(size, repeats, quick, save, keep_speckle=None) -> dict:
     r = GLRenderer.shared()
     out = {"renderer": r.info["renderer"], "version": r.info["version"], "size": list(size),
            "repeats": repeats, "rows": []}  # fmt: skip
@@ -161,6 +161,9 @@ def run(size, repeats, quick, save) -> dict:
     print(f"  march steps: {plain:.1f} plain, {relaxed:.1f} relaxed "
           f"({100 * out['steps']['saved']:.1f}% saved)", flush=True)
     save(out)
+    if keep_speckle:   # --no-speckle: the counts of the results file as they were
+        out["speckle_size"], out["speckle"] = keep_speckle["speckle_size"], keep_speckle["speckle"]
+        return out
     out["speckle_size"] = [1280, 720] if not quick else [640, 360]
     out["speckle"] = []
     for name in examples(quick):
@@ -206,6 +209,10 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=None,
                     help="frames timed per cell (default 7 on a GPU, 3 on llvmpipe)")
     ap.add_argument("--report", metavar="JSON", help="rewrite the table of a results file")
+    ap.add_argument("--no-speckle", action="store_true",
+                    help="time the techniques again and keep the results file's speckle counts "
+                         "(they take most of the run; a change that keeps every picture's "
+                         "bytes keeps them)")
     args = ap.parse_args(argv)
     if args.report:
         res = json.loads(Path(args.report).read_text())
@@ -223,7 +230,13 @@ def main(argv=None) -> int:
         path.write_text(json.dumps(res, indent=1))
         path.with_suffix(".md").write_text(table(res))
 
-    save(run(size, repeats, args.quick, save))
+    keep = None
+    if args.no_speckle:
+        if not path.exists():
+            print(f"sdfray: --no-speckle needs the earlier results in {path}", file=sys.stderr)
+            return 2
+        keep = json.loads(path.read_text())
+    save(run(size, repeats, args.quick, save, keep))
     print(f"wrote {path} and {path.with_suffix('.md').name}")
     return 0
 

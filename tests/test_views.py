@@ -261,9 +261,9 @@ def test_turning_shadows_off_never_darkens_a_pixel(gl):
         scene = default_scene()
         scene.shading.shadows, scene.shading.aa_outliers = shadows, False
         pictures[shadows] = render(gl, scene, "beauty")
-    img, base = pictures[False], {"beauty": pictures[True]}
-    assert np.all(img >= base["beauty"])
-    assert np.any(img > base["beauty"] + 10)
+    lit, shadowed = pictures[False], pictures[True]
+    assert np.all(lit >= shadowed)
+    assert np.any(lit > shadowed + 10)
 
 
 # ---- views and toggles are uniforms: switching never recompiles ---------------------------------

@@ -103,7 +103,7 @@ bool aaOutlierPass() {
 }
 
 // The pixel's colour: renderPixel at the centre (aa 1), else the mean of its n x n samples, or
-// one centre sample where aa_edges finds no edge; an outlier's (the pass above) the mean of
+// one centre sample where aa_edges finds no edge; an outlier's (outliers.glsl) the mean of
 // u_aaOutlierSide x u_aaOutlierSide samples. main_compute.glsl takes the same steps, there
 // possibly one dispatch at a time.
 vec3 renderAA(vec2 fragCoord, bool outlier) {

@@ -1,5 +1,5 @@
 // Fragment entry point (GL < 4.3 fallback, WebGL2): a full-screen triangle per tile.
-// u_aaStage 1 is a round of the outlier pass (antialias.glsl): another draw, which reads the
+// u_aaStage 1 is a round of the outlier pass (outliers.glsl): another draw, which reads the
 // picture so far (drawn into a float target; alpha 2 where a round shaded it) from u_first.
 out vec4 fragColor;
 uniform ivec2 u_tileOffset;     // tile origin in the image, row 0 = top

@@ -185,7 +185,7 @@ class GLRenderer:
         frame.aa_side = int(uniforms.get("u_aa", 1)) if view == "beauty" else 1
         if mode == "compute" and self.split_samples and frame.aa_side > 1:
             frame.aa_passes = frame.aa_side ** 2 + 1
-        # the outlier pass (antialias.glsl): its condition is aaOutlierPass()'s
+        # the outlier pass (outliers.glsl): its condition is aaOutlierPass()'s
         bit = feature_bits(Shading)["aa_outliers"]
         if frame.aa_side > 1 and uniforms["u_features"] & bit:
             frame.outlier_side = int(uniforms["u_aaOutlierSide"])

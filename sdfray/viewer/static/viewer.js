@@ -378,7 +378,7 @@ function pollFrame(frame) {
   beginFrame();   // the next one, if any, now: waiting for the display's next frame costs fps
 }
 
-// The outlier pass (sdfray/library/antialias.glsl): with aa > 1 in the beauty view the picture
+// The outlier pass (sdfray/library/outliers.glsl): with aa > 1 in the beauty view the picture
 // is drawn into a float texture first (u_aaStage 0), and each round (u_aaStage 1) reads the
 // picture so far from u_first, on the last texture unit (the instance sets take theirs from 0
 // up), into the other texture, the last round onto the canvas. Without EXT_color_buffer_float

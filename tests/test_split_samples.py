@@ -127,11 +127,14 @@ def test_float_output_split_is_the_fragment_paths_values(gl, aa):
         pytest.skip(f"not a CPU rasteriser: {gl.info['renderer']}")
     scene = default_scene()
     scene.shading.aa = aa
-    split = gl.render_float(scene, 96, 54)
-    frame = gl.prepare(scene, 96, 54, mode="fragment")
+    # a size of its own, so the fragment path's float targets are made during this draw (an
+    # outlier round once sampled a target made after its picture was bound, and drew black)
+    w, h = 96 + aa, 54
+    split = gl.render_float(scene, w, h)
+    frame = gl.prepare(scene, w, h, mode="fragment")
     frame.dtype = "f4"
-    fragment = frame.draw_all(96, 54, np.float32)
+    fragment = frame.draw_all(w, h, np.float32)
     assert split.std() > 0.05
     np.testing.assert_allclose(split, fragment, atol=1e-6)
     np.testing.assert_array_equal(np.round(np.clip(split, 0, 1) * 255).astype(np.uint8),
-                                  gl.render(scene, 96, 54, mode="compute"))
+                                  gl.render(scene, w, h, mode="compute"))

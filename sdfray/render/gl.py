@@ -354,17 +354,20 @@ class Frame:
         vao = r._vaos.get(id(prog))
         if vao is None:
             vao = r._vaos[id(prog)] = r.ctx.vertex_array(prog, [])
-        # an outlier pass's pictures go to float targets, the last draw to the target
-        unit = r.ctx.info["GL_MAX_TEXTURE_IMAGE_UNITS"] - 1   # the instance sets start at 0
+        # an outlier pass's pictures go to float targets, the last draw to the target. The
+        # instance sets' units start at 0; moderngl binds each texture it creates on its
+        # default unit (the last one), so u_first takes the one before and is bound after
+        # the target exists
+        unit = min(r.ctx.info["GL_MAX_TEXTURE_IMAGE_UNITS"], r.ctx.default_texture_unit) - 1
         for stage in range(rounds + 1):
             if "u_aaStage" in prog:
                 prog["u_aaStage"].value = min(stage, 1)
-            if stage:
-                r._texture(w, h, "f4", pictures[(stage + 1) % 2]).use(location=unit)
-                prog["u_first"].value = unit
             last = stage == rounds
             fbo = r._framebuffer(w, h, self.dtype if last else "f4",
                                  "target" if last else pictures[stage % 2])
+            if stage:
+                r._texture(w, h, "f4", pictures[(stage + 1) % 2]).use(location=unit)
+                prog["u_first"].value = unit
             fbo.use()
             r.ctx.viewport = (0, 0, w, h)
             vao.render(r.moderngl.TRIANGLES, vertices=3)

@@ -2,7 +2,7 @@
 docs/images/viewer.png: python docs/viewer_screenshot.py
 
 Starts the viewer's server on a free port of 127.0.0.1, opens it in Debian's headless Chromium
-(WebGL2 through SwiftShader) with Playwright, waits for the first full-resolution frame and
+(WebGL2 through SwiftShader) with Playwright, waits for the full-resolution frame and
 takes a screenshot of the whole page.
 """
 
@@ -29,8 +29,10 @@ def main() -> int:
             errors = []
             page.on("console", lambda m: m.type == "error" and errors.append(m.text))
             page.goto(running.url)
+            # the viewer refines a quarter-resolution frame to full resolution: wait for that
             page.wait_for_function(
-                "() => window.sdfray && window.sdfray.frames > 0", timeout=120_000
+                "() => window.sdfray && window.sdfray.frames > 0 && window.sdfray.idle"
+                " && window.sdfray.lastFrame.scale === 1", timeout=300_000
             )
             OUT.parent.mkdir(parents=True, exist_ok=True)
             page.screenshot(path=str(OUT))

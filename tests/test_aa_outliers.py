@@ -53,17 +53,19 @@ def test_outliers_get_the_outlier_samples_and_the_rest_keeps_its_bytes(gl, mode)
     yet; the result is those pixels of the 16-sample render and the rest of the picture."""
     scene = default_scene()
     g = _globals(scene)
-    assert g.u_aaOutlierRounds == 2
+    assert g.u_aaOutlierRounds >= 2
     picture = gl.render_float(_without_pass(default_scene()), W, H)
     dense = _without_pass(default_scene())
     dense.shading.aa, dense.shading.aa_edges = scene.shading.outlier_aa, False
     dense = gl.render_float(dense, W, H)
     shaded = np.zeros((H, W), bool)
+    found = []
     for _ in range(g.u_aaOutlierRounds):
         near = aaNearOutlier(g, picture) & ~shaded
         picture[near] = dense[near]
         shaded |= near
-    assert 20 < shaded.sum() < 0.1 * W * H and near.any()   # the second round found more
+        found.append(int(near.sum()))
+    assert 20 < shaded.sum() < 0.1 * W * H and found[1] > 0   # the second round found more
     with_pass = gl.render(scene, W, H, mode=mode)
     np.testing.assert_array_equal(with_pass, quantize(picture))
     without = gl.render(_without_pass(default_scene()), W, H, mode=mode)

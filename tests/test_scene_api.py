@@ -115,11 +115,12 @@ def test_params_in_the_tree():
 
 def test_shading_features_bitmask():
     # on by default: diffuse 1, specular 2, shadows 4, AO 16, fog 32, improved shadows 64,
-    # tetra normals 256, cone AO 512, sRGB 1024, AA at edges only 2048, the outlier pass 4096;
-    # hard shadows (8) and the two-sided penumbra (128) off
-    assert sr.Shading().features == 1 + 2 + 4 + 16 + 32 + 64 + 256 + 512 + 1024 + 2048 + 4096
-    assert sr.Shading(hard_shadows=True, fog=False).features == 8055 + 8 - 32
-    assert sr.Shading(two_sided_shadows=True).features == 8055 + 128
+    # the two-sided penumbra 128, tetra normals 256, cone AO 512, sRGB 1024, AA at edges only
+    # 2048, the outlier pass 4096; hard shadows (8) off
+    assert sr.Shading().features == (1 + 2 + 4 + 16 + 32 + 64 + 128 + 256 + 512 + 1024 + 2048
+                                     + 4096)
+    assert sr.Shading(hard_shadows=True, fog=False).features == 8183 + 8 - 32
+    assert sr.Shading(two_sided_shadows=False).features == 8183 - 128
 
 
 def test_chapter_defaults():

@@ -146,6 +146,7 @@ def test_particles_look_is_set_for_balls_a_few_pixels_wide(gl):
     assert speckles(gl, g["scene"], PARTICLE_PIXELS) == []
     old = g["fountain"](*g["simulate"](radius=0.035), radius=0.035, specular=0.5,
                         shininess=32.0)  # the old example (the test can fail)
+    old.shading.two_sided_shadows = False   # and the one-sided shadow it speckled with
     assert len(speckles(gl, old, PARTICLE_PIXELS)) >= 3
 
 

@@ -67,10 +67,9 @@ class Shading:
                                     "uses the previous step's distance to place the closest "
                                     "approach between samples (off: the chapter's k*h/t)",
                                     on="improved shadow", off="chapter shadow")
-    # off by default for now: 9 dB closer to the Monte Carlo reference, but a softer look than
-    # the chapter's; its dots in detailed instanced scenes the outlier pass now takes (README
-    # "Picture quality")
-    two_sided_shadows: bool = toggle(False, "two-sided penumbra",
+    # on by default: 9 dB closer to the Monte Carlo reference than the one-sided shadow (README
+    # "Picture quality"); the dots it left in detailed instanced scenes the outlier pass takes
+    two_sided_shadows: bool = toggle(True, "two-sided penumbra",
                                      "the improved shadow's penumbra reaches inside the hard "
                                      "shadow's edge, as an area light's does (off: it ends "
                                      "there, as the chapter's)", on="two-sided penumbra",
@@ -166,7 +165,7 @@ class Shading:
     outlier_aa: int = setting(4, "u_aaOutlierSide", "outlier samples", lo=1, hi=8,
                               group="Output", positive=True,
                               help="n x n samples of an outlier pixel and of its 8 neighbours")
-    outlier_rounds: int = setting(2, "u_aaOutlierRounds", "outlier rounds", lo=1, hi=4,
+    outlier_rounds: int = setting(3, "u_aaOutlierRounds", "outlier rounds", lo=1, hi=4,
                                   group="Output", positive=True,
                                   help="how often the pass looks again: a pixel beside one "
                                        "shaded again can stand out in turn")

@@ -67,7 +67,7 @@ def test_contact_sheet_has_every_view_then_every_toggle(still_life_sheet):
         "beauty: no AO",
         "beauty: no fog",
         "beauty: chapter shadow",
-        "beauty: two-sided penumbra",
+        "beauty: outer penumbra",
         "beauty: central normals",
         "beauty: chapter AO",
         "beauty: pow(1/gamma) output",

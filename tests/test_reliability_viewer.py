@@ -7,6 +7,7 @@ defence alone, in process; this is the whole siege at once.)"""
 
 from __future__ import annotations
 
+import contextlib
 import http.client
 import json
 import os
@@ -51,6 +52,7 @@ class Child:
             resource.setrlimit(resource.RLIMIT_NOFILE, (FDS, FDS))
 
         self.port = port
+        self.sockets = contextlib.ExitStack()   # websockets wants each connection entered
         self.proc = subprocess.Popen(
             [sys.executable, "-c", CHILD, "view", str(scene), "--port", str(port),
              "--no-browser", *extra],
@@ -90,8 +92,9 @@ class Child:
 
     def ws(self, origin=None):
         origin = origin or f"http://127.0.0.1:{self.port}"
-        return connect(f"ws://127.0.0.1:{self.port}/ws", origin=origin, open_timeout=10,
-                       max_size=None)
+        return self.sockets.enter_context(
+            connect(f"ws://127.0.0.1:{self.port}/ws", origin=origin, open_timeout=10,
+                    max_size=None))
 
 
 def next_of(ws, kind, seconds=20):
@@ -110,6 +113,7 @@ def child(tmp_path):
     c = Child(scene, free_port(), "--load-timeout", "2")
     c.scene = scene
     yield c
+    c.sockets.close()
     if c.proc.poll() is None:
         c.proc.kill()
         c.proc.communicate()

@@ -161,8 +161,10 @@ def run(size, repeats, quick, save, keep_speckle=None) -> dict:
     print(f"  march steps: {plain:.1f} plain, {relaxed:.1f} relaxed "
           f"({100 * out['steps']['saved']:.1f}% saved)", flush=True)
     save(out)
-    if keep_speckle:   # --no-speckle: the counts of the results file as they were
-        out["speckle_size"], out["speckle"] = keep_speckle["speckle_size"], keep_speckle["speckle"]
+    if keep_speckle is not None:  # --no-speckle: the results file's counts as they were, if any
+        if keep_speckle.get("speckle"):
+            out["speckle_size"] = keep_speckle["speckle_size"]
+            out["speckle"] = keep_speckle["speckle"]
         return out
     out["speckle_size"] = [1280, 720] if not quick else [640, 360]
     out["speckle"] = []
@@ -210,9 +212,9 @@ def main(argv=None) -> int:
                     help="frames timed per cell (default 7 on a GPU, 3 on llvmpipe)")
     ap.add_argument("--report", metavar="JSON", help="rewrite the table of a results file")
     ap.add_argument("--no-speckle", action="store_true",
-                    help="time the techniques again and keep the results file's speckle counts "
-                         "(they take most of the run; a change that keeps every picture's "
-                         "bytes keeps them)")
+                    help="time the techniques again and keep the results file's speckle counts, "
+                         "if it has any (they take most of the run; a change that keeps every "
+                         "picture's bytes keeps them)")
     args = ap.parse_args(argv)
     if args.report:
         res = json.loads(Path(args.report).read_text())
@@ -232,10 +234,7 @@ def main(argv=None) -> int:
 
     keep = None
     if args.no_speckle:
-        if not path.exists():
-            print(f"sdfray: --no-speckle needs the earlier results in {path}", file=sys.stderr)
-            return 2
-        keep = json.loads(path.read_text())
+        keep = json.loads(path.read_text()) if path.exists() else {}
     save(run(size, repeats, args.quick, save, keep))
     print(f"wrote {path} and {path.with_suffix('.md').name}")
     return 0

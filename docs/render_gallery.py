@@ -1,4 +1,5 @@
-"""Render the README's gallery, "The chapter, technique by technique", into docs/images/.
+"""Render the README's gallery ("The chapter, technique by technique", the 2D shapes and the
+slice view) into docs/images/.
 
     .venv/bin/python docs/render_gallery.py            # every image
     .venv/bin/python docs/render_gallery.py chapter-fog    # only the names given
@@ -34,6 +35,10 @@ GALLERY = {
     "chapter-fog": f"sweep {CHAPTER}/06_fog.py --view beauty,fog "
     "--param fog.density=0,0.03,0.1,0.3 --tile 216x162",
     "chapter-full": f"sheet {CHAPTER}/07_full_lighting.py --tile 216x122",
+    # the 2D shapes and the slice view, under "Shapes"
+    "shapes2d": "render examples/shapes2d.py --size 800x300",
+    "slice-view": "render examples/params_blend.py --view slice --set shading.slice_axis=2 "
+    "--set shading.slice_offset=0.1 --size 480x270",
 }
 
 

@@ -372,7 +372,10 @@ def test_every_readme_gallery_image_is_made_by_the_script():
     readme = (ROOT / "README.md").read_text()
     section = readme.split("## The chapter, technique by technique", 1)[1].split("\n## ")[0]
     shown = re.findall(r"!\[[^\]]*\]\((docs/images/[^)]+)\)", section)
-    assert sorted(shown) == sorted(f"docs/images/{n}.png" for n in gallery.GALLERY)
+    made = {f"docs/images/{n}.png" for n in gallery.GALLERY}
+    assert set(shown) <= made
+    assert {f"docs/images/{n}.png" for n in gallery.GALLERY if n.startswith("chapter-")} == set(
+        shown)
     for name in gallery.GALLERY:
-        assert gallery.readme_command(name) in section, name
+        assert gallery.readme_command(name) in readme, name
         build_parser().parse_args(gallery.command(name))

@@ -51,6 +51,7 @@ parts += [s.translate(x=-1.8 + 1.2 * i, z=0.6).material(**teal) for i, s in enum
 scene = sr.Scene(
     sr.union(*parts) | sr.plane(y=0).material(color="#e4ded4", specular=0.05),
     camera=sr.Camera(position=(0, 2.7, 2.9), target=(0, 0.05, 0.05), fov=42),
-    lights=[sr.PointLight(position=(-3, 6, 4), intensity=1.1)],
+    # a light of a size: the soft shadow takes its penumbra from it (README "Picture quality")
+    lights=[sr.PointLight(position=(-3, 6, 4), intensity=1.1, radius=0.25)],
     fog=sr.Fog(density=0.02, color=(0.9, 0.88, 0.85)),
 )

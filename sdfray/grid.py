@@ -418,7 +418,7 @@ def build_grid(positions, scales, radius: float, rotations=None, materials=None,
     span = box_hi - box_lo
     # the smallest h that keeps the cells within max_cells(n)
     h_cap = (np.prod(span) / max_cells(n)) ** (1 / 3) if cell is None else 0.0
-    while math.prod(_dims(span, h_cap, MARGINS[0] * h_cap)) > max_cells(n):
+    while cell is None and math.prod(_dims(span, h_cap, MARGINS[0] * h_cap)) > max_cells(n):
         h_cap *= 1.05
     h0 = max(2.0 * float(np.median(ball)), h_cap)
 

@@ -155,6 +155,18 @@ def test_the_grid_holds_every_copy_and_lists_it_where_it_is():
     assert (g.outer_lo < g.lo).all() and (g.outer_hi > g.hi).all()
 
 
+def test_a_cell_size_given_is_the_grids_and_every_copy_stays_listed():
+    pos, rad = cloud(300, seed=7)
+    chosen = build_grid(pos, rad, 1.0).cell
+    for h in (0.6 * chosen, 1.6 * chosen):
+        g = build_grid(pos, rad, 1.0, cell=h)
+        assert g.cell == pytest.approx(h, rel=1e-6) and sorted(g.index) == list(range(300))
+        c = np.floor((g.positions - g.lo) / g.cell).astype(int)
+        nx, ny, _ = g.dims
+        for slot, cell in enumerate(c[:, 0] + nx * (c[:, 1] + ny * c[:, 2])):
+            assert slot in g.candidates[g.start[cell] : g.start[cell] + g.count[cell]]
+
+
 @pytest.mark.parametrize("solid", [False, True])
 def test_cell_bounds_never_exceed_the_distance_to_a_ball_not_listed(solid):
     """Random points, many next to cell faces: the bound of the point's cell is at most the

@@ -78,7 +78,7 @@ STRENGTH_GRID = tuple(float(v) for v in np.arange(0.25, 4.01, 0.25))  # the chap
 SHADOWS = (
     ("chapter", "chapter soft k·h/t", "chapter", True),
     ("library", "k·h/t, library march", "library-khtt", True),
-    ("improved", "improved soft (2018)", "library", True),
+    ("improved", "improved soft (2018)", "improved", True),
     ("two-sided", "two-sided improved", "two-sided", True),
     ("sized", "two-sided, k from the light's size", "two-sided-sized", False),
     ("hard", "hard", "hard", False),
@@ -96,6 +96,8 @@ def shading_for(preset: str) -> sr.Shading:
         return sr.Shading.chapter(**on)
     if preset == "library-khtt":   # the library's march fixes, the chapter's k*h/t formula
         return sr.Shading(**on, improved_shadows=False)
+    if preset == "improved":  # iq's 2018 shadow alone: its penumbra ends at the edge
+        return sr.Shading(**on, two_sided_shadows=False)
     if preset in ("two-sided", "two-sided-sized"):  # (sized: the light given its radius)
         return sr.Shading(**on, two_sided_shadows=True)
     if preset == "hard":

@@ -328,6 +328,24 @@ def test_two_sided_shadow_matches_a_disc_light_across_a_slab_edge():
     assert np.abs(S.discVisible(s.astype(F32)) - exact).max() < 1e-6
 
 
+def test_the_two_sided_penumbra_does_not_depend_on_where_the_steps_fall():
+    """The slab edge again, the shadow rays slanted (they near the slab's face in ever shorter
+    steps, then cross it at the min step) and started a little later each time (mint), so the
+    first sample inside lands at another depth each time. The probes start from the face found
+    between the last two samples, not from that sample (up to a min step deep, which drew
+    stripes across penumbras, worst where a distance is a lower bound)."""
+    slab = sr.box((20.0, 0.5, 20.0)).translate(x=-10.0, y=2.25)
+    g = globals_of(sr.Scene(slab | sr.plane(y=0)))
+    # floor points whose rays enter the slab just inside its edge, where the probes decide
+    xs = np.linspace(-1.58, -1.53, 8)
+    ro = np.column_stack([xs, np.full(8, 0.002), np.zeros(8)]).astype(F32)
+    rd = np.repeat(np.array([[0.6, 0.8, 0.0]], F32), 8, axis=0)
+    seen = np.stack([S.softShadowTwoSided(g, ro, rd, F32(mint), F32(20.0), F32(20.0))
+                     for mint in np.linspace(0.02, 0.04, 9)])  # fmt: skip
+    assert 0.15 < seen.min() and seen.max() < 0.45  # in the penumbra
+    assert (seen.max(axis=0) - seen.min(axis=0)).max() < 0.004
+
+
 def test_a_light_with_a_radius_casts_the_penumbra_of_its_size():
     """The same slab edge, the sun now given its angular radius (0.05) and no k: shadowFactor
     takes k = 1 / tan(0.05) from it and matches the disc's visible fraction; a point light of

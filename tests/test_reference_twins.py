@@ -181,9 +181,10 @@ def _scalar_improved(g, ro, rd, mint, maxt, k):
 
 def _scalar_two_sided(g, ro, rd, mint, maxt, k):
     """softShadowTwoSided written out: the improved closest approach outside, the depth h < 0
-    inside, on until res < -1; then, where the ray first came within the hit epsilon, the
-    probes' max h / r - 1; then the disc's visible fraction."""
-    res, t, ph, s = F32(1.0), F32(mint), F32(0.0), F32(0.0)
+    inside, on until res < -1; then, where the ray entered the first surface it came within
+    the hit epsilon of (the zero of the line through the last two distances), the probes'
+    max h / r - 1; then the disc's visible fraction."""
+    res, t, ph, px, s = F32(1.0), F32(mint), F32(0.0), F32(0.0), F32(0.0)
     q_in, t_in = None, F32(-1.0)
     for _ in range(g.u_shadowSteps):
         hp = g.sceneShadowSDF((ro + rd * t)[None], np.array([max(res, 0.0) * t / k], F32))[0]
@@ -195,10 +196,12 @@ def _scalar_two_sided(g, ro, rd, mint, maxt, k):
         d = np.sqrt(F32(h * h - y * y)) if h > 0.0 else h
         res = min(res, F32(k * d / max(F32(t - y), F32(1e-6))))
         if step < g.u_shadowHitEps and t_in < 0.0:
-            q_in, t_in = (ro + rd * t).astype(F32), t
+            f = F32(np.clip(px / (px - step), 0.0, 1.0)) if s > 0.0 and px > step else F32(1.0)
+            t_in = F32(t - s * (F32(1.0) - f))
+            q_in = (ro + rd * t_in).astype(F32)
         if res < -1.0:
             break
-        ph = h
+        ph, px = h, step
         s = F32(np.clip(step, g.u_shadowMinStep, _max_step(g, t)))
         t = F32(t + s)
         if t > maxt:

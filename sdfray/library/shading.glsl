@@ -181,13 +181,14 @@ float shadowProbes(vec3 q, vec3 rd, float r) {
 // does. Inside an occluder the ray marches on at the min step, and two measures say how far
 // inside the edge it is: the depth h < 0 (the negative-distance march iq describes in his
 // soft-shadow article), which is right for thick shapes but never reaches the light's radius in
-// a thin plate, and shadowProbes across the ray where it first came within the hit epsilon of
-// a surface, which see how far the light's footprint reaches past the occluder.
+// a thin plate, and shadowProbes across the ray where it entered the first surface it came
+// within the hit epsilon of, which see how far the light's footprint reaches past the occluder.
 float softShadowTwoSided(vec3 ro, vec3 rd, float mint, float maxt, float k) {
     vec3 qIn = vec3(0.0);  // where the ray first came within the hit epsilon of a surface
     float tIn = -1.0;
     float res = 1.0;
     float ph = 0.0;
+    float px = 0.0;  // the previous sample's step distance
     float s = 0.0;
     float t = mint;
     for (int i = 0; i < u_shadowSteps; i++) {
@@ -199,11 +200,16 @@ float softShadowTwoSided(vec3 ro, vec3 rd, float mint, float maxt, float k) {
         float d = h > 0.0 ? sqrt(h * h - y * y) : h;  // inside: the (negative) depth
         res = min(res, k * d / max(t - y, 1e-6));
         if (hp.x < u_shadowHitEps && tIn < 0.0) {
-            qIn = q;
-            tIn = t;
+            // the surface between the previous sample and this one, where the two distances'
+            // line crosses 0: this sample lies up to a min step inside, by the steps' phase,
+            // and probes from it drew that phase as stripes across the shadow's edge
+            float f = s > 0.0 && px > hp.x ? clamp(px / (px - hp.x), 0.0, 1.0) : 1.0;
+            tIn = t - s * (1.0 - f);
+            qIn = ro + rd * tIn;
         }
         if (res < -1.0) break;  // all of the light is hidden
         ph = h;
+        px = hp.x;
         s = clamp(hp.x, u_shadowMinStep, shadowMaxStep(t));
         t += s;
         if (t > maxt) break;

@@ -230,9 +230,10 @@ def softShadowTwoSided(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
     k = np.broadcast_to(_f(k), (n,))  # one per ray (lightK) or one for all
     res = np.ones(n, F32)
     ph = np.zeros(n, F32)
+    px = np.zeros(n, F32)  # the previous sample's step distance
     s = np.zeros(n, F32)
     t = np.full(n, F32(mint))
-    q_in = np.zeros((n, 3), F32)  # where each ray first came within the hit epsilon
+    q_in = np.zeros((n, 3), F32)  # where each ray entered the first surface it came near
     t_in = np.full(n, F32(-1.0))
     active = np.arange(n)
     for _i in range(g.u_shadowSteps):
@@ -251,9 +252,16 @@ def softShadowTwoSided(g: Globals, ro, rd, mint, maxt, k) -> np.ndarray:
             d = np.where(h > 0.0, np.sqrt(h * h - y * y), h)  # inside: the (negative) depth
         r = np.minimum(res[active], ka * d / np.maximum(ta - y, F32(1e-6)))
         first = np.nonzero((step < g.u_shadowHitEps) & (t_in[active] < 0.0))[0]
-        q_in[active[first]] = np.asarray(q)[first]
-        t_in[active[first]] = ta[first]
+        # the surface where the line of the previous and this distance crosses 0
+        sf, pf, cf = sa[first], px[active[first]], step[first]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f = np.where((sf > 0.0) & (pf > cf), np.clip(pf / (pf - cf), F32(0.0), F32(1.0)),
+                         F32(1.0)).astype(F32)
+        t_enter = (ta[first] - sf * (F32(1.0) - f)).astype(F32)
+        t_in[active[first]] = t_enter
+        q_in[active[first]] = _along(roT, rdT, active[first], t_enter)
         res[active] = r
+        px[active] = step
         go = ~(r < -1.0)  # if (res < -1.0) break;
         active, ta, h, step = active[go], ta[go], h[go], step[go]
         active = _advance(g, active, ta, h, step, ph, s, t, maxt)

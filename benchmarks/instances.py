@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import re
 import statistics
 import sys
@@ -34,6 +35,11 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+# honest compile times: no driver shader caches between runs (the pruned shader is the same
+# for every N, so a cache would time only the first)
+os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
+os.environ.setdefault("__GL_SHADER_DISK_CACHE", "0")
 
 import sdfray as sr
 from sdfray import codegen

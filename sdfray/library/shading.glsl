@@ -184,7 +184,7 @@ float shadowProbes(vec3 q, vec3 rd, float r) {
 // a thin plate, and shadowProbes across the ray where it entered the first surface it came
 // within the hit epsilon of, which see how far the light's footprint reaches past the occluder.
 float softShadowTwoSided(vec3 ro, vec3 rd, float mint, float maxt, float k) {
-    vec3 qIn = vec3(0.0);  // where the ray first came within the hit epsilon of a surface
+    vec3 qIn = vec3(0.0);  // where the ray entered the first surface it came near
     float tIn = -1.0;
     float res = 1.0;
     float ph = 0.0;

@@ -85,13 +85,30 @@ BRUTE_SEARCH = """vec2 sceneInstances0(vec3 p) {
 """
 
 
+# a peer's soft shadows read its own search: the step and the penumbra are both the distance
+SHADOW_FROM_SEARCH = """vec2 sceneInstancesShadow0(vec3 p, float limit) {
+    float d = sceneInstances0(p).x;
+    return vec2(d, d);
+}
+"""
+
+
+def with_search(compiled: codegen.CompiledScene, search: str) -> codegen.CompiledScene:
+    """The scene's code with instance set 0's grid search, for the march and for the soft
+    shadows, replaced by `search` (GLSL defining sceneInstances0)."""
+    glsl = compiled.glsl
+    for name in ("sceneInstances0(vec3 p)", "sceneInstancesShadow0(vec3 p, float limit)"):
+        pattern = r"vec2 " + re.escape(name) + r" \{.*?\n\}\n"
+        assert re.search(pattern, glsl, re.S), name
+        glsl = re.sub(pattern, "", glsl, count=1, flags=re.S)
+    shape = re.search(r"vec2 instanceShape0\(vec3 p\) \{.*?\n\}\n", glsl, re.S).group(0)
+    glsl = glsl.replace(shape, shape + "\n" + search + "\n" + SHADOW_FROM_SEARCH)
+    return codegen.CompiledScene(glsl, compiled.materials, compiled.params, compiled.program)
+
+
 def brute(compiled: codegen.CompiledScene, n: int) -> codegen.CompiledScene:
     """The same scene with the grid's search replaced by a visit of every slot."""
-    search = f"const int BRUTE_COUNT = {n};\n" + BRUTE_SEARCH
-    glsl = re.sub(r"vec2 sceneInstances0\(vec3 p\) \{.*?\n\}\n", search, compiled.glsl,
-                  count=1, flags=re.S)  # fmt: skip
-    assert glsl != compiled.glsl
-    return codegen.CompiledScene(glsl, compiled.materials, compiled.params, compiled.program)
+    return with_search(compiled, f"const int BRUTE_COUNT = {n};\n" + BRUTE_SEARCH)
 
 
 def measure(r: GLRenderer, scene, compiled, size, repeats, bvh=None) -> dict:

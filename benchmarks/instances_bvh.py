@@ -14,12 +14,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from sdfray import codegen
+from sdfray.grid import _image, morton_order
 
 LEAF_SIZE = 8  # instances per leaf: fewer levels, independent fetches within a leaf
 MAX_LEVELS = 30  # the search keeps one bit per level in a 32-bit int
 EMPTY = np.float32(1e18)  # the box of an empty leaf: farther than anything (squared: finite)
-TEXTURE_SHIFT = 12  # the data textures are 2^12 = 4096 texels wide: entry i is at
-TEXTURE_WIDTH = 1 << TEXTURE_SHIFT  # (i & 4095, i >> 12), no integer division in the shader
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,31 +51,6 @@ class BVH:
                                 self.node_max, np.zeros((len(self.node_max), 1), np.float32)],
                                axis=1)  # fmt: skip
         return _image(slots.reshape(-1, 4)), _image(nodes.reshape(-1, 4))
-
-
-def _image(texels: np.ndarray) -> np.ndarray:
-    rows = -(-len(texels) // TEXTURE_WIDTH)
-    out = np.zeros((rows * TEXTURE_WIDTH, 4), np.float32)
-    out[: len(texels)] = texels
-    return out.reshape(rows, TEXTURE_WIDTH, 4)
-
-
-def _spread_bits(v: np.ndarray) -> np.ndarray:
-    """10-bit integers with two zero bits after each bit (for 3-D Morton codes)."""
-    v = v.astype(np.uint64) & np.uint64(0x3FF)
-    for shift, mask in ((16, 0x030000FF), (8, 0x0300F00F), (4, 0x030C30C3), (2, 0x09249249)):
-        v = (v | (v << np.uint64(shift))) & np.uint64(mask)
-    return v
-
-
-def morton_order(points: np.ndarray) -> np.ndarray:
-    """The order of the points along a Z-order curve over their bounding box."""
-    lo, hi = points.min(axis=0), points.max(axis=0)
-    span = np.where(hi > lo, hi - lo, 1.0)
-    q = np.clip((points - lo) / span * 1023.0, 0, 1023).astype(np.uint64)
-    code = (_spread_bits(q[:, 0]) << np.uint64(2)) | (_spread_bits(q[:, 1]) << np.uint64(1)) \
-        | _spread_bits(q[:, 2])  # fmt: skip
-    return np.argsort(code, kind="stable")
 
 
 def build_bvh(positions, scales, radius: float, rotations=None, materials=None) -> BVH:
@@ -214,12 +188,12 @@ vec2 sceneInstances0(vec3 p) {
 
 def compiled_with_bvh(compiled: codegen.CompiledScene) -> codegen.CompiledScene:
     """The scene's code with instance set 0 searched through the BVH instead of the grid."""
+    from .instances import with_search
+
     glsl = re.sub(r"uniform sampler2D u_inst0Data;.*?(?=vec2 instanceShape0)", "", compiled.glsl,
                   count=1, flags=re.S)  # fmt: skip
-    shape = re.search(r"vec2 instanceShape0\(vec3 p\) \{.*?\n\}\n", glsl, re.S).group(0)
-    glsl = re.sub(r"vec2 sceneInstances0\(vec3 p\) \{.*?\n\}\n", "", glsl, count=1, flags=re.S)
-    glsl = glsl.replace(shape, shape + "\n" + SEARCH)
-    return codegen.CompiledScene(glsl, compiled.materials, compiled.params, compiled.program)
+    return with_search(codegen.CompiledScene(glsl, compiled.materials, compiled.params,
+                                             compiled.program), SEARCH)  # fmt: skip
 
 
 def bind(renderer, prog, bvh: BVH) -> list:

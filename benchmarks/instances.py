@@ -16,7 +16,8 @@ not one of the six, is off but for the pruned_aa peer.
   inline   the expression path: a union of N translated spheres (only where it compiles in
            reasonable time)
 Frame time is the median GPU time of the compute shader (GL timer queries on NVIDIA, the wall
-clock around glFinish on llvmpipe); compile time is the wall time of the first build and draw;
+clock around glFinish on llvmpipe); compile time is the wall time of the first build and draw
+less one frame's time (drivers may compile at the first dispatch; first_frame_s keeps the whole);
 build is the grid's (or the BVH's) build and the lowering. PSNR is each peer's picture against
 the pruned one.
 Writes benchmarks/results/<machine>-instances.{json,md}, and a plot in docs/images/ where
@@ -118,14 +119,17 @@ def measure(r: GLRenderer, scene, compiled, size, repeats, bvh=None) -> dict:
     textures = [] if bvh is None else instances_bvh.bind(r, frame.prog, bvh)
     frame.draw(0)
     r.ctx.finish()
-    compile_s = time.perf_counter() - t0
+    first_frame_s = time.perf_counter() - t0
     times = [time_gl(r.ctx, lambda: frame.draw(0)) for _ in range(repeats)] or [1.0]
     # a frame of several seconds can make the driver's timer query read 0: no number then
     ms = statistics.median(times) if min(times) > 0 else None
     image = frame.read(0)[:, :, :3].copy()
     for t in textures:
         t.release()
-    return {"ms": ms, "compile_s": compile_s, "image": image}
+    # a driver may finish compiling at the first dispatch: compile time is the time to the
+    # first frame less one frame's time (at 10^4 copies on llvmpipe that frame is 2 s of it)
+    compile_s = max(0.0, first_frame_s - (ms or 0.0) / 1e3) if repeats else first_frame_s
+    return {"ms": ms, "compile_s": compile_s, "first_frame_s": first_frame_s, "image": image}
 
 
 def run(ns, size, inline_max, brute_max, bvh_max, repeats, save=None) -> dict:
@@ -231,7 +235,7 @@ def plot(results, name) -> None:
     axes[0].set(xscale="log", yscale="log", xlabel="instances", ylabel="ms per frame",
                 title=f"frame time, {results['size'][0]}x{results['size'][1]}")
     axes[1].set(xscale="log", yscale="log", xlabel="instances", ylabel="s",
-                title="compile time (first build and draw)")
+                title="compile time (first frame less a frame)")
     for ax in axes:
         ax.legend(fontsize=8)
     fig.suptitle(results["renderer"], fontsize=9)

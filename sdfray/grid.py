@@ -77,7 +77,8 @@ EXACT_CELLS = 1 << 16  # grids of at most this many cells look for such cells (a
 EXACT = np.float32(1e30)  # the bound of a cell whose list is exact
 EDT_CELLS = 1 << 24  # grids of more cells take the empty cells' distance transform in blocks
 LONG = 2 * TARGET_CANDIDATES  # solid balls: the lists longer than this are pruned
-MAX_ENTRIES = 1 << 26  # list entries: 16384 rows of 4096 texels (a GL texture's height limit)
+MAX_ENTRIES = 16000 * TEXTURE_WIDTH  # list entries: below a GL texture's height limit (16384
+#                                      rows), with room for the outer grid's lists
 MARGINS = (1.5, 1.0, 0.5, 0.25)  # m / h, tried widest first
 BLEND_GROW = 3.0  # a smooth set's balls are grown by 3k for its lists (the shader's 3.0 * K)
 PAD_CELLS = 6  # the inner grid reaches this many cells beyond the balls' box
@@ -144,8 +145,17 @@ class Grid:
                 _image(self.candidates.reshape(-1, 1)))  # fmt: skip
 
 
+def texture_rows(texels: int) -> int:
+    """The rows of a data texture of TEXTURE_WIDTH texels a row that holds texels: never a
+    power of two. Mesa's llvmpipe compiles a variant of the shader for each class of texture
+    size (power of two or not), so a set growing from one row to five recompiled the program
+    at its next frame (3.5 s at 10^4 copies); with every height of one class it never does."""
+    rows = max(3, -(-texels // TEXTURE_WIDTH))
+    return rows + 1 if rows & (rows - 1) == 0 else rows
+
+
 def _image(texels: np.ndarray) -> np.ndarray:
-    rows = max(1, -(-len(texels) // TEXTURE_WIDTH))
+    rows = texture_rows(len(texels))
     out = np.zeros((rows * TEXTURE_WIDTH, texels.shape[1]), texels.dtype)
     out[: len(texels)] = texels
     return out.reshape(rows, TEXTURE_WIDTH, texels.shape[1])

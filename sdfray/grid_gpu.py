@@ -61,6 +61,7 @@ from .grid import (
     max_cells,
     outer_lists,
     slots,
+    texture_rows,
 )
 
 GL_NEAREST = 0x2600  # the textures' filter (moderngl.NEAREST; moderngl loads with the renderer)
@@ -286,16 +287,15 @@ def _release(ctx, *objects) -> None:
 def _texture_of(ctx, buf, texels: int, components: int):
     """A texture of TEXTURE_WIDTH texels a row (int32, components a texel) holding the first
     texels of buf, copied on the GPU (buf holds whole rows)."""
-    rows = max(1, -(-texels // TEXTURE_WIDTH))
-    tex = ctx.texture((TEXTURE_WIDTH, rows), components, dtype="i4")
+    tex = ctx.texture((TEXTURE_WIDTH, texture_rows(texels)), components, dtype="i4")
     tex.write(buf)
     tex.filter = (GL_NEAREST, GL_NEAREST)
     return tex
 
 
 def _rows(texels: int) -> int:
-    """Texels in whole texture rows."""
-    return max(1, -(-texels // TEXTURE_WIDTH)) * TEXTURE_WIDTH
+    """Texels in the whole texture rows that hold them (as _texture_of's texture)."""
+    return texture_rows(texels) * TEXTURE_WIDTH
 
 
 def build_grid_gpu(ctx, positions, scales, radius: float, rotations=None, materials=None, *,

@@ -300,6 +300,8 @@ def test_the_renderer_binds_the_grids_own_textures_and_a_pickle_is_a_plain_grid(
     assert type(plain) is grid_gpu.Grid
     for a, b in zip(plain.textures(), g.textures()):
         np.testing.assert_array_equal(a, b)
+    # the textures the GPU built are as tall as the NumPy grid's (never a power of two)
+    assert [t.size[1] for t in own] == [t.shape[0] for t in plain.textures()]
 
 
 def test_the_build_gives_the_current_context_back(gl, monkeypatch):

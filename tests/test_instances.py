@@ -227,6 +227,16 @@ def test_dense_molecules_keep_short_lists_and_too_many_overlaps_say_so():
         build_grid(np.zeros((MAX_CANDIDATES + 1, 3)), np.ones(MAX_CANDIDATES + 1), 1.0)
 
 
+def test_texture_heights_are_never_a_power_of_two():
+    """llvmpipe compiles a shader variant per class of texture size (a power of two or not):
+    a set that grew from one row of its data texture to five recompiled at its next frame. With
+    every height of one class, changing N never does."""
+    for n in (1, 100, 2048, 2049, 8192, 20_000):
+        pos, rad = cloud(n, seed=4, spread=0.5 * n ** (1 / 3))
+        heights = [t.shape[0] for t in build_grid(pos, rad, 1.0, solid=True).textures()]
+        assert all(h >= 3 and h & (h - 1) != 0 for h in heights), (n, heights)
+
+
 # ---- code independent of N, pictures equal ------------------------------------------------
 
 

@@ -145,13 +145,20 @@ class Grid:
                 _image(self.candidates.reshape(-1, 1)))  # fmt: skip
 
 
+def off_powers_of_two(n: int) -> int:
+    """n, or the next size above it that is not a power of two (at least 3). Mesa's llvmpipe
+    compiles a variant of a shader for each class of the sizes of the textures and images it
+    reads (a power of two or not): textures sized this way are all of one class, so a shader
+    never compiles twice because a size changed (3.5 s at the instance sets' size, 2 s for
+    the default scene on two cores)."""
+    n = max(3, n)
+    return n + 1 if n & (n - 1) == 0 else n
+
+
 def texture_rows(texels: int) -> int:
-    """The rows of a data texture of TEXTURE_WIDTH texels a row that holds texels: never a
-    power of two. Mesa's llvmpipe compiles a variant of the shader for each class of texture
-    size (power of two or not), so a set growing from one row to five recompiled the program
-    at its next frame (3.5 s at 10^4 copies); with every height of one class it never does."""
-    rows = max(3, -(-texels // TEXTURE_WIDTH))
-    return rows + 1 if rows & (rows - 1) == 0 else rows
+    """The rows of a data texture of TEXTURE_WIDTH texels a row that holds texels, never a
+    power of two (off_powers_of_two): a set growing past one row does not recompile."""
+    return off_powers_of_two(-(-texels // TEXTURE_WIDTH))
 
 
 def _image(texels: np.ndarray) -> np.ndarray:

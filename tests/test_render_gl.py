@@ -66,6 +66,26 @@ def test_compute_and_fragment_give_the_same_image(gl, scene, size):
     assert_same_picture(compute, fragment, f"compute_vs_fragment_{scene.__name__}")
 
 
+def test_images_are_sized_off_the_powers_of_two_and_the_picture_is_the_tiles(gl):
+    """llvmpipe compiles a shader variant per class of image size (a power of two or not): the
+    runtime's images are one class, holding the tile at their corner, and the shaders bound
+    the tile by u_tileSize. A 64 x 32 picture through 65 x 33 images (the outlier pass reads
+    neighbours up to the tile's edge, not the image's) is the NumPy twin's, on both paths."""
+    from _oracle import CLOSE, MIN_PSNR
+
+    from sdfray.library import render_reference
+
+    s = small_scene()
+    compute = gl.render(s, 64, 32, mode="compute")
+    fragment = gl.render(s, 64, 32, mode="fragment")
+    sizes = {tex.size for (w, h, *_), tex in gl._textures.items() if (w, h) == (64, 32)}
+    assert sizes == {(65, 33)}, sizes
+    assert_same_picture(compute, fragment, "pot_compute_vs_fragment")
+    twin = render_reference(s, 64, 32)
+    diff = np.abs(compute.astype(int) - twin.astype(int)).max(axis=-1)
+    assert psnr(compute, twin) >= MIN_PSNR and (diff <= CLOSE).mean() >= 0.99, psnr(compute, twin)
+
+
 @pytest.mark.parametrize("view", ["normals", "shadow", "depth", "material"])
 def test_compute_and_fragment_agree_on_views(gl, view):
     s = small_scene()

@@ -24,6 +24,7 @@ layout(rgba32f, binding = 1) uniform highp image2D u_plan;  // x: coneT, y: refi
 layout(rgba32f, binding = 2) uniform highp image2D u_sum;   // rgb: the samples' running sum
 layout(rgba32f, binding = 3) uniform highp image2D u_next;  // a round's picture
 uniform ivec2 u_tileOffset;     // tile origin in the image, row 0 = top
+uniform ivec2 u_tileSize;       // its size (the images can be larger: render/gl.py)
 uniform int u_aaPass;           // -1: all at once; else the pass (above)
 uniform int u_aaFloat;          // 1: the output is float: the picture images hold it
 uniform int u_aaStage;          // 0: the picture; 1: a round of the outlier pass
@@ -32,7 +33,7 @@ void main() {
     bool outliers = u_aaStage == 1;
     bool listed = u_aaPass > 0 || outliers;   // a listed pixel's samples
     ivec2 local = ivec2(gl_GlobalInvocationID.xy);
-    ivec2 size = imageSize(u_output);
+    ivec2 size = u_tileSize;
     if (listed) {
         uint i = gl_WorkGroupID.x * 64u + gl_LocalInvocationIndex;
         if (i >= u_listed) return;

@@ -14,7 +14,7 @@ void main() {
     bool outlier = false;
     if (u_aaStage == 1) {
         ivec2 texel = ivec2(gl_FragCoord.xy);
-        ivec2 size = textureSize(u_first, 0);
+        ivec2 size = u_tileSize;   // u_first can be larger than the tile
         vec3 block[25];
         for (int k = 0; k < 25; k++) {
             ivec2 q = clamp(texel + ivec2(k % 5 - 2, k / 5 - 2), ivec2(0), size - 1);

@@ -5,10 +5,11 @@
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(rgba32f, binding = 2) uniform highp image2D u_sum;   // the picture so far
 layout(rgba32f, binding = 3) uniform highp image2D u_next;  // the round's picture
+uniform ivec2 u_tileSize;       // the tile's size (the images can be larger)
 
 void main() {
     ivec2 local = ivec2(gl_GlobalInvocationID.xy);
-    ivec2 size = imageSize(u_sum);
+    ivec2 size = u_tileSize;
     if (local.x >= size.x || local.y >= size.y) return;
     vec3 block[25];
     for (int k = 0; k < 25; k++) {

@@ -9,6 +9,7 @@ import threading
 import numpy as np
 
 from .. import codegen
+from ..grid import off_powers_of_two
 from ..scene.errors import SceneError
 from ..scene.scene import Shading
 from ..scene.settings import feature_bits
@@ -227,10 +228,12 @@ class GLRenderer:
 
     def _texture(self, w, h, dtype="f1", role="target"):
         """An RGBA texture per size, texel type and role (the target; the split samples'
-        plan and sum)."""
+        plan and sum) holding a w x h tile at its corner: its own sizes are never powers of
+        two (grid.off_powers_of_two: on llvmpipe a 256 x 128 image after a 320 x 180 one
+        compiled the program again), so the shaders take the tile's size from u_tileSize."""
         tex = self._textures.get((w, h, dtype, role))
         if tex is None:
-            tex = self.ctx.texture((w, h), 4, dtype=dtype)
+            tex = self.ctx.texture((off_powers_of_two(w), off_powers_of_two(h)), 4, dtype=dtype)
             self._textures[(w, h, dtype, role)] = tex
         return tex
 
@@ -309,6 +312,8 @@ class Frame:
         # the picture's float images: stage 0 writes picture 0, round r of the outlier pass
         # reads picture (r - 1) % 2 and writes picture r % 2
         pictures = ("sum", "next")
+        if "u_tileSize" in prog:
+            prog["u_tileSize"].value = (w, h)
         if self.mode == "compute":
             r._texture(w, h).bind_to_image(0, read=False, write=True)
             groups = ((w + LOCAL_SIZE - 1) // LOCAL_SIZE, (h + LOCAL_SIZE - 1) // LOCAL_SIZE)
@@ -337,6 +342,7 @@ class Frame:
                 if stage:
                     first = r.outliers_program()
                     first["u_aaOutlier"].value = self.outlier_contrast
+                    first["u_tileSize"].value = (w, h)
                     first.run(*groups)
                 else:
                     prog["u_aaPass"].value = 0
@@ -349,8 +355,6 @@ class Frame:
                     r.ctx.memory_barrier()  # the next pass reads what this one stored
             self.picture = pictures[rounds % 2]
             return
-        if "u_tileSize" in prog:
-            prog["u_tileSize"].value = (w, h)
         vao = r._vaos.get(id(prog))
         if vao is None:
             vao = r._vaos[id(prog)] = r.ctx.vertex_array(prog, [])
@@ -387,6 +391,7 @@ class Frame:
         if self.mode == "compute":
             r.ctx.memory_barrier()
         role = self.picture if self.mode == "compute" and self.dtype == "f4" else "target"
-        r._framebuffer(w, h, self.dtype, role).read_into(rgba, components=4, dtype=self.dtype)
+        r._framebuffer(w, h, self.dtype, role).read_into(rgba, viewport=(0, 0, w, h), components=4,
+                                                         dtype=self.dtype)  # fmt: skip
         # compute writes image row 0 = top; a fragment pass stores the bottom row first
         return rgba if self.mode == "compute" else rgba[::-1]

@@ -5,13 +5,14 @@
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(rgba32f, binding = 0) uniform highp image2D u_accum;
 uniform ivec2 u_tileOffset;     // tile origin in the image, row 0 = top
+uniform ivec2 u_tileSize;       // its size (the image can be larger: render/montecarlo.py)
 uniform int u_refFirst;         // this batch: samples u_refFirst .. u_refFirst + u_refCount - 1
 uniform int u_refCount;
 uniform int u_refLayers;        // REF_SHADOW | REF_AO
 
 void main() {
     ivec2 local = ivec2(gl_GlobalInvocationID.xy);
-    ivec2 size = imageSize(u_accum);
+    ivec2 size = u_tileSize;
     if (local.x >= size.x || local.y >= size.y) return;
     ivec2 pixel = u_tileOffset + local;
     // row 0 of the image is the top row; fragCoord counts from the bottom as gl_FragCoord does

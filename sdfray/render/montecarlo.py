@@ -25,6 +25,7 @@ import io
 import numpy as np
 
 from .. import codegen
+from ..grid import off_powers_of_two
 from ..scene.errors import SceneError
 
 #: what a reference can hold
@@ -118,9 +119,13 @@ def _gl_sums(scene, width, height, samples, bits, batch, progress) -> np.ndarray
     for x0, y0, w, h in tiles:
         most = MAX_BATCH_SOFTWARE if r.split_samples else MAX_BATCH
         per = batch or max(1, min(most, PIXEL_SAMPLES_PER_DISPATCH // (w * h)))
-        accum = r.ctx.texture((w, h), 4, dtype="f4")
+        # sized off the powers of two, as the renderer's images (llvmpipe compiles a variant
+        # of the program per class of image size): the tile at its corner, u_tileSize its size
+        pw, ph = off_powers_of_two(w), off_powers_of_two(h)
+        accum = r.ctx.texture((pw, ph), 4, dtype="f4")
         try:
             accum.bind_to_image(0, read=True, write=True)
+            prog["u_tileSize"].value = (w, h)
             if "u_tileOffset" in prog:
                 prog["u_tileOffset"].value = (x0, y0)
             for first, count in _batches(samples, per):
@@ -132,7 +137,7 @@ def _gl_sums(scene, width, height, samples, bits, batch, progress) -> np.ndarray
                 if progress is not None:
                     r.ctx.finish()   # the bar shows work done, not work queued
                     progress(done / total)
-            sums = np.frombuffer(accum.read(), np.float32).reshape(h, w, 4)
+            sums = np.frombuffer(accum.read(), np.float32).reshape(ph, pw, 4)[:h, :w]
         finally:
             accum.release()
         out[y0 : y0 + h, x0 : x0 + w] = sums[:, :, :3]

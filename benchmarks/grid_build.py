@@ -16,6 +16,7 @@ benchmarks/results/<machine>-grid-build.{json,md}. This is not a test: nothing h
 
 from __future__ import annotations
 
+import argparse
 import json
 import statistics
 import sys
@@ -135,7 +136,10 @@ def save(results: dict) -> None:
     (RESULTS / f"{name}-grid-build.md").write_text(table(results))
 
 
-def main() -> int:
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m benchmarks.grid_build",
+                                 description=__doc__.splitlines()[0])
+    ap.parse_args(argv)  # no options: --help says what runs, rather than running it
     results = run()
     print(table(results))
     return 0

@@ -7,8 +7,8 @@ hand-written shader, in one process, interleaved. Prints median ms per variant.
 
 from __future__ import annotations
 
+import argparse
 import re
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -66,8 +66,11 @@ def bake(source: str, uniforms: dict, names) -> str:
 
 
 def main(argv=None):
-    argv = sys.argv[1:] if argv is None else argv
-    w, h = (int(v) for v in (argv[0] if argv else "640x360").split("x"))
+    ap = argparse.ArgumentParser(prog="python -m benchmarks.uniform_cost",
+                                 description="What do uniforms cost? The chapter scene with "
+                                 "every knob a uniform, with groups baked in, and hand-written.")
+    ap.add_argument("size", nargs="?", default="640x360", help="WxH (default: 640x360)")
+    w, h = (int(v) for v in ap.parse_args(argv).size.split("x"))
     r = GLRenderer.shared()
     ctx = r.ctx
     scene = chapter_scene()

@@ -37,7 +37,7 @@ GALLERY = {
     "chapter-full": f"sheet {CHAPTER}/07_full_lighting.py --tile 216x122",
     # the 2D shapes and the slice view, under "Shapes"
     "shapes2d": "render examples/shapes2d.py --size 800x300",
-    "slice-view": "render examples/params_blend.py --view slice --set shading.slice_axis=2 "
+    "slice-view": "render examples/params_blend.py --view slice "
     "--set shading.slice_offset=0.1 --size 480x270",
 }
 

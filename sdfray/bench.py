@@ -52,9 +52,10 @@ def run_bench(repeats: int = QUICK[1], sizes=QUICK[0], out=print) -> list[dict]:
     modes = (("compute", False), ("compute", True), ("fragment", False))
     if not renderer.has_compute:
         modes = (("fragment", False),)
+    clock = "GPU time" if uses_timer_queries(renderer.ctx) else "wall time to glFinish"
     out(
         f"sdfray bench: default scene on {renderer.info['renderer']}; median of {repeats} "
-        "(ms, GPU time; read = frame to host)"
+        f"(ms, {clock}; read = frame to host)"
     )
     names = [f"{m}{' baked' if s else ''}" for m, s in modes]
     out(f"{'size':>10} " + " ".join(f"{n:>15}" for n in names) + f" {'read':>7}")

@@ -234,12 +234,15 @@ def export_files(
     ]
     if not any(path for path, _ in jobs):
         raise SceneError("say what to write: --html FILE, --shadertoy FILE and/or --glsl FILE")
-    writes = []
-    for path, make in jobs:
+    writes, seen = [], {}
+    for (path, make), flag in zip(jobs, ("--html", "--shadertoy", "--glsl")):
         if not path:
             continue
         out = Path(path)
         target = output_target(out)   # a folder, a device, a FIFO, a name too long: refused
+        if target.resolve() in seen:   # the second would silently replace the first
+            raise SceneError(f"{seen[target.resolve()]} and {flag} name the same file", str(out))
+        seen[target.resolve()] = flag
         if not target.parent.exists():
             raise SceneError(f"folder {str(target.parent)!r} does not exist", str(out))
         data = make().encode()   # every source is made before any file is touched

@@ -332,7 +332,8 @@ def contact_sheet(
     backend: str = "gl",
     progress=None,
 ) -> Sheet:
-    """Every view mode, then the beauty image with each feature toggled, in a labelled grid.
+    """Every view mode, then the beauty image with each feature toggled (those that change it
+    under the scene's settings: no AA toggles at aa 1), in a labelled grid.
     progress(fraction), if given, is called as each tile is drawn."""
     from . import codegen
 
@@ -343,7 +344,9 @@ def contact_sheet(
         )
         for v in VIEWS
     ]
-    for f, t in toggles_of(Shading):  # each declared toggle, flipped
+    for f, t in toggles_of(Shading):  # each declared toggle, flipped, where that shows
+        if not t.matters(scene.shading):
+            continue
         name = f.name
         was = getattr(scene.shading, name)
         s = _variant(scene)

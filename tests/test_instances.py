@@ -339,6 +339,13 @@ def test_bad_arrays_get_one_clear_line(kwargs, where, message):
     assert "\n" not in str(e.value)
 
 
+def test_a_bad_value_reads_as_written():
+    """float32 rows are shown to float32's precision: -0.2, not -0.20000000298023224."""
+    with pytest.raises(sr.SceneError) as e:
+        sr.instances(sr.sphere(1), [[0, 0, 0]] * 2, scales=np.float32([1.0, -0.2]))
+    assert str(e.value) == "instances.scales: must be > 0, row 1 is -0.2"
+
+
 def test_unbounded_shapes_need_a_radius_json_keeps_instances_and_shadertoy_refuses():
     with pytest.raises(sr.SceneError, match="give radius="):
         sr.instances(sr.plane(), [[0, 0, 0]])

@@ -101,6 +101,16 @@ def test_a_failed_export_replaces_no_file(tmp_path, capsys, monkeypatch):
     assert Path("out.html").read_text() == "the old page"
 
 
+def test_two_exports_to_one_file_are_refused(tmp_path, capsys, monkeypatch):
+    """The second would silently replace the first: one line, and the old file stays."""
+    monkeypatch.chdir(tmp_path)
+    Path("st.glsl").write_text("the old shader")
+    code, _, err = run_cli(["export", "--shadertoy", "st.glsl", "--glsl", "./st.glsl"], capsys)
+    assert code == 2
+    assert "--shadertoy and --glsl name the same file" in one_line_error(err)
+    assert Path("st.glsl").read_text() == "the old shader"
+
+
 def test_stale_temporary_files_of_dead_processes_are_removed(tmp_path):
     dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
                           capture_output=True, text=True).stdout.strip()

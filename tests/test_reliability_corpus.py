@@ -80,6 +80,8 @@ def test_the_corpus_is_big_enough_and_each_case_is_well_formed():
     assert len(set(names)) == len(names)
     for c in CASES:
         assert c["exit"] == 2 and c["where"] and isinstance(c["argv"], list), c["name"]
+    readme = (Path(__file__).parent.parent / "README.md").read_text()
+    assert f"| {len(CASES):,} cases: 100% exit 2" in readme, "README's corpus count is stale"
 
 
 def test_cases_json_is_what_make_corpus_writes():

@@ -233,7 +233,6 @@ def test_a_new_tree_compiles_once(gl):
 
 def test_every_view_renders_something_different(gl):
     s = default_scene()
-    s.shading.slice_offset = 0.5   # through the objects, not along the floor (y = 0)
     images = {view: gl.render(s, 64, 36, view=view) for view in sr.VIEWS}
     for view, img in images.items():
         assert img.shape == (36, 64, 3) and img.std() > 1.0, f"{view} is flat"

@@ -79,6 +79,25 @@ def test_contact_sheet_has_every_view_then_every_toggle(still_life_sheet):
     assert {c.legend for c in still_life_sheet.cells} == {None, "steps", "depth"}
 
 
+def test_contact_sheet_leaves_out_toggles_that_change_nothing(gl):
+    """Under the chapter's preset (aa 1, the chapter's shadow) the AA toggles and the
+    two-sided penumbra change no pixel, so the sheet has no tile for them; the tiles it keeps
+    do change the picture."""
+    scene = small_scene()
+    scene.shading = sr.Shading.chapter()
+    labels = [c.label for c in contact_sheet(scene, (32, 24)).cells][len(VIEWS) :]
+    left_out = {"aa_edges", "aa_outliers", "two_sided_shadows"}
+    assert len(labels) == len(sr.Shading.TOGGLES) - len(left_out)
+    assert not any("AA" in label or "penumbra" in label for label in labels)
+    base = gl.render(scene, 64, 36)
+    for name in sr.Shading.TOGGLES:
+        flipped = small_scene()
+        flipped.shading = sr.Shading.chapter()
+        setattr(flipped.shading, name, not getattr(scene.shading, name))
+        same = np.array_equal(gl.render(flipped, 64, 36), base)
+        assert same == (name in left_out), name
+
+
 def test_contact_sheet_grid_geometry(still_life_sheet):
     s = still_life_sheet
     tw, th = TILE

@@ -92,7 +92,7 @@ def _scales(x, n: int) -> np.ndarray:
     s = _per_instance(x, "scales", n, None)
     if (s <= 0).any():
         row = int(np.argmax(s <= 0))
-        raise SceneError(f"must be > 0, row {row} is {float(s[row])}", "instances.scales")
+        raise SceneError(f"must be > 0, row {row} is {float(s[row]):.7g}", "instances.scales")
     return s
 
 

@@ -11,7 +11,9 @@ viewer's panel and number keys, the contact sheet's toggle tiles and the NumPy t
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 #: lights a scene may have: the length of the light uniform arrays
 MAX_LIGHTS = 4
@@ -44,6 +46,12 @@ class Toggle:
     help: str
     on_label: str  # contact-sheet caption when the toggle is flipped on
     off_label: str  # ... and when it is flipped off
+    # the settings under which flipping it changes the picture (None: always), e.g. the
+    # AA toggles only with aa > 1; the contact sheet leaves out a tile that would not change
+    needs: Callable[[Any], bool] | None = None
+
+    def matters(self, settings) -> bool:
+        return self.needs is None or bool(self.needs(settings))
 
 
 @dataclass(frozen=True)
@@ -87,9 +95,10 @@ def setting(default, uniform: str | None, label: str, **kw):
     return dataclasses.field(default=default, metadata={"setting": Setting(uniform, label, **kw)})
 
 
-def toggle(default: bool, label: str, help: str, *, on: str, off: str):
-    """A dataclass field declaring a feature toggle."""
-    return dataclasses.field(default=default, metadata={"toggle": Toggle(label, help, on, off)})
+def toggle(default: bool, label: str, help: str, *, on: str, off: str, needs=None):
+    """A dataclass field declaring a feature toggle; needs(settings): whether it matters."""
+    return dataclasses.field(default=default,
+                             metadata={"toggle": Toggle(label, help, on, off, needs)})
 
 
 def settings_of(cls_or_obj) -> list[tuple[dataclasses.Field, Setting]]:

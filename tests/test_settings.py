@@ -126,3 +126,15 @@ def test_shadow_offset_is_a_setting_and_zero_is_the_chapters_speckled_form():
     assert (chapter < 255).mean() > 0.05  # the chapter's literal form shadows itself
     u = codegen.scene_uniforms(sr.Scene(floor), codegen.compile_sdf(floor), 1, 1)
     assert u["u_shadowOffset"] == 2.0
+
+
+def test_the_readme_lists_every_view_and_its_key():
+    """The README's keys table follows the declared views (a new view adds its key there)."""
+    from pathlib import Path
+
+    readme = (Path(__file__).parent.parent / "README.md").read_text()
+    keys = [settings.view_key(i) for i in range(len(VIEWS))]
+    digits = [k for k in keys if k.isdigit()]
+    named = [f"`{k}`" for k in digits[:-1]]
+    spelled = f"{named[0]}–{named[-1]}, " + ", ".join(f"`{k}`" for k in keys[len(digits) - 1:])
+    assert f"| {spelled} | view modes: {', '.join(VIEWS)} |" in readme

@@ -163,7 +163,8 @@ def test_webgl2_context_no_console_errors_and_headless_match(page, scene_file):
 
 
 @pytest.mark.parametrize(
-    "key, view", [("2", "normals"), ("5", "shadow"), ("6", "ao"), ("8", "depth"), ("0", "material")]
+    "key, view", [("2", "normals"), ("5", "shadow"), ("6", "ao"), ("8", "depth"), ("0", "material"),
+                  ("e", "slice")]
 )
 def test_number_keys_pick_view_modes(page, scene_file, key, view):
     page.page.locator("#canvas").focus()
@@ -173,6 +174,7 @@ def test_number_keys_pick_view_modes(page, scene_file, key, view):
     assert page.js("window.sdfray.state().view") == view
     assert page.page.locator('[data-path="view"] select').input_value() == view
     assert_matches(view, page.capture(), headless(scene_file, view=view))
+    assert page.page.inner_text("#hint-views") == "1–0 q w e view modes"  # every key, readably
 
 
 def test_default_scene_matches_headless(browser):

@@ -6,6 +6,7 @@ carries them as base64 and draws from file://; Shadertoy and GLSL exports refuse
 from __future__ import annotations
 
 import base64
+import gzip
 import json
 import struct
 
@@ -119,7 +120,9 @@ def test_payload_lists_the_textures_and_frames_and_base64_carry_their_bytes(scen
         assert np.array_equal(np.frombuffer(raw, img.dtype).reshape(img.shape), img)
     inline = scene_payload(scene, "balls.py", 5, compiled)
     for d, img in zip(inline["instances"], images):
-        assert base64.b64decode(d["base64"]) == img.tobytes()
+        assert d["encoding"] == "gzip"   # the grid's textures are mostly zeros
+        packed = base64.b64decode(d["base64"])
+        assert gzip.decompress(packed) == img.tobytes() and len(packed) < img.nbytes
     # the same scene again: the same digests (the page keeps textures it already has)
     assert [d["digest"] for d in inline["instances"]] == [
         d["digest"] for d in payload["instances"]]

@@ -5,6 +5,7 @@ needs starlette or uvicorn."""
 from __future__ import annotations
 
 import base64
+import gzip
 import hashlib
 import struct
 from importlib import resources
@@ -25,8 +26,9 @@ def static_text(name: str) -> str:
 
 
 # Instance data (sdfray/grid.py Grid.textures) in the page: per instance set j, textures
-# k = 0, 1, 2 (data, cells, list). The payload lists them; the bytes come inline as base64
-# (the HTML export, the notebook widget) or as one binary websocket frame each (the server).
+# k = 0, 1, 2 (data, cells, list). The payload lists them; the bytes come inline, gzipped, as
+# base64 (the HTML export, the notebook widget) or as one binary websocket frame each (the
+# server).
 TEXTURE_NAMES = ("Data", "Cells", "List")
 TEXTURE_FORMATS = ("rgba32f", "rgba32i", "r32i")   # the frame header's format code is the index
 FRAME_MAGIC = b"SDFI"
@@ -71,11 +73,15 @@ def scene_payload(
 ) -> dict:
     """Everything the page needs to draw the scene: the composed WebGL2 shader, the controls
     panel, the uniforms for the scene's values, the camera, and the instance textures with
-    their bytes as base64 (the HTML export, the notebook widget)."""
+    their bytes gzipped as base64 (the HTML export, the notebook widget)."""
     compiled = compiled or codegen.compile_sdf(scene.sdf)
     textures = instance_textures(compiled)
     for desc, raw in textures:
-        desc["base64"] = base64.b64encode(raw).decode("ascii")
+        # gzip first: the grid's textures are mostly zeros (a particle field's 13.9 MB of
+        # texels take 3.4 MB); level 1 is within 10% of level 6 at a quarter of the time, and
+        # mtime=0 keeps an export's bytes the same from run to run
+        desc["encoding"] = "gzip"
+        desc["base64"] = base64.b64encode(gzip.compress(raw, 1, mtime=0)).decode("ascii")
     return _payload(scene, name, version, compiled, [d for d, _ in textures])
 
 

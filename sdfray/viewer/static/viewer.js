@@ -159,10 +159,10 @@ function setUniform(info, value) {
 // ---- instance data ------------------------------------------------------------------------
 // An instance set's copies are three textures (sdfray/grid.py): data RGBA32F, grid cells
 // RGBA32I, candidate lists R32I, on the units the payload names (its u_inst<j>* samplers). The
-// payload lists them; their bytes come inline as base64 (export, notebook) or, from the server,
-// as one binary websocket frame each right after the payload: a 32-byte header ("SDFI", then
-// little-endian uint32 version, set, texture, width, height, format code, byte length) and the
-// texels. Frames wait until every texture of the payload's version has arrived.
+// payload lists them; their bytes come inline, gzipped, as base64 (export, notebook) or, from
+// the server, as one binary websocket frame each right after the payload: a 32-byte header
+// ("SDFI", then little-endian uint32 version, set, texture, width, height, format code, byte
+// length) and the texels. Frames wait until every texture of the payload's version has arrived.
 const INST_FORMATS = {
   rgba32f: { internal: 'RGBA32F', format: 'RGBA', type: 'FLOAT', Array: Float32Array, channels: 4 },
   rgba32i: { internal: 'RGBA32I', format: 'RGBA_INTEGER', type: 'INT', Array: Int32Array, channels: 4 },
@@ -197,10 +197,28 @@ function expectInstances(payload) {
   for (const d of list) {
     const have = I.textures.get(instKey(d));
     if (have && have.digest === d.digest) { have.unit = d.unit; continue; }
-    if (d.base64) uploadInstance(d, fromBase64(d.base64).buffer, 0);
-    else I.pending.set(instKey(d), d);
+    I.pending.set(instKey(d), d);
+    if (d.base64) inflateInstance(d);
   }
   return null;
+}
+
+// An inline texture: base64 of its gzipped bytes (encoding "gzip"; plain bytes otherwise),
+// inflated by the browser's own DecompressionStream; waited for as a server frame is.
+async function inflateInstance(d) {
+  let bytes = fromBase64(d.base64);
+  if (d.encoding === 'gzip') {
+    const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream('gzip'));
+    bytes = new Uint8Array(await new Response(stream).arrayBuffer());
+  }
+  if (I.pending.get(instKey(d)) !== d) return;   // a newer payload replaced it meanwhile
+  if (bytes.byteLength !== d.bytes) {
+    console.warn(`sdfray: instance texture ${instKey(d)} does not match the scene's description`);
+    return;
+  }
+  uploadInstance(d, bytes.buffer, 0);
+  I.pending.delete(instKey(d));
+  if (!I.pending.size) requestRender();
 }
 
 function fromBase64(text) {
@@ -506,7 +524,9 @@ function loadScene(payload) {
   if (!embedded && !host) setStatus(payload.watching ? 'live · reloads when the file is saved' : 'live · built-in scene', 'live');
   document.title = `${payload.name} · sdfray view`;
   const keys = (controls.get('view')?.keys || []).filter(Boolean);
-  if (keys.length) $('#hint-views').textContent = `${keys[0]}–${keys[keys.length - 1]} view modes`;
+  const digits = keys.filter((k) => /\d/.test(k)), letters = keys.filter((k) => !/\d/.test(k));
+  if (keys.length) $('#hint-views').textContent = [digits.length ? `${digits[0]}–${digits.at(-1)}` : '',
+    ...letters].filter(Boolean).join(' ') + ' view modes';  // "1–0 q w e view modes"
   prepareTime(payload, controls);
   buildPanel(payload.controls);
   buildTransport();

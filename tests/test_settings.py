@@ -138,3 +138,25 @@ def test_the_readme_lists_every_view_and_its_key():
     named = [f"`{k}`" for k in digits[:-1]]
     spelled = f"{named[0]}–{named[-1]}, " + ", ".join(f"`{k}`" for k in keys[len(digits) - 1:])
     assert f"| {spelled} | view modes: {', '.join(VIEWS)} |" in readme
+
+
+def test_each_toggles_needs_name_declared_settings():
+    """A toggle's needs are terms on Shading's own fields ("name", "!name", "name>number"),
+    and the viewer gets them as paths."""
+    names = {f.name for f in dataclasses.fields(Shading)}
+    needing = {}
+    for f, t in toggles_of(Shading):
+        for term in t.needs:
+            name = re.split(r">", term.lstrip("!"))[0]
+            assert name in names and name != f.name, (f.name, term)
+            needing[f.name] = True
+    assert {"aa_edges", "aa_outliers", "two_sided_shadows", "cone_ao"} <= set(needing)
+    chapter = Shading.chapter()
+    matters = {f.name: t.matters(chapter) for f, t in toggles_of(Shading)}
+    assert not matters["aa_edges"] and not matters["two_sided_shadows"] and matters["cone_ao"]
+    scene = sr.Scene(sr.sphere(1))
+    toggles = {c["path"]: c for c in ctl.iter_controls(ctl.build_controls(scene))
+               if c["kind"] == "toggle"}
+    assert toggles["shading.aa_edges"]["needs"] == ["shading.aa>1"]
+    assert toggles["shading.improved_shadows"]["needs"] == ["shading.shadows",
+                                                            "!shading.hard_shadows"]

@@ -356,6 +356,25 @@ def test_each_toggle_matches_headless(page, scene_file, name):
     assert_matches(f"toggle_{name}", img, headless(scene_file, {f"shading.{name}": not on}))
 
 
+def test_toggles_that_change_nothing_are_dimmed(page):
+    """The AA toggles need aa > 1, the penumbra the improved soft shadow: the panel dims them
+    when those are off, and lights them again when they come back."""
+    def moot(name):
+        return page.js(f"document.querySelector('[data-path=\"shading.{name}\"]')"
+                       ".classList.contains('moot')")
+
+    assert not moot("aa_edges") and not moot("two_sided_shadows")
+    page.js("window.sdfray.setValue('shading.aa', 1)")
+    page.row("shading.improved_shadows").click()
+    assert moot("aa_edges") and moot("aa_outliers") and moot("two_sided_shadows")
+    assert not moot("hard_shadows") and not moot("cone_ao")
+    assert "no effect unless shading.aa>1" in page.page.get_attribute(
+        '[data-path="shading.aa_edges"]', "title")
+    page.js("window.sdfray.setValue('shading.aa', 2)")
+    page.row("shading.improved_shadows").click()
+    assert not moot("aa_edges") and not moot("two_sided_shadows")
+
+
 # ---- camera, scale, URL hash -----------------------------------------------------------------
 
 

@@ -58,7 +58,7 @@ class Shading:
     hard_shadows: bool = toggle(False, "hard shadows",
                                 "any hit on the way to the light is full shadow",
                                 on="hard shadows", off="soft shadows",
-                                needs=lambda s: s.shadows)
+                                needs=("shadows",))
     ao: bool = toggle(True, "ambient occlusion", "5 samples along the normal, 1 - strength * occ",
                       on="with AO", off="no AO")
     fog: bool = toggle(True, "fog", "mix toward the fog colour by 1 - exp(-density * distance)",
@@ -68,7 +68,7 @@ class Shading:
                                     "uses the previous step's distance to place the closest "
                                     "approach between samples (off: the chapter's k*h/t)",
                                     on="improved shadow", off="chapter shadow",
-                                    needs=lambda s: s.shadows and not s.hard_shadows)
+                                    needs=("shadows", "!hard_shadows"))
     # on by default: 9 dB closer to the Monte Carlo reference than the one-sided shadow (README
     # "Picture quality"); the dots it left in detailed instanced scenes the outlier pass takes
     two_sided_shadows: bool = toggle(True, "two-sided penumbra",
@@ -76,15 +76,15 @@ class Shading:
                                      "shadow's edge, as an area light's does (off: it ends "
                                      "there, as the chapter's)", on="two-sided penumbra",
                                      off="outer penumbra",
-                                     needs=lambda s: s.shadows and not s.hard_shadows
-                                     and s.improved_shadows)
+                                     needs=("shadows", "!hard_shadows",
+                                            "improved_shadows"))
     tetra_normals: bool = toggle(True, "tetrahedral normals",
                                  "4 taps on a tetrahedron (off: the chapter's 6 central "
                                  "differences)", on="tetra normals", off="central normals")
     cone_ao: bool = toggle(True, "cone AO",
                            "visible fraction along several cones around the normal (off: the "
                            "chapter's 5 samples along the normal)", on="cone AO",
-                           off="chapter AO", needs=lambda s: s.ao)
+                           off="chapter AO", needs=("ao",))
     srgb: bool = toggle(True, "sRGB output",
                         "the exact sRGB curve, the inverse of how '#rrggbb' colours are read "
                         "(off: pow(c, 1/gamma), the chapter's)", on="sRGB output",
@@ -92,12 +92,12 @@ class Shading:
     aa_edges: bool = toggle(True, "AA edges only",
                             "supersample only pixels whose samples differ in depth, plane or "
                             "material (off: every pixel)", on="AA edges only",
-                            off="AA every pixel", needs=lambda s: s.aa > 1)
+                            off="AA every pixel", needs=("aa>1",))
     aa_outliers: bool = toggle(True, "AA outliers",
                                "a pixel that differs from all 8 neighbours is shaded again, "
                                "with them, at 'outlier samples' (aa > 1)",
                                on="AA outliers", off="no outlier pass",
-                               needs=lambda s: s.aa > 1)
+                               needs=("aa>1",))
     # sphere tracing
     max_steps: int = setting(256, "u_maxSteps", "steps", lo=8, hi=1024,
                              help="sphere-tracing iteration cap", **_MARCH)

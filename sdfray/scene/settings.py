@@ -11,9 +11,7 @@ viewer's panel and number keys, the contact sheet's toggle tiles and the NumPy t
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 #: lights a scene may have: the length of the light uniform arrays
 MAX_LIGHTS = 4
@@ -46,12 +44,23 @@ class Toggle:
     help: str
     on_label: str  # contact-sheet caption when the toggle is flipped on
     off_label: str  # ... and when it is flipped off
-    # the settings under which flipping it changes the picture (None: always), e.g. the
-    # AA toggles only with aa > 1; the contact sheet leaves out a tile that would not change
-    needs: Callable[[Any], bool] | None = None
+    # the settings under which flipping it changes the picture, all of them: "name" (on),
+    # "!name" (off) or "name>number"; data, so the viewer's panel reads them too (it dims the
+    # toggle) and the contact sheet leaves out a tile that would not change
+    needs: tuple[str, ...] = ()
 
     def matters(self, settings) -> bool:
-        return self.needs is None or bool(self.needs(settings))
+        return all(need_met(term, settings) for term in self.needs)
+
+
+def need_met(term: str, settings) -> bool:
+    """One term of a toggle's needs, on a settings object (a Shading)."""
+    if ">" in term:
+        name, bound = term.split(">")
+        return getattr(settings, name) > float(bound)
+    if term.startswith("!"):
+        return not getattr(settings, term[1:])
+    return bool(getattr(settings, term))
 
 
 @dataclass(frozen=True)
@@ -95,8 +104,8 @@ def setting(default, uniform: str | None, label: str, **kw):
     return dataclasses.field(default=default, metadata={"setting": Setting(uniform, label, **kw)})
 
 
-def toggle(default: bool, label: str, help: str, *, on: str, off: str, needs=None):
-    """A dataclass field declaring a feature toggle; needs(settings): whether it matters."""
+def toggle(default: bool, label: str, help: str, *, on: str, off: str, needs=()):
+    """A dataclass field declaring a feature toggle; needs: the terms under which it matters."""
     return dataclasses.field(default=default,
                              metadata={"toggle": Toggle(label, help, on, off, needs)})
 

@@ -160,6 +160,9 @@ def _toggle_controls(scene: Scene, compiled: CompiledScene, section: str) -> lis
             "uniform": f"u_features & {bits[f.name]}",
             "bind": [{"op": "bit", "u": "u_features", "bit": bits[f.name]}],
             "help": t.help,
+            # the terms under which it matters, as paths: the panel dims it otherwise
+            "needs": [("!shading." + n[1:]) if n.startswith("!") else "shading." + n
+                      for n in t.needs],
         }
         for f, t in toggles_of(Shading)
     ]

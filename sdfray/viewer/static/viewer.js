@@ -612,6 +612,13 @@ function numberPair(c, get, set, axis) {
   return { range, num, sync };
 }
 
+// One term of a toggle's needs: "shading.name" (on), "!shading.name" (off), "shading.aa>1".
+function needMet(term) {
+  if (term.includes('>')) { const [p, bound] = term.split('>'); return +S.values[p] > +bound; }
+  if (term.startsWith('!')) return !S.values[term.slice(1)];
+  return !!S.values[term];
+}
+
 function buildControl(c) {
   const path = c.path;
   const title = [c.help, c.uniform ? `uniform ${c.uniform}` : '', c.scene === false ? '' : path].filter(Boolean).join('\n');
@@ -619,7 +626,14 @@ function buildControl(c) {
     const box = el('input', { type: 'checkbox' });
     box.addEventListener('change', () => setValue(path, box.checked, 'input'));
     const row = el('label', { class: 'row toggle', 'data-path': path, title }, box, el('span', { text: c.label }));
-    rows.set(path, { sync: () => { box.checked = !!S.values[path]; } });
+    const needs = c.needs || [];
+    rows.set(path, { sync: () => {
+      box.checked = !!S.values[path];
+      // dimmed where flipping it would change nothing (the AA toggles at aa 1, ...)
+      const moot = needs.filter((term) => !needMet(term));
+      row.classList.toggle('moot', moot.length > 0);
+      row.title = moot.length ? `${title}\nno effect unless ${moot.join(', ')}` : title;
+    } });
     rows.get(path).sync();
     return row;
   }
@@ -686,6 +700,8 @@ function syncControl(path, source) {
   rows.get(path)?.sync(source);
   // light k sliders showing the shared value follow it
   for (const [p, c] of S.controls) if (c.fallback === path) rows.get(p)?.sync();
+  // toggles that need other settings dim or light up with them
+  for (const [p, c] of S.controls) if (c.needs?.some((t) => t.replace('!', '').startsWith(path))) rows.get(p)?.sync();
 }
 
 function syncAll() { for (const p of S.controls.keys()) rows.get(p)?.sync(); syncScale(); }

@@ -240,9 +240,9 @@ def export_files(
             continue
         out = Path(path)
         target = output_target(out)   # a folder, a device, a FIFO, a name too long: refused
-        if target.resolve() in seen:   # the second would silently replace the first
-            raise SceneError(f"{seen[target.resolve()]} and {flag} name the same file", str(out))
-        seen[target.resolve()] = flag
+        same = seen.setdefault(target.resolve(), flag)
+        if same != flag:   # the second would silently replace the first
+            raise SceneError(f"{same} and {flag} name the same file", str(out))
         if not target.parent.exists():
             raise SceneError(f"folder {str(target.parent)!r} does not exist", str(out))
         data = make().encode()   # every source is made before any file is touched

@@ -613,10 +613,11 @@ function numberPair(c, get, set, axis) {
 }
 
 // One term of a toggle's needs: "shading.name" (on), "!shading.name" (off), "shading.aa>1".
+const needPath = (term) => term.replace(/^!/, '').split('>')[0];
 function needMet(term) {
-  if (term.includes('>')) { const [p, bound] = term.split('>'); return +S.values[p] > +bound; }
-  if (term.startsWith('!')) return !S.values[term.slice(1)];
-  return !!S.values[term];
+  const v = S.values[needPath(term)];
+  if (term.includes('>')) return +v > +term.split('>')[1];
+  return term.startsWith('!') ? !v : !!v;
 }
 
 function buildControl(c) {
@@ -701,7 +702,7 @@ function syncControl(path, source) {
   // light k sliders showing the shared value follow it
   for (const [p, c] of S.controls) if (c.fallback === path) rows.get(p)?.sync();
   // toggles that need other settings dim or light up with them
-  for (const [p, c] of S.controls) if (c.needs?.some((t) => t.replace('!', '').startsWith(path))) rows.get(p)?.sync();
+  for (const [p, c] of S.controls) if (c.needs?.some((t) => needPath(t) === path)) rows.get(p)?.sync();
 }
 
 function syncAll() { for (const p of S.controls.keys()) rows.get(p)?.sync(); syncScale(); }

@@ -97,7 +97,7 @@ def measure_local(scene, size, frames, tmp: Path) -> dict:
     t_sink = time.perf_counter() - t0
     t0 = time.perf_counter()
     res = animate(scene, tmp / "film.mp4", duration=frames / FPS, fps=FPS, size=size,
-                  frame_dir=tmp / "film.frames", preset=PRESET, crf=CRF, progress=False)
+                  frame_dir=tmp / "film.frames", encoder_preset=PRESET, crf=CRF, progress=False)
     t_end = time.perf_counter() - t0
     assert res.rendered == frames, res
     out = {"render_fps": rate(frames, t_render), "store_fps": rate(frames, t_store),

@@ -64,9 +64,9 @@ def _toggle_flags() -> dict:
 TOGGLE_FLAGS = _toggle_flags()
 
 
-def add_scene_arguments(p: argparse.ArgumentParser, preset_flag: str = "--preset") -> None:
-    """SCENE, --set, the feature toggles and --backend: shared by every rendering command.
-    preset_flag: the shading preset's flag (animate's --preset is the video encoder's)."""
+def add_scene_arguments(p: argparse.ArgumentParser) -> None:
+    """SCENE, --set, --preset, the feature toggles and --backend: shared by every rendering
+    command."""
     p.add_argument("scene", nargs="?", metavar="SCENE",
                    help="a .py file defining `scene`, or a .json scene file "
                         "(default: the built-in still life)")
@@ -76,7 +76,7 @@ def add_scene_arguments(p: argparse.ArgumentParser, preset_flag: str = "--preset
     p.add_argument("--set", action="append", default=[], metavar="PATH=VALUE",
                    help="override a value, e.g. lights[0].position=3,5,-2 or shading.shadow_k=16 "
                         "or params.radius=0.5 (repeatable)")
-    p.add_argument(preset_flag, dest="shading_preset", choices=tuple(PRESETS), default=None,
+    p.add_argument("--preset", dest="shading_preset", choices=tuple(PRESETS), default=None,
                    help="chapter: the chapter's code literally (six-tap normals, k*h/t shadow, "
                         "5-sample AO, pow(1/gamma), one ray per pixel); library: the library's "
                         "defaults for the same settings. Applied before --set and the toggles")
@@ -442,9 +442,9 @@ def configure_mesh(p):
     from .mesh.sample import MAX_RESOLUTION, MIN_RESOLUTION
 
     add_scene_arguments(p)
-    for action in p._actions:   # shading toggles mean nothing to a mesh; --backend narrows
-        if action.dest.startswith("toggle_"):
-            action.help = argparse.SUPPRESS
+    for action in p._actions:   # shading means nothing to a mesh; --backend narrows
+        if action.dest.startswith("toggle_") or action.dest in ("shading_preset", "aa"):
+            action.help = argparse.SUPPRESS   # still taken: a render's flags can be reused
         if "--backend" in action.option_strings:
             action.choices, action.default = ("auto", "gl", "numpy"), "auto"
             action.help = ("where the distance field is sampled: gl (GPU compute shader), "
@@ -497,16 +497,16 @@ def run_mesh(args):
                        colors=args.colors, backend=args.backend,
                        progress=fraction_callback(bar))
     report = report_of(mesh)
+    write_mesh(mesh, out)   # first: an empty mesh is refused in one line
     for note in report.notes:
         print(f"sdfray: note: {note}", file=sys.stderr)
     detail(f"sampled {report.bricks} of {report.bricks_total} bricks, {report.samples:,} "
            f"distance evaluations on {report.device}")
-    write_mesh(mesh, out)
     info(f"wrote {out} ({report.summary()})")
 
 
 def configure_animate(p):
-    add_scene_arguments(p, preset_flag="--shading-preset")
+    add_scene_arguments(p)
     p.add_argument("-o", "--output", default="out.mp4",
                    help="the film, by its extension: .mp4 (H.264, yuv420p: even sizes), .webm "
                         "(VP9), .gif (one palette, looping), or a PNG sequence like "
@@ -520,16 +520,20 @@ def configure_animate(p):
     p.add_argument("--frames", default=None, metavar="A:B",
                    help="render only frames A to B-1 (frame n shows t = n / fps; either end "
                         "may be left out: 30: or :60)")
+    # `--frames -3:5` is a (wrong) value, checked with its own message, not an unknown flag
+    p._negative_number_matcher = re.compile(r"^-[\d.][\d.,:eE+-]*$")
     p.add_argument("--view", default="beauty", choices=VIEWS, help="what each frame shows")
     p.add_argument("--frame-dir", default=None, metavar="DIR",
                    help="where the frames are kept (default: OUTPUT.frames beside the output; "
                         "a PNG sequence is its own). Running the same command again renders "
                         "only the frames missing there or changed by an edit of the scene")
-    p.add_argument("--preset", default="medium",
-                   help="libx264 preset for .mp4 (ultrafast ... veryslow; default: medium)")
+    p.add_argument("--encoder-preset", default=None, metavar="NAME",
+                   help="libx264's speed/size trade-off, for .mp4 only: ultrafast, superfast, "
+                        "veryfast, faster, fast, medium, slow, slower, veryslow (default: "
+                        "medium)")
     p.add_argument("--crf", type=int, default=None,
-                   help="quality of .mp4/.webm (lower is better; default: 18 for H.264, 30 "
-                        "for VP9)")
+                   help="quality of .mp4 (H.264: 0 lossless .. 51, default 18) or .webm (VP9: "
+                        "0 .. 63, default 30); lower is better")
     p.add_argument("--ray", nargs="?", const="local", default=None, metavar="ADDRESS",
                    help="render the frames on Ray workers, each with its own GL context: "
                         "without ADDRESS a local Ray starts here; with one (ray://host:10001 "
@@ -559,7 +563,8 @@ def run_animate(args):
         result = animate(scene, args.output, duration=args.duration, fps=args.fps,
                          size=args.size, frames=frames, frame_dir=args.frame_dir,
                          view=args.view, backend=args.backend, ray=args.ray,
-                         workers=args.workers, gpus=args.gpus, preset=args.preset,
+                         workers=args.workers, gpus=args.gpus,
+                         encoder_preset=args.encoder_preset,
                          crf=args.crf, progress=not quiet(),
                          paths=[str(Path(args.scene).parent)] if args.scene else [],
                          log=None if quiet() else lambda line: print(f"sdfray: {line}",
@@ -569,6 +574,7 @@ def run_animate(args):
         if r.output is not None:
             print(f"sdfray: interrupted: {describe(r)[len('wrote '):]} written; run the same "
                   "command again to go on", file=sys.stderr)
+            e.reported = True   # main() need not say "interrupted" again
         raise
     info(describe(result))
 
@@ -722,20 +728,32 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"sdfray {__version__}")
     add_global_flags(parser, in_command=False)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    parser.commands = {}
     for name, (configure, _run, help_text) in COMMANDS.items():
-        command = sub.add_parser(name, help=help_text, description=help_text)
+        command = parser.commands[name] = sub.add_parser(name, help=help_text,
+                                                         description=help_text)
         configure(command)
         add_global_flags(command, in_command=True)
     return parser
+
+
+def parse_command_line(parser, argv):
+    """The parsed arguments; a word no command takes is refused by that command's parser, so
+    the message points at its --help."""
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        owner = parser.commands.get(args.command, parser)
+        owner.error(f"unrecognized arguments: {' '.join(extra)}")
+    return args
 
 
 def main(argv=None) -> int:
     global _verbosity
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parse_command_line(parser, argv)
     if args.command is None:   # a bare `sdfray [flags]` renders
-        args = parser.parse_args(["render", *argv])
+        args = parse_command_line(parser, ["render", *argv])
     if args.quiet and args.verbose:
         parser.error("-q and -v contradict each other; give one")
     _verbosity = -1 if args.quiet else 1 if args.verbose else 0
@@ -749,7 +767,7 @@ def main(argv=None) -> int:
             traceback.print_exception(e)
         elif isinstance(e, SceneError):
             print(f"sdfray: {e}", file=sys.stderr)
-        else:
+        elif not getattr(e, "reported", False):
             print("sdfray: interrupted", file=sys.stderr)
         return EXIT_USAGE if isinstance(e, SceneError) else 130
     except (MemoryError, RecursionError) as e:   # a scene too big for this machine, in a walk

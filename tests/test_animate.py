@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from PIL import Image
 
 import sdfray as sr
 from sdfray import codegen
@@ -221,6 +222,11 @@ def test_rerun_reuses_frames_and_a_changed_key_renders_only_what_it_changes(gl, 
     assert animate(scene(0.5), out, duration=2, fps=4, size=SIZE).rendered == 8
     again = animate(scene(0.5), out, duration=2, fps=4, size=SIZE)
     assert (again.rendered, again.reused) == (0, 8)
+    (tmp_path / "f" / "00003.png").write_bytes(b"")   # emptied (a disk full, a sync tool)
+    cut = tmp_path / "f" / "00005.png"
+    cut.write_bytes(cut.read_bytes()[:-20])           # cut off
+    mended = animate(scene(0.5), out, duration=2, fps=4, size=SIZE)
+    assert (mended.rendered, mended.reused) == (2, 6)
     changed = animate(scene(0.2), out, duration=2, fps=4, size=SIZE)
     assert (changed.rendered, changed.reused) == (3, 5)   # t = 1.25, 1.5, 1.75 changed
     bigger = animate(scene(0.2), out, duration=2, fps=4, size=(32, 18))
@@ -322,7 +328,8 @@ def test_ctrl_c_leaves_a_playable_film_of_the_frames_done(tmp_path):
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
-    assert "interrupted" in err and "Traceback" not in err
+    assert err.count("interrupted") == 1 and "Traceback" not in err, err
+    assert "written; run the same command again to go on" in err
     frames = _decode(film)
     assert 4 <= len(frames) < 24
     assert len(frames) == len((tmp_path / "a.mp4.frames" / LOG).read_text().splitlines())
@@ -422,6 +429,16 @@ def test_the_frame_writer_keeps_its_frames_and_drops_the_film_when_its_parent_di
     (["--size", "64x36", "--fps", "0", "-o", "x.mp4"], ["--fps"]),
     (["--size", "64x36", "--frames", "5:2", "-o", "x.mp4"], ["--frames", "A < B"]),
     (["--size", "64x36", "--workers", "2", "-o", "x.mp4"], ["--ray"]),
+    (["--size", "64x36", "--frames", "-3:5", "-o", "x.mp4"], ["--frames", "got -3:5"]),
+    # the encoder's options, checked before a frame renders (FFmpeg refuses them at the end)
+    (["--size", "64x36", "--encoder-preset", "fastest", "-o", "x.mp4"],
+     ["--encoder-preset", "'fastest'", "veryslow"]),
+    (["--size", "64x36", "--encoder-preset", "fast", "-o", "x.webm"],
+     ["--encoder-preset", ".mp4 only"]),
+    (["--size", "64x36", "--crf", "64", "-o", "x.webm"], ["--crf", "0 (lossless) to 63"]),
+    (["--size", "64x36", "--crf", "-5", "-o", "x.mp4"], ["--crf", "to 51, got -5"]),
+    (["--size", "64x36", "--crf", "20", "-o", "x.gif"], ["--crf", ".mp4 and .webm only"]),
+    (["--size", "64x36", "-o", "x%%d.png"], ["one %d"]),
 ])
 def test_bad_requests_get_one_line_and_status_2(tmp_path, capsys, monkeypatch, argv, words):
     monkeypatch.chdir(tmp_path)
@@ -457,6 +474,26 @@ def test_a_function_failing_at_1_3_s_names_the_frame_and_keeps_the_frames_done(
     kept = sorted((tmp_path / "film.mp4.frames").glob("*.png"))
     assert len(kept) == 39 and kept[-1].name == "00038.png"
     assert (tmp_path / "film.mp4").read_bytes() == b"an older film"   # not replaced
+
+
+def test_a_still_scene_needs_a_duration(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run_cli(["animate", "--size", "64x36", "-o", "x.gif"], capsys)
+    assert code == 2
+    assert one_line_error(err).startswith("sdfray: --duration: nothing in the scene moves")
+
+
+def test_animate_takes_the_shading_preset_as_render_does(tmp_path, capsys, monkeypatch, gl):
+    from sdfray.loader import load_scene
+
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run_cli(["animate", "--preset", "chapter", "--duration", "0.1", "--fps", "10",
+                            "--size", "64x36", "-o", "f/%05d.png"], capsys)
+    assert code == 0, err
+    still = load_scene(None)
+    still.shading.use_preset("chapter")
+    frame = np.asarray(Image.open(tmp_path / "f" / "00000.png").convert("RGB"))
+    assert np.array_equal(frame, still.at(0).render(64, 36))
 
 
 def test_cli_animate_writes_and_says_so(tmp_path, capsys, monkeypatch):

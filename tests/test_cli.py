@@ -170,13 +170,19 @@ def test_info_prints_the_gl_renderer(capsys, gl):
     assert out.startswith(f"sdfray {sr.__version__}, Python ")
 
 
-@pytest.mark.parametrize("argv", [["--help"], ["render", "--help"], ["info", "--help"]])
+@pytest.mark.parametrize("argv", [["--help"], ["render", "--help"], ["info", "--help"],
+                                  ["mesh", "--help"], ["animate", "--help"]])
 def test_help(capsys, argv):
     code, out, err = run(argv, capsys)
     assert code == 0 and err == "" and out.startswith("usage: sdfray")
-    if "render" in argv:
-        for option in ("--size", "--set", "-o", *cli.TOGGLE_FLAGS):
+    if "render" in argv or "animate" in argv:
+        for option in ("--size", "--set", "-o", "--preset", "--aa", *cli.TOGGLE_FLAGS):
             assert option in out
+    if "mesh" in argv:   # shading means nothing to a mesh: not offered (still taken)
+        for option in ("--aa", "--preset", *cli.TOGGLE_FLAGS):
+            assert f"{option} " not in out and f"{option}\n" not in out, option
+    if "animate" in argv:
+        assert "--encoder-preset" in out and "--shading-preset" not in out
 
 
 # ---- bad input: exit 2, one line ---------------------------------------------------------------

@@ -143,6 +143,14 @@ def test_numpy_backend_mesh():
     # lopsided and turned twice: the box of a turned box is loose, but it must hold
     pytest.param(sr.capsule((0, 0, 0), (0, 2, 1), 0.2).rotate(50, "x").rotate(-30, (0, 1, 1)),
                  id="turned-capsule"),
+    # half-spaces cut what they meet: a capped sphere, a floor slab of a tall extrusion
+    sr.sphere(1) & sr.plane(y=0.2),
+    sr.intersection(sr.box(2), sr.plane((0, -1, 0), 0.3), k=0.1),
+    sr.circle(0.4).extrude(60).rotate(-90, "x") & sr.plane(y=1.5) & sr.plane((0, -1, 0), 0),
+    sr.circle(0.3).translate(x=0.2).revolve(1.0),
+    sr.rounded_rectangle((1.0, 1.0), 0.2).extrude(0.5, twist=40).translate(y=1),
+    # an endless row cut by a box: the row's own extent across it
+    sr.box((0.2, 1, 0.2)).repeat((1, 0, 0)) & sr.box((3.1, 4, 4)),
 ])
 def test_shape_box_holds_the_inside(shape, request):
     lo, hi = shape_box(shape)
@@ -163,12 +171,46 @@ def test_shape_box_holds_the_inside(shape, request):
 def test_unbounded_shapes_and_the_ground_rule():
     assert shape_box(sr.plane(y=0)) is None
     assert shape_box(sr.sphere(1).repeat(2.0)) is None
+    assert shape_box(sr.box(1).repeat((2.0, 0, 0))) is None
+    assert shape_box(sr.sphere(1) | sr.plane(y=0.5)) is None
+    for slanted in (sr.plane((1, 1, 0), 0.5), sr.plane(y=0.5).rotate(30, "x")):
+        assert np.array_equal(shape_box(sr.sphere(1) & slanted), shape_box(sr.sphere(1)))
     tree, dropped = without_ground(sr.sphere(1) | sr.plane(y=-1).material(color="#808080"))
     assert dropped == 1 and tree == sr.sphere(1)
     with pytest.raises(sr.SceneError, match="unbounded"):
         to_mesh(sr.sphere(0.4).repeat(2.0), resolution=16)
     with pytest.raises(sr.SceneError, match="only a ground plane"):
         to_mesh(sr.Scene(sr.plane(y=0)), resolution=16)
+
+
+def test_a_mesh_is_of_the_scene_at_its_time():
+    grow = sr.Param("r", sr.Keyframes({0: 0.6, 2: 1.2}), 0.5, 1.5)
+    scene = sr.Scene(sr.sphere(grow))
+    for t, r in ((0, 0.6), (2, 1.2)):
+        mesh = to_mesh(scene.at(t), resolution=24, backend="numpy")
+        assert np.allclose(mesh.bounds, [[-r] * 3, [r] * 3], atol=0.02), t
+    pinned = scene.at(2)
+    pinned.set("params.r", 0.9)   # set by hand: it stays, whatever the time
+    assert np.allclose(to_mesh(pinned, resolution=24, backend="numpy").bounds[1], 0.9, atol=0.02)
+    start = np.array([[0, 0, 0], [1, 0, 0]], np.float32)
+    moving = sr.Scene(sr.moving_instances(sr.sphere(0.3),
+                                          lambda t: start + np.float32((0, t, 0)))
+                      | sr.plane(y=-1))
+    mesh = to_mesh(moving.at(3), resolution=24, backend="numpy")
+    assert report_of(mesh).watertight
+    assert np.allclose(mesh.bounds, [[-0.3, 2.7, -0.3], [1.3, 3.3, 0.3]], atol=0.03)
+
+
+def test_the_divided_box_meshes_whole():
+    """Half-spaces and endless repeats inside intersections bound the part: its grid is the
+    part's size, not the 100-unit extrusion it is cut from."""
+    from sdfray.loader import load_scene
+
+    scene = load_scene(Path(__file__).parent.parent / "examples/modeling/divided_box.py")
+    mesh = to_mesh(scene, resolution=96, backend="numpy")
+    report = report_of(mesh)
+    assert report.watertight and report.voxel < 0.25
+    assert np.allclose(mesh.bounds, [[-6.25, 0, -8.25], [6.25, 2, 5.5]], atol=0.1)
 
 
 def test_bounds_cut_and_cap_a_plane(gl):
@@ -186,7 +228,8 @@ def test_simplify_to_a_triangle_count(gl):
 
 def test_every_format_reloads_with_colours_where_kept(gl, tmp_path):
     shape = (sr.sphere(0.5).material(color="#ff0000")
-             | sr.box(0.6).translate(x=0.8).material(color="#0000ff"))
+             | sr.box(0.6).translate(x=0.8).material(color="#0000ff")
+             | sr.box(0.4).translate(x=-0.8).material(color="#808080"))
     mesh = to_mesh(shape, resolution=40, backend="gl")
     for ext in FORMATS:
         path = write_mesh(mesh, tmp_path / f"part{ext}")
@@ -196,6 +239,9 @@ def test_every_format_reloads_with_colours_where_kept(gl, tmp_path):
         if ext in (".ply", ".glb", ".obj"):
             rgb = {tuple(c) for c in np.asarray(back.visual.vertex_colors)[:, :3]}
             assert (255, 0, 0) in rgb and (0, 0, 255) in rgb, ext
+            # sRGB in .ply and .obj; glTF's COLOR_0 is linear: 0x80 is 0.216 there
+            grey = (55, 55, 55) if ext == ".glb" else (128, 128, 128)
+            assert grey in rgb, (ext, grey)
     assert (tmp_path / "part.stl").read_bytes()[:80] != b"solid"   # binary STL
 
 
@@ -221,6 +267,10 @@ def test_cli_writes_and_summarises(gl, tmp_path, capsys):
     (["--faces", "2"], "faces: must be a whole number of at least 4"),
     (["-o", "{dir}/part.xyz"], "unknown mesh format '.xyz'"),
     (["-o", "{dir}/nowhere/part.stl"], "does not exist"),
+    (["--bounds=5,5,5,6,6,6", "--resolution", "16", "--backend", "numpy"],
+     "part.stl: the mesh is empty (no surface inside the box at this resolution): nothing "
+     "written"),
+    (["--bogus"], "sdfray mesh: error: unrecognized arguments: --bogus (see sdfray mesh --help)"),
 ])
 def test_cli_bad_input_is_one_line_and_keeps_the_file(tmp_path, capsys, args, message):
     old = tmp_path / "part.stl"

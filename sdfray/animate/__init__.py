@@ -27,7 +27,7 @@ from pathlib import Path
 from .. import codegen
 from ..scene.errors import SceneError
 from ..scene.settings import VIEWS
-from .encoders import check_video_output
+from .encoders import check_encoder_options, check_video_output
 from .frames import PATTERN, FrameStore, frame_key, scene_hash, sequence_pattern
 from .sink import QUEUE_FRAMES, STORE_THREADS, FrameSink  # noqa: F401 (benchmarks read them)
 
@@ -81,13 +81,18 @@ def parse_frames(text: str) -> tuple[int | None, int | None]:
 def check_request(scene, duration, fps, size, frames):
     """(duration, fps, width, height, first, last), each checked, before anything renders."""
     from ..scene.animation import duration as natural
+    from ..scene.animation import tracks
 
     if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not math.isfinite(fps) \
             or fps <= 0 or fps > 1000:
-        raise SceneError(f"must be a number of frames per second from 0 to 1000, got {fps!r}",
+        raise SceneError(f"must be more than 0 and at most 1000 frames per second, got {fps!r}",
                          "--fps")
     if duration is None:
         duration = natural(scene)
+        if duration is None and not tracks(scene):
+            raise SceneError("nothing in the scene moves, so it has no length of its own: give "
+                             "one to film it still (e.g. --duration 4), or animate a value "
+                             "(README 'Animation')", "--duration")
         if duration is None:
             raise SceneError("the scene's animation has no length of its own (functions of t): "
                              "give one, e.g. --duration 4", "--duration")
@@ -95,7 +100,10 @@ def check_request(scene, duration, fps, size, frames):
             not math.isfinite(duration) or duration <= 0:
         raise SceneError(f"must be a positive number of seconds, got {duration!r}",
                          "--duration")
-    width, height = size
+    try:
+        width, height = size
+    except (TypeError, ValueError):
+        raise SceneError(f"must be (width, height), got {size!r}", "--size") from None
     for name, v in (("width", width), ("height", height)):
         if not isinstance(v, int) or isinstance(v, bool) or not 1 <= v <= 16384:
             raise SceneError(f"{name} must be a whole number from 1 to 16384, got {v!r}",
@@ -180,7 +188,7 @@ class FrameRenderer:
 
 def animate(scene, output, *, duration=None, fps: float = 30.0, size=(640, 360), frames=None,
             frame_dir=None, view: str = "beauty", backend: str = "gl", ray=None,
-            workers: int | None = None, gpus: float = 0, preset: str = "medium",
+            workers: int | None = None, gpus: float = 0, encoder_preset: str | None = None,
             crf: int | None = None, progress: bool | None = None, log=None,
             paths=()) -> Result:
     """Render and encode an animation (see the module's docstring). `ray`: None (render here),
@@ -196,6 +204,7 @@ def animate(scene, output, *, duration=None, fps: float = 30.0, size=(640, 360),
     duration, fps, width, height, first, last = check_request(scene, duration, fps, size, frames)
     output = str(output)
     kind = check_video_output(output, width, height)
+    check_encoder_options(kind, encoder_preset, crf)
     out_path = Path(output)
     if not out_path.parent.exists() and kind != "png":
         raise SceneError(f"folder {str(out_path.parent)!r} does not exist", output)
@@ -207,7 +216,7 @@ def animate(scene, output, *, duration=None, fps: float = 30.0, size=(640, 360),
         pattern = PATTERN
     store = FrameStore(folder, pattern)
     if kind in (".mp4", ".webm"):
-        spec = ("video", output, width, height, fps, preset, crf)
+        spec = ("video", output, width, height, fps, encoder_preset, crf)
     elif kind == ".gif":
         spec = ("gif", output, fps)
     else:

@@ -23,8 +23,33 @@ VIDEO = {".mp4": ("libx264", "mp4"), ".webm": ("libvpx-vp9", "webm")}
 FORMATS = (".mp4", ".webm", ".gif")
 #: libx264's preset and quality (crf: 0 lossless .. 51; 18 looks lossless to most eyes)
 H264_PRESET = "medium"
+H264_PRESETS = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow",
+                "slower", "veryslow", "placebo")
 H264_CRF = 18
 VP9_CRF = 30
+#: each codec's crf range (FFmpeg's libx264 and libvpx-vp9 refuse others)
+CRF_RANGE = {".mp4": (0, 51), ".webm": (0, 63)}
+
+
+def check_encoder_options(kind: str, preset: str | None, crf) -> None:
+    """The encoder's preset and crf for an output of `kind` ('.mp4', '.webm', '.gif', 'png'),
+    checked before anything renders: FFmpeg would refuse them only when the film is written."""
+    if preset is not None:
+        if kind != ".mp4":
+            raise SceneError(f"is libx264's, for .mp4 only (a {kind} output has none)",
+                             "--encoder-preset")
+        if preset not in H264_PRESETS:
+            raise SceneError(f"unknown libx264 preset {preset!r} (use one of "
+                             f"{', '.join(H264_PRESETS)})", "--encoder-preset")
+    if crf is not None:
+        if kind not in CRF_RANGE:
+            raise SceneError(f"is for .mp4 and .webm only (a {kind} output has no quality "
+                             "setting)", "--crf")
+        lo, hi = CRF_RANGE[kind]
+        if isinstance(crf, bool) or not isinstance(crf, (int, np.integer)) or not lo <= crf <= hi:
+            codec = "H.264" if kind == ".mp4" else "VP9"
+            raise SceneError(f"{codec}'s crf is a whole number from {lo} (lossless) to {hi}, "
+                             f"got {crf!r}", "--crf")
 
 
 def check_video_output(output: str, width: int, height: int) -> str:
@@ -58,7 +83,7 @@ class VideoEncoder:
     """H.264 or VP9 through PyAV, frame by frame (the encoder runs while frames render)."""
 
     def __init__(self, output, width: int, height: int, fps: float, *,
-                 preset: str = H264_PRESET, crf: int | None = None):
+                 preset: str | None = None, crf: int | None = None):
         import av
 
         self.target = Path(output)
@@ -70,7 +95,8 @@ class VideoEncoder:
         self.stream.width, self.stream.height = width, height
         self.stream.pix_fmt = "yuv420p"
         if codec == "libx264":
-            self.stream.options = {"preset": preset, "crf": str(H264_CRF if crf is None else crf)}
+            self.stream.options = {"preset": preset or H264_PRESET,
+                                   "crf": str(H264_CRF if crf is None else crf)}
         else:   # constant quality; 'good' with cpu-used 4: the usual speed/size balance
             self.stream.options = {"crf": str(VP9_CRF if crf is None else crf), "b": "0",
                                    "deadline": "good", "cpu-used": "4", "row-mt": "1"}

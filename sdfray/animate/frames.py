@@ -31,6 +31,8 @@ PATTERN = "%05d.png"   # frame file names in a frame folder
 PNG_LEVEL = 1
 
 _PRINTF = re.compile(r"%0?(\d*)d")
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+PNG_END = b"\x00\x00\x00\x00IEND\xaeB`\x82"   # the empty IEND chunk every PNG ends with
 
 
 def sequence_pattern(output: str) -> tuple[Path, str] | None:
@@ -38,7 +40,7 @@ def sequence_pattern(output: str) -> tuple[Path, str] | None:
     p = Path(output)
     if "%" not in p.name:
         return None
-    if not _PRINTF.search(p.name) or len(_PRINTF.findall(p.name)) != 1 or \
+    if len(_PRINTF.findall(p.name)) != 1 or "%" in _PRINTF.sub("", p.name, count=1) or \
             p.suffix.lower() != ".png":
         raise SceneError("a frame sequence is a PNG name with one %d, like frames/%05d.png",
                          output)
@@ -73,6 +75,18 @@ def png_encode(pixels: np.ndarray) -> bytes:
     return buf.getvalue()
 
 
+def _whole_png(path: Path) -> bool:
+    """A file that starts and ends as a PNG does (no decoding: this runs for every frame)."""
+    try:
+        with open(path, "rb") as f:
+            if f.read(8) != PNG_SIGNATURE:
+                return False
+            f.seek(-len(PNG_END), os.SEEK_END)
+            return f.read() == PNG_END
+    except OSError:   # missing, or shorter than a PNG's ends
+        return False
+
+
 class FrameStore:
     """A frame folder. `pattern` names the frame files (printf style, one %d)."""
 
@@ -101,7 +115,9 @@ class FrameStore:
         return self.folder / (self.pattern % n)
 
     def has(self, n: int, key: str) -> bool:
-        return self.keys.get(n) == key and self.path(n).is_file()
+        """Frame n is done: its logged key is `key` and its file is a whole PNG (an emptied or
+        cut-off file is rendered again)."""
+        return self.keys.get(n) == key and _whole_png(self.path(n))
 
     def write(self, n: int, key: str, pixels: np.ndarray) -> None:
         """The frame's PNG (written to a temporary name, then renamed), then its log line."""
@@ -120,8 +136,12 @@ class FrameStore:
         self.keys[n] = key
 
     def read(self, n: int) -> np.ndarray:
-        with Image.open(self.path(n)) as im:
-            return np.asarray(im.convert("RGB"))
+        try:
+            with Image.open(self.path(n)) as im:
+                return np.asarray(im.convert("RGB"))
+        except (OSError, SyntaxError, ValueError) as e:   # Pillow's errors of a damaged file
+            raise SceneError(f"frame {n} cannot be read ({e}): delete it and run the same "
+                             "command again to render it anew", str(self.path(n))) from None
 
     def write_manifest(self, info: dict) -> None:
         """What the frames are of (scene, size, fps, range): for people and for tools."""

@@ -82,7 +82,7 @@ def meshable(scene, bounds=None, ground: bool = False):
     from ..scene.primitives import box as box_shape
     from ..scene.scene import Scene
 
-    sdf, notes = scene.sdf, []
+    sdf, notes, dropped = scene.sdf, [], 0
     if not ground:
         sdf, dropped = without_ground(sdf)
         if sdf is None:
@@ -103,8 +103,18 @@ def meshable(scene, bounds=None, ground: bool = False):
             raise SceneError("the shape is unbounded (a plane or an infinite repeat); give "
                              "bounds x0,y0,z0,x1,y1,z1 (--bounds) to mesh a piece of it", "mesh")
     names = {p.name for p in sdf.params()}
-    out = Scene(sdf, default_material=scene.default_material,
-                param_values={k: v for k, v in scene.param_values.items() if k in names})
+    values = {k: v for k, v in scene.param_values.items() if k in names}
+    # at the scene's time: the new Scene evaluates the tree's animations again, at its own time
+    out = Scene(sdf, default_material=scene.default_material, param_values=dict(values),
+                time=scene.time)
+    pinned = {path: None for path, anim in scene.animations.items()
+              if anim is None and path in out.animations
+              # material ids count the tree's materials: a dropped ground may renumber them
+              and (path.startswith(("params.", "instances[")) or not dropped)}
+    if pinned:   # values set by hand (Scene.set, --set) stay as set
+        out.animations.update(pinned)
+        out.param_values.update(values)
+        out.validate()
     return out, box, notes
 
 
@@ -232,6 +242,13 @@ def vertex_colors(scene, ids) -> np.ndarray:
     return rgba
 
 
+def linear_u8(srgb) -> np.ndarray:
+    """sRGB uint8 -> linear uint8 (the sRGB curve undone)."""
+    c = np.asarray(srgb, np.float64) / 255.0
+    lin = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    return np.rint(lin * 255).astype(np.uint8)
+
+
 def check_mesh(mesh, scene=None, voxel: float = math.nan, distances=None,
                topology: bool = True) -> MeshReport:
     """How good a mesh is: watertight and consistently wound (trimesh), manifold
@@ -287,11 +304,16 @@ def check_mesh_path(path) -> str:
 
 
 def mesh_bytes(mesh, ext: str) -> bytes:
-    """The file's bytes for extension `ext` (.stl is binary)."""
+    """The file's bytes for extension `ext` (.stl is binary). Vertex colours are sRGB, as .ply
+    and .obj readers take them; glTF's COLOR_0 is linear, so .glb gets them decoded."""
     file_type = FORMATS[check_mesh_path(f"x{ext}")]
     if ext not in COLOR_FORMATS and mesh.visual.kind is not None:
         mesh = mesh.copy()
         mesh.visual = type(mesh.visual)()   # .stl and .3mf hold no vertex colours
+    elif ext == ".glb" and mesh.visual.kind == "vertex":
+        rgba = np.array(mesh.visual.vertex_colors, np.uint8)
+        mesh = mesh.copy()
+        mesh.visual.vertex_colors = np.concatenate([linear_u8(rgba[:, :3]), rgba[:, 3:]], axis=1)
     data = mesh.export(file_type=file_type)
     return data.encode() if isinstance(data, str) else bytes(data)
 
@@ -302,6 +324,9 @@ def write_mesh(mesh, path) -> Path:
     from ..render.image import atomic_write, output_target
 
     ext = check_mesh_path(path)
+    if len(mesh.faces) == 0:   # an empty file over a good one helps no one
+        raise SceneError("the mesh is empty (no surface inside the box at this resolution): "
+                         "nothing written", str(path))
     target = output_target(path)
     if not target.parent.is_dir():
         raise SceneError(f"folder {str(target.parent)!r} does not exist", str(path))

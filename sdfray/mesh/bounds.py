@@ -3,8 +3,11 @@
 `shape_box(node)` is a box that holds the shape's inside, or None when the shape is unbounded
 (a plane, an infinite repeat). Primitives with a simple extent get their exact box; any other
 node falls back to the ball of its decorator's `radius=` (`scene.sdf.bounding_radius`), which
-is never smaller. Params count at their current value (`values`, by name): a mesh is of the
-shape as it is now, not of every shape its sliders can reach.
+is never smaller. An axis-aligned plane is a half-space: a box infinite on all sides but one,
+so that intersecting a tall extrusion with it (a cut-off wall, a floor) gives a finite box;
+an endless repeat is endless only along its axes. Params count at their current value
+(`values`, by name): a mesh is of the shape as it is now, not of every shape its sliders can
+reach.
 """
 
 from __future__ import annotations
@@ -81,14 +84,39 @@ def _grow(box: Box | None, r: float) -> Box | None:
 
 def shape_box(node: SDF, values: dict | None = None) -> Box | None:
     """(lo, hi) holding the shape's inside, or None when it is unbounded or not known."""
-    values = values or {}
+    box = _box(node, values or {})
+    if box is None or not (np.all(np.isfinite(box[0])) and np.all(np.isfinite(box[1]))):
+        return None
+    return box
+
+
+def _half_space(node: SDF, values: dict) -> Box | None:
+    """The box of plane(normal, offset), dot(p, normal) <= offset, when the normal is an axis
+    (infinite on the other sides); None for a slanted plane."""
+    normal = np.asarray(node.args["normal"], np.float64)
+    axis = int(np.argmax(np.abs(normal)))
+    if np.count_nonzero(normal) != 1:
+        return None
+    lo, hi = np.full(3, -np.inf), np.full(3, np.inf)
+    offset = _value(node.args["offset"], values)
+    if normal[axis] > 0:
+        hi[axis] = offset
+    else:
+        lo[axis] = -offset
+    return lo, hi
+
+
+def _box(node: SDF, values: dict) -> Box | None:
+    """shape_box's recursion: boxes may be infinite on some sides (half-spaces)."""
     spec = node.spec
+    if node.op == "plane":
+        return _half_space(node, values)
     if spec.kind == "primitive":
         return _primitive_box(node, values)
     if any(getattr(c, "dim", 3) != 3 for c in node.children):   # a solid of a 2D shape
-        return _ball(node)
+        return _sweep_box(node, values)
     with deep_recursion():
-        kids = [shape_box(c, values) for c in node.children]
+        kids = [_box(c, values) for c in node.children]
     if spec.kind == "material":
         return kids[0]
     if spec.kind == "combine":
@@ -115,6 +143,8 @@ def shape_box(node: SDF, values: dict | None = None) -> Box | None:
         off = _value(a["offset"], values)
         return child[0] + off, child[1] + off
     if op == "rotate":
+        if not (np.all(np.isfinite(child[0])) and np.all(np.isfinite(child[1]))):
+            return None   # a turned half-space: no box of its own (inf * 0 in the corners)
         pts = _corners(child) @ _rotation(a["axis"], _value(a["angle"], values)).T
         return pts.min(axis=0), pts.max(axis=0)
     if op == "scale":
@@ -135,8 +165,9 @@ def shape_box(node: SDF, values: dict | None = None) -> Box | None:
         return _grow(child, 0.5 * _value(a["thickness"], values))
     if op == "repeat":
         s = _value(a["spacing"], values)
-        if a["count"] is None:
-            return child if not np.any(s > 0) else None
+        if a["count"] is None:   # endless along the axes it repeats on, the child's elsewhere
+            endless = np.broadcast_to(np.asarray(s) > 0, (3,))
+            return np.where(endless, -np.inf, child[0]), np.where(endless, np.inf, child[1])
         c = _value(a["count"], values)
         return child[0] - s * c, child[1] + s * c
     if op == "twist":   # turns about y: |xz| and y are kept
@@ -150,6 +181,21 @@ def shape_box(node: SDF, values: dict | None = None) -> Box | None:
         reach = float(a["radius"]) * d.scales.astype(np.float64)[:, None]
         pos = d.positions.astype(np.float64)
         return (pos - reach).min(axis=0), (pos + reach).max(axis=0)
+    return _ball(node)
+
+
+def _sweep_box(node: SDF, values: dict) -> Box | None:
+    """A solid of 2D profiles: the disc holding them (radius r about their origin), extruded
+    along z or turned about y; the registry's ball for other sweeps."""
+    r = max(bounding_radius(c) for c in node.children)
+    if math.isinf(r):
+        return None
+    if node.op in ("extrude", "extrude_to"):   # a twist turns the profile inside its disc
+        h = 0.5 * _value(node.args["height"], values)
+        return np.array([-r, -r, -h]), np.array([r, r, h])
+    if node.op == "revolve":   # profile (x, y) at radius |x + offset|, height y
+        big = abs(_value(node.args["offset"], values)) + r
+        return np.array([-big, -r, -big]), np.array([big, r, big])
     return _ball(node)
 
 

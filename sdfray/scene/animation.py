@@ -328,7 +328,9 @@ def turntable(camera=None, *, target=None, radius=None, height=None, period: flo
     the default camera) stands; `target`, `radius` (horizontal distance) and `height` (above the
     target) override what the camera gives."""
     from .camera import Camera
+    from .params import check_number
 
+    check_number(period, "turntable.period", positive=True)
     cam = Camera() if camera is None else camera
     tgt = tuple(float(c) for c in (cam.target if target is None else target))
     pos = tuple(float(c) for c in cam.position)

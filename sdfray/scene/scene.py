@@ -381,7 +381,8 @@ class Scene:
         """Render frames 0 .. duration * fps and write `output` by its extension: .mp4 (H.264),
         .webm (VP9), .gif, or a PNG sequence ('frames/%05d.png'). Frames are kept in a frame
         folder (resumable: frames already done are not rendered again). Options: frames=(a, b),
-        frame_dir, view, backend, ray (an address, or True for a local Ray), progress.
+        frame_dir, view, backend, ray (an address, or True for a local Ray), progress,
+        encoder_preset (libx264's, for .mp4), crf (.mp4 0..51, .webm 0..63).
         Returns the animate.Result (frames rendered, reused, written). README "Animation"."""
         from ..animate import animate
 

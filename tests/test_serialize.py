@@ -3,6 +3,7 @@ and materials (_trees.everything); bad JSON gives a SceneError that says where."
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pytest
@@ -105,6 +106,34 @@ def test_default_scene_round_trips():
     assert sr.Scene.from_json(scene.to_json()).to_json() == scene.to_json()
 
 
+def test_animations_round_trip_as_data():
+    r = sr.Param("r", sr.Keyframes({0: 0.6, 2: 1.0}, ease="smooth"), 0.3, 1.5)
+    scene = sr.Scene(
+        sr.sphere(r).material(color=sr.Keyframes({0: "#ff0000", 2: "#0000ff"})) | sr.plane(y=-1),
+        camera=sr.turntable(period=4),
+        lights=[sr.PointLight(position=(sr.Keyframes({0: -3, 2: 3}), 5, 2),
+                              intensity=sr.Keyframes({0: 1, 1: 2}, loop=True))],
+        fog=sr.Fog(density=sr.Keyframes({0: 0.0, 2: 0.1})))
+    text = scene.at(0.5).to_json()
+    back = sr.Scene.from_json(text)
+    assert back.time == 0.5 and back.to_json() == text
+    assert sorted(back.animations) == sorted(scene.animations)
+    for t in (0.0, 0.7, 1.3, 2.5):   # every value at every time, as in Python
+        a, b = scene.at(t), back.at(t)
+        assert a.camera == b.camera and a.lights == b.lights and a.fog == b.fog
+        assert a.param_values == b.param_values
+        assert [dataclasses.asdict(m) for m in a.materials()] == \
+            [dataclasses.asdict(m) for m in b.materials()]
+
+
+def test_a_function_of_t_is_refused_as_json():
+    scene = sr.Scene(sr.sphere(1), fog=sr.Fog(density=lambda t: 0.01 * t))
+    with pytest.raises(sr.SceneError, match=r"^animations\.fog\.density: is a Python function"):
+        scene.to_json()
+    scene.set("fog.density", 0.02)   # pinned: a plain value again
+    assert json.loads(scene.to_json())["fog"]["density"] == 0.02
+
+
 def test_minimal_json_gets_defaults():
     scene = sr.Scene.from_json(
         json.dumps(
@@ -177,6 +206,21 @@ BAD = [
     ("ambient", base(ambient="dark"), "ambient: colour 'dark'"),
     ("params not object", base(params=[1, 2]), "params: expected an object"),
     ("unknown param", base(params={"nope": 1}), "params.nope: no Param named 'nope'"),
+    ("animations not object", base(animations=[1]), "animations: expected an object"),
+    ("animation kind", base(animations={"fog.density": {"spline": [1]}}),
+     "animations.fog.density: expected {\"keyframes\": ...}"),
+    ("keyframes lengths", base(animations={"fog.density": {"keyframes": {
+        "times": [0, 1], "values": [0.1]}}}), "as many values as times"),
+    ("keyframes ease", base(animations={"fog.density": {"keyframes": {
+        "times": [0, 1], "values": [0, 0.1], "ease": "bouncy"}}}), "unknown ease 'bouncy'"),
+    ("animated path", base(animations={"fog.dnsity": {"keyframes": {
+        "times": [0, 1], "values": [0, 0.1]}}}), "dnsity"),
+    ("animated value", base(animations={"fog.density": {"keyframes": {
+        "times": [0, 1], "values": [-1, 0.1]}}}), "fog.density: must not be negative"),
+    ("orbit field", base(animations={"camera.position": {"orbit": {"radius": 2, "speed": 1}}}),
+     "animations.camera.position.orbit: expected an object of center"),
+    ("animated clock", base(animations={"time": {"keyframes": {"times": [0], "values": [1]}}}),
+     "animations.time: is the clock itself"),
 ]
 
 

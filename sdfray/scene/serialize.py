@@ -5,7 +5,11 @@ An instances node keeps its copied shape as its one child and its arrays inline 
 ``{"dtype": "float32", "shape": [N, 3], "base64": ...}`` (little-endian bytes, C order): a
 million rows are a few tens of MB of text, written and read without a loop per row. A
 hand-written file may give an array as plain JSON numbers instead. Either way the arrays go
-through sr.instances, so a bad one gets the same one line as in Python."""
+through sr.instances, so a bad one gets the same one line as in Python.
+
+Animated values are stored beside the values they take at the scene's time, under
+"animations", by setting path (as `Scene.set` takes them): keyframes, orbits and vectors of
+them are data; a Python function of t is code, and such a scene is refused with one line."""
 
 from __future__ import annotations
 
@@ -288,7 +292,65 @@ def node_to_json(root: SDF) -> dict:
     return top
 
 
+def animation_to_json(anim, path: str):
+    """A Keyframes, Orbit or Vector of them as data; SceneError for a function of t."""
+    from .animation import Keyframes, Orbit, Vector
+
+    if isinstance(anim, Keyframes):
+        return {"keyframes": {"times": list(anim.times),
+                              "values": [list(v) if isinstance(v, tuple) else v
+                                         for v in anim.values],
+                              "ease": anim.ease, "loop": anim.loop}}
+    if isinstance(anim, Orbit):
+        return {"orbit": {"center": list(anim.center), "radius": anim.radius,
+                          "height": anim.height, "period": anim.period, "start": anim.start,
+                          "clockwise": anim.clockwise}}
+    if isinstance(anim, Vector):
+        return {"vector": [animation_to_json(x, path) if not isinstance(x, float) else x
+                           for x in anim.items]}
+    raise SceneError("is a Python function of t, which a JSON scene cannot hold (use "
+                     "sr.Keyframes or sr.orbit, or keep the scene in a .py file)", path)
+
+
+def animation_from_json(d, path: str):
+    """animation_to_json's inverse, each part checked as the Python call checks it."""
+    from .animation import Keyframes, Orbit, Vector
+
+    if isinstance(d, dict) and len(d) == 1 and "keyframes" in d:
+        k = d["keyframes"]
+        if not isinstance(k, dict) or set(k) - {"times", "values", "ease", "loop"} or \
+                not isinstance(k.get("times"), list) or not isinstance(k.get("values"), list) \
+                or len(k["times"]) != len(k["values"]):
+            raise SceneError('expected {"times": [...], "values": [...], "ease": ..., '
+                             '"loop": ...} with as many values as times', f"{path}.keyframes")
+        values = [tuple(v) if isinstance(v, list) else v for v in k["values"]]
+        try:
+            return Keyframes(list(zip(k["times"], values)), k.get("ease", "linear"),
+                             loop=bool(k.get("loop", False)))
+        except SceneError as e:
+            raise SceneError(str(e), f"{path}.keyframes") from None
+    if isinstance(d, dict) and len(d) == 1 and "orbit" in d:
+        o, names = d["orbit"], ("center", "radius", "height", "period", "start", "clockwise")
+        if not isinstance(o, dict) or set(o) - set(names):
+            raise SceneError(f"expected an object of {', '.join(names)}", f"{path}.orbit")
+        try:
+            return Orbit(**o)
+        except SceneError as e:
+            raise SceneError(str(e), f"{path}.orbit") from None
+    if isinstance(d, dict) and len(d) == 1 and "vector" in d and isinstance(d["vector"], list):
+        items = [x if isinstance(x, (int, float)) and not isinstance(x, bool)
+                 else animation_from_json(x, f"{path}.vector[{i}]")
+                 for i, x in enumerate(d["vector"])]
+        return Vector(items)
+    raise SceneError(f'expected {{"keyframes": ...}}, {{"orbit": ...}} or {{"vector": [...]}}, '
+                     f"got {_clip(d)}", path)
+
+
 def scene_to_dict(scene) -> dict:
+    from .animation import tracks
+
+    moving = {path: animation_to_json(anim, f"animations.{path}")
+              for path, anim in tracks(scene).items()}
     return {
         "schema": SCHEMA,
         "version": VERSION,
@@ -301,6 +363,7 @@ def scene_to_dict(scene) -> dict:
         "background": list(scene.background),
         "params": dict(scene.param_values),
         "default_material": dataclasses.asdict(scene.default_material),
+        **({"time": scene.time, "animations": moving} if moving else {}),
     }
 
 
@@ -335,7 +398,7 @@ def _build(cls, d, where):
 
 #: the fields of a scene document
 SCENE_KEYS = ("schema", "version", "sdf", "camera", "lights", "fog", "shading", "ambient",
-              "background", "params", "default_material")
+              "background", "params", "default_material", "time", "animations")
 
 
 def scene_from_dict(d):
@@ -371,7 +434,7 @@ def scene_from_dict(d):
     params = d.get("params", {})
     if not isinstance(params, dict):
         raise SceneError('expected an object {"name": value, ...}', "params")
-    return Scene(
+    scene = Scene(
         node_from_json(d.get("sdf")),
         camera=_build(Camera, d.get("camera", {}), "camera"),
         lights=lights,
@@ -381,7 +444,27 @@ def scene_from_dict(d):
         background=d.get("background"),
         param_values=dict(params),
         default_material=_build(Material, d.get("default_material", {}), "default_material"),
+        time=d.get("time", 0.0),
     )
+    add_animations(scene, d.get("animations", {}))
+    return scene
+
+
+def add_animations(scene, table) -> None:
+    """Put a document's animations (path -> animation data) on the scene: each path is checked
+    as Scene.set checks it, with the animation's value at the scene's time."""
+    from .animation import apply, evaluate
+
+    if not isinstance(table, dict):
+        raise SceneError('expected an object {"path": {"keyframes": ...}, ...}', "animations")
+    for path, data in table.items():
+        if path == "time":
+            raise SceneError("is the clock itself and cannot be animated", "animations.time")
+        anim = animation_from_json(data, f"animations.{path}")
+        scene.set(path, evaluate(anim, scene.time, path))   # the path and the value checked
+        scene.animations[path] = anim                        # then it moves again
+    if table:
+        apply(scene, scene.time)
 
 
 def parse_json(text: str):

@@ -208,7 +208,7 @@ def test_webm_gif_and_png_sequence(gl, tmp_path):
     r = animate(s, tmp_path / "seq" / "f%03d.png", duration=0.5, fps=8, size=SIZE)
     assert sorted(p.name for p in (tmp_path / "seq").glob("f*.png")) == \
         ["f000.png", "f001.png", "f002.png", "f003.png"]
-    assert r.output == tmp_path / "seq"
+    assert r.output == tmp_path / "seq" / "f%03d.png" and r.frame_dir == tmp_path / "seq"
 
 
 # ---- resumable and deterministic ----------------------------------------------------------------

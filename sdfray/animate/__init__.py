@@ -42,7 +42,7 @@ class Interrupted(KeyboardInterrupt):
 
 @dataclass
 class Result:
-    output: Path | None          # the file (or frame folder) written; None if no frame was
+    output: Path | None          # the file (or a sequence's pattern) written, or None
     frame_dir: Path
     first: int
     last: int                    # frames first .. last - 1 were asked for
@@ -202,7 +202,7 @@ def animate(scene, output, *, duration=None, fps: float = 30.0, size=(640, 360),
     if view not in VIEWS:
         raise SceneError(f"unknown view {view!r} (choose from {', '.join(VIEWS)})", "--view")
     duration, fps, width, height, first, last = check_request(scene, duration, fps, size, frames)
-    output = str(output)
+    output = requested = str(output)
     kind = check_video_output(output, width, height)
     check_encoder_options(kind, encoder_preset, crf)
     out_path = Path(output)
@@ -271,7 +271,8 @@ def animate(scene, output, *, duration=None, fps: float = 30.0, size=(640, 360),
             source.close()
     if error is not None and not result.interrupted:
         raise error
-    result.output = output
+    # a sequence's output is its folder; it is named by its pattern, as it was asked for
+    result.output = Path(requested) if kind == "png" and output is not None else output
     result.seconds = time.perf_counter() - t0
     if result.interrupted:
         raise Interrupted(result)
@@ -313,7 +314,8 @@ def _run(states, store, rendered_elsewhere, scene, compiled, size, view, backend
 def describe(result: Result) -> str:
     """`wrote out.mp4 (120 frames, 96 rendered, 24 from out.mp4.frames, 12.3 s)`."""
     what = result.output if result.output is not None else "nothing"
-    parts = [f"{result.written} frames", f"{result.rendered} rendered"]
+    parts = [f"{result.written} frame{'s' * (result.written != 1)}",
+             f"{result.rendered} rendered"]
     if result.reused:
         parts.append(f"{result.reused} from {result.frame_dir}")
     parts.append(f"{result.seconds:.1f} s")

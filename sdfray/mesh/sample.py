@@ -81,8 +81,9 @@ def plan_grid(box, resolution: int | None = None, voxel: float | None = None,
             raise SceneError(f"must be a positive number, got {voxel!r}", "voxel")
         n = math.ceil(longest / voxel - 1e-9)
         if not MIN_RESOLUTION <= n <= MAX_RESOLUTION:
-            raise SceneError(f"gives {n} voxel{'s' * (n != 1)} along the longest side ({longest:g}); it must "
-                             f"be {MIN_RESOLUTION}..{MAX_RESOLUTION}", "voxel")
+            raise SceneError(f"gives {n} voxel{'s' * (n != 1)} along the longest side "
+                             f"({longest:g}); it must be {MIN_RESOLUTION}..{MAX_RESOLUTION}",
+                             "voxel")
     else:
         resolution = 256 if resolution is None else resolution
         if (not isinstance(resolution, (int, np.integer)) or isinstance(resolution, bool)

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from . import __version__
 from .scene.errors import SceneError
-from .scene.scene import PRESETS, Shading
+from .scene.scene import PRESETS, WHOLE_RANGES, Shading, unused_setting
 from .scene.settings import VIEWS, toggles_of
 
 EXIT_USAGE = 2
@@ -80,7 +80,8 @@ def add_scene_arguments(p: argparse.ArgumentParser) -> None:
                    help="chapter: the chapter's code literally (six-tap normals, k*h/t shadow, "
                         "5-sample AO, pow(1/gamma), one ray per pixel); library: the library's "
                         "defaults for the same settings. Applied before --set and the toggles")
-    p.add_argument("--aa", type=int, choices=(1, 2, 3, 4), default=None, metavar="N",
+    lo, hi = WHOLE_RANGES["aa"]
+    p.add_argument("--aa", type=int, choices=range(lo, hi + 1), default=None, metavar="N",
                    help="anti-aliasing: N x N samples per pixel on a rotated grid, refined at "
                         "edges only unless --no-aa-edges (sets shading.aa; default 2, 1 = off)")
     labels = {f.name: t.label for f, t in toggles_of(Shading)}
@@ -117,6 +118,9 @@ def scene_from_args(args):
         if not path.strip():
             raise SceneError(f"--set needs PATH=VALUE, got {item!r}")
         scene.set(path.strip(), value)
+        why = unused_setting(scene, path.strip())
+        if why:
+            print(f"sdfray: note: {path.strip()} changes nothing here ({why})", file=sys.stderr)
     for _, (name, _value) in TOGGLE_FLAGS.items():
         v = getattr(args, f"toggle_{name}")
         if v is not None:

@@ -21,7 +21,7 @@ import threading
 import traceback
 from pathlib import Path
 
-from .scene.errors import SceneError
+from .scene.errors import SceneError, exception_text
 from .scene.scene import Scene, as_scene
 from .scene.sdf import SDF
 
@@ -118,7 +118,7 @@ def _load_python(p: Path) -> Scene:
     except KeyboardInterrupt:
         raise
     except BaseException as e:   # GeneratorExit and other BaseExceptions too: a scene mistake
-        raise SceneError(f"{type(e).__name__}: {e}", _user_frame(e, p)) from None
+        raise SceneError(exception_text(e), _user_frame(e, p)) from None
     finally:
         if sys.path and sys.path[0] == folder:
             sys.path.pop(0)
@@ -126,7 +126,8 @@ def _load_python(p: Path) -> Scene:
     if scene is None:
         raise SceneError("defines no module-level `scene` (scene = sdfray.Scene(...))", str(p))
     if not isinstance(scene, (Scene, SDF)):
-        raise SceneError(f"`scene` is a {type(scene).__name__}, expected sdfray.Scene", str(p))
+        raise SceneError(f"`scene` is {_a(type(scene).__name__)} ({_short(repr(scene), 40)}), "
+                         "expected an sdfray.Scene or a shape", str(p))
     try:   # a bare shape gets the default camera and light, and is checked as a whole
         scene = as_scene(scene)   # (two different Params of one name)
         scene.sdf.params()
@@ -165,6 +166,10 @@ def _exit_unless_loading(status=0):
     if threading.get_ident() in _loading:
         raise _ExitCalled(status)
     _real_exit(status)
+
+
+def _a(noun: str) -> str:
+    return f"{'an' if noun[:1].lower() in 'aeiou' else 'a'} {noun}"
 
 
 def _short(path: str, limit: int = 120) -> str:

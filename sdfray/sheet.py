@@ -21,7 +21,7 @@ from PIL import Image, ImageDraw, ImageFont
 
 from .scene.errors import SceneError
 from .scene.paths import get_path
-from .scene.scene import Scene, Shading
+from .scene.scene import Scene, Shading, unused_setting
 from .scene.settings import VIEWS, toggles_of
 
 FONT_DIR = Path("/usr/share/fonts/truetype/dejavu")
@@ -461,7 +461,6 @@ def sweep(
         for i in range(1, n)
     ):
         note = f"{path}: every value gives the same picture"
-        if path == "shading.shadow_k" and all(li.shadow_k is not None for li in scene.lights):
-            note += " (each light sets its own shadow_k; sweep lights[0].shadow_k instead)"
-        sheet.notes.append(note)
+        why = unused_setting(scene, path)
+        sheet.notes.append(f"{note} ({why})" if why else note)
     return sheet

@@ -47,6 +47,16 @@ def folder(tmp_path, monkeypatch):
 # ---- rendering ----------------------------------------------------------------------------------
 
 
+def test_a_set_that_changes_nothing_says_so(folder, capsys, gl):
+    code, _, err = run(["render", "-o", "a.png", *SMALL, "--set", "shading.shadow_k=16"], capsys)
+    assert code == 0
+    assert err == ("sdfray: note: shading.shadow_k changes nothing here (each light sets its own "
+                   "shadow_k; set lights[0].shadow_k instead)\n")
+    code, _, err = run(["render", "-o", "b.png", *SMALL, "--set", "lights[0].shadow_k=16"],
+                       capsys)
+    assert (code, err) == (0, "")
+
+
 def test_render_a_python_scene(folder, capsys, gl):
     code, out, err = run(["render", "scene.py", "-o", "a.png", *SMALL], capsys)
     assert (code, err) == (0, "")
@@ -198,6 +208,7 @@ FILES = {
     "bad_import.py": "import sdfray as sr\nimport no_such_module_here\n",
     "zero.py": "x = 1 / 0\n",
     "exits.py": "raise SystemExit(3)\n",
+    "genexit.py": "raise GeneratorExit\n",
     "bad.json": '{"schema": "sdfray.scene",\n  "version": 1,\n  oops}\n',
     "other.json": '{"schema": "sdfray.scene", "version": 1, "sdf": {"op": "spere"}}',
     "scene.txt": "hello\n",
@@ -216,8 +227,9 @@ BAD_INPUT = [
     (
         "wrong type",
         ["render", "wrongtype.py"],
-        "sdfray: wrongtype.py: `scene` is a int, expected sdfray.Scene",
+        "sdfray: wrongtype.py: `scene` is an int (42), expected an sdfray.Scene or a shape",
     ),
+    ("no message", ["render", "genexit.py"], "sdfray: genexit.py:1: GeneratorExit"),
     (
         "scene error in the file",
         ["render", "bad_radius.py"],

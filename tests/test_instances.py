@@ -346,6 +346,17 @@ def test_a_bad_value_reads_as_written():
     assert str(e.value) == "instances.scales: must be > 0, row 1 is -0.2"
 
 
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(radii=[1, 2]), "spheres.radii: has 2 rows but there are 3 positions"),
+    (dict(radii=-1), "spheres.radii: must be positive"),
+    (dict(colors=[[1, 2]]), "spheres.colors: must have shape (N, 3)"),
+])
+def test_spheres_name_their_own_arguments(kwargs, message):
+    with pytest.raises(sr.SceneError) as e:
+        sr.spheres(np.zeros((3, 3)), **kwargs)
+    assert str(e.value).startswith(message)
+
+
 def test_unbounded_shapes_need_a_radius_json_keeps_instances_and_shadertoy_refuses():
     with pytest.raises(sr.SceneError, match="give radius="):
         sr.instances(sr.plane(), [[0, 0, 0]])

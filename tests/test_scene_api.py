@@ -350,6 +350,8 @@ BAD_SETS = [
     ("[0].fov", "3", "[0].fov: not a setting path"),
     ("lights[x]", "3", "lights[x]: not a setting path"),
     ("camera.fov", "wide", "camera.fov: expected a number or numbers separated by commas"),
+    ("lights[0].color", "red",
+     "lights[0].color: expected numbers separated by commas or a '#rrggbb' colour, got 'red'"),
     ("camera.fov", "200", "camera.fov: must be between 0 and 180"),
     ("camera.fov", "nan", "camera.fov: must be finite"),
     ("camera.position", "1,2", "camera.position: expected 3 numbers, got 2"),

@@ -24,7 +24,7 @@ import math
 import numbers
 import traceback
 
-from .errors import SceneError
+from .errors import SceneError, exception_text
 
 #: easing of a keyframe segment, x in 0..1 -> 0..1; the same formulas are in viewer.js and in
 #: the GLSL the export writes (`_ease_glsl`)
@@ -293,7 +293,7 @@ def evaluate(anim: Animation, t: float, where: str):
         raise SceneError(f"at t={t:g} s: {e}", where) from None
     except Exception as e:
         line = _user_line(e)
-        raise SceneError(f"at t={t:g} s: {type(e).__name__}: {e}",
+        raise SceneError(f"at t={t:g} s: {exception_text(e)}",
                          f"{line}: {where}" if line else where) from None
     if isinstance(value, list):
         value = tuple(value)

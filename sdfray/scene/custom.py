@@ -35,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import SceneError
+from .errors import SceneError, exception_text
 from .params import Param, check_number
 from .sdf import SDF, OpSpec, _register
 
@@ -287,7 +287,7 @@ def _twin_values(node: SDF, p: np.ndarray, where: str) -> np.ndarray:
     try:
         d = np.asarray(node.args["numpy"](p, *values), dtype=np.float64)
     except Exception as e:  # the user's function: its failure is theirs, said in one line
-        raise SceneError(f"its NumPy twin failed: {type(e).__name__}: {e}", where) from None
+        raise SceneError(f"its NumPy twin failed: {exception_text(e)}", where) from None
     if d.shape not in ((len(p),), (len(p), 1)):
         raise SceneError(f"its NumPy twin must return one distance per point, shape "
                          f"({len(p)},), got {d.shape}", where)

@@ -6,6 +6,12 @@ def one_line(text: str) -> str:
     return " / ".join(part.strip() for part in str(text).splitlines() if part.strip())
 
 
+def exception_text(e: BaseException) -> str:
+    """`KeyError: 'x'`, or the bare type where the exception has no message (GeneratorExit)."""
+    text = str(e)
+    return f"{type(e).__name__}: {text}" if text else type(e).__name__
+
+
 class SceneError(ValueError):
     """Invalid scene input. `where` names the field (``lights[0].position``), the JSON path
     (``sdf.children[3].radius``) or the file position (``scene.py:12``)."""

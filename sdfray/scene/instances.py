@@ -182,8 +182,13 @@ def spheres(centers, radii=1.0, *, colors=None, k=0.0, inline=None) -> SDF:
     (instances of a unit sphere, scaled); k > 0 blends them (a molecular surface)."""
     from .primitives import sphere
 
-    return instances(sphere(1.0), centers, scales=radii, colors=colors, k=k, radius=1.0,
-                     inline=inline)
+    try:
+        return instances(sphere(1.0), centers, scales=radii, colors=colors, k=k, radius=1.0,
+                         inline=inline)
+    except SceneError as e:   # named as the caller wrote them: radii, not scales
+        names = {"instances.scales": "spheres.radii", "instances.positions": "spheres.centers"}
+        where = names.get(e.where, (e.where or "").replace("instances.", "spheres.", 1))
+        raise SceneError(str(e)[len(e.where) + 2:] if e.where else str(e), where) from None
 
 
 #: at most this many copies blend at a point of a smooth instance set (the nearest ones)

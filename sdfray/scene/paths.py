@@ -54,8 +54,10 @@ def parse_value(text, current, where):
     try:
         nums = [float(x) for x in s.split(",")]
     except ValueError:
-        raise SceneError(f"expected a number or numbers separated by commas, got {text!r}",
-                         where) from None
+        colour = isinstance(current, tuple) and len(current) == 3   # a colour, or a point
+        what = "numbers separated by commas or a '#rrggbb' colour" if colour else \
+            "a number or numbers separated by commas"
+        raise SceneError(f"expected {what}, got {text!r}", where) from None
     if any(not math.isfinite(x) for x in nums):
         raise SceneError(f"must be finite, got {text!r}", where)
     if len(nums) > 1:   # one number stays a scalar: vectors broadcast it (ambient=0.2)

@@ -42,6 +42,11 @@ TONE_MAPS = ("none", "reinhard", "aces")
 _REFERENCE = dict(group="Monte Carlo reference", positive=True)
 
 
+#: whole-number settings and the values they may take (a slider may show fewer: aa's goes to 4)
+WHOLE_RANGES = {"aa": (1, 8), "outlier_aa": (1, 8), "outlier_rounds": (1, 8),
+                "tone_map": (0, len(TONE_MAPS) - 1), "slice_axis": (0, 2)}
+
+
 @dataclass
 class Shading:
     """Every constant of the chapter (defaults = the chapter's code) and a toggle per feature.
@@ -233,8 +238,7 @@ class Shading:
                 if v > 100000:
                     raise SceneError(f"must be at most 100000, got {v}", w)
             setattr(self, f.name, v if isinstance(f.default, int) else float(v))
-        for name, lo, hi in (("aa", 1, 8), ("outlier_aa", 1, 8), ("outlier_rounds", 1, 8),
-                             ("tone_map", 0, len(TONE_MAPS) - 1), ("slice_axis", 0, 2)):
+        for name, (lo, hi) in WHOLE_RANGES.items():
             if not lo <= getattr(self, name) <= hi:
                 raise SceneError(f"must be {lo} to {hi}, got {getattr(self, name)}",
                                  f"{where}.{name}")
@@ -473,6 +477,15 @@ class Scene:
         from .serialize import scene_from_json
 
         return scene_from_json(text)
+
+
+def unused_setting(scene: Scene, path: str) -> str | None:
+    """Why a setting changes nothing in this scene, or None: shading.shadow_k when every light
+    sets its own (said by --set and by a sweep that found no difference)."""
+    if path == "shading.shadow_k" and scene.lights and \
+            all(light.shadow_k is not None for light in scene.lights):
+        return "each light sets its own shadow_k; set lights[0].shadow_k instead"
+    return None
 
 
 def as_scene(thing: Scene | SDF) -> Scene:

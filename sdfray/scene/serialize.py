@@ -350,7 +350,8 @@ def scene_to_dict(scene) -> dict:
     from .animation import tracks
 
     moving = {path: animation_to_json(anim, f"animations.{path}")
-              for path, anim in tracks(scene).items()}
+              for path, anim in tracks(scene).items()
+              if not path.startswith("instances[")}   # the tree refuses those, in its words
     return {
         "schema": SCHEMA,
         "version": VERSION,

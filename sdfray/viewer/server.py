@@ -44,7 +44,7 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from .. import codegen, viewfile
 from ..render.image import atomic_write_bytes
-from ..scene.errors import SceneError
+from ..scene.errors import SceneError, exception_text
 from ..scene.scene import Scene
 from ..scene.settings import VIEWS
 from .payload import payload_and_frames, static_text
@@ -112,7 +112,7 @@ class Viewer:
                 log.warning("%s", self.error)  # file:line: message
                 return False
             except Exception as e:  # a bug, or a scene mistake the loader let through
-                self.error = f"{self.name}: {type(e).__name__}: {e}"
+                self.error = f"{self.name}: {exception_text(e)}"
                 log.error("%s", self.error)
                 log.debug("loading %s failed", self.name, exc_info=True)
                 return False

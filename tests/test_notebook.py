@@ -366,6 +366,8 @@ def test_widget_python_side_without_a_browser():
         sr.Widget(make_scene(), renderer="vulkan")
     with pytest.raises(RuntimeError, match="needs the widget shown in a notebook"):
         w.screenshot(timeout=1)
+    with pytest.raises(SceneError, match="on_change: expected a function of the settings"):
+        w.on_change(5)
     seen = []
     w.on_change(lambda s: seen.append(s["shading.shadow_k"]))
     w._values = {**w._values, "shading.shadow_k": 20.0}   # as a slider move from the page does

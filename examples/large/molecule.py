@@ -4,7 +4,8 @@ Made procedurally (no coordinate file): a backbone of N-CA-C residues follows a 
 that folds back on itself, and each residue carries a short side chain. Atoms are spheres with
 their van der Waals radii and the usual CPK colours, blended where they meet (k = 0.04 nm);
 they become one instance set (data, not code), so the shader is the same whatever the size.
-Slow on a CPU (llvmpipe): about a minute a frame at 960x540.
+On a CPU (llvmpipe, 2 cores): about 22 s a frame at 960x540, and about 2 GB of memory while
+the instance grid is built.
 """
 
 import numpy as np

@@ -177,6 +177,9 @@ class Widget(anywidget.AnyWidget):
     def on_change(self, callback) -> None:
         """Call ``callback(settings)`` after each change of the values or the camera, from the
         page (a slider, a drag) or from Python."""
+        if not callable(callback):
+            raise SceneError(f"expected a function of the settings, got {callback!r}",
+                             "on_change")
         self._callbacks.append(callback)
 
     def _kept(self) -> set[str]:
@@ -327,7 +330,9 @@ class Widget(anywidget.AnyWidget):
         finally:
             self._waiting.pop(rid, None)
         if rid not in self._replies:
-            shown = "" if self._views else " (no view of it has started: display it)"
+            shown = "" if self._views else (
+                " (no view of it has started: display it in a notebook open in a browser; a "
+                "kernel run without one, as nbclient runs it, has no page to draw it)")
             raise TimeoutError(f"sdfray widget: no answer from the page for {what} within "
                                f"{timeout:g} s{shown}")
         return self._replies.pop(rid)

@@ -43,7 +43,8 @@ function render({ model, el }) {
   const frame = document.createElement('iframe');
   frame.className = 'sdfray-widget';
   frame.title = 'sdfray viewer';
-  frame.style.cssText = `display: block; border: 0; max-width: 100%; width: ${w + (panel ? PANEL_WIDTH : 0)}px; height: ${Math.max(h, 300)}px;`;
+  // the panel needs 300 px to be usable; without it the frame is the picture's own size
+  frame.style.cssText = `display: block; border: 0; max-width: 100%; width: ${w + (panel ? PANEL_WIDTH : 0)}px; height: ${panel ? Math.max(h, 300) : h}px;`;
   frame.src = `${url}#size=${w}x${h}${panel ? '' : '&panel=0'}`;
   el.replaceChildren(frame);
 

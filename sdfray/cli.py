@@ -133,7 +133,7 @@ def check_output(path: str, *, aovs=(), floats: bool = True) -> Path:
     its format (floats=False: 8-bit pictures only) with the layers asked for."""
     from .render.image import check_format, output_target
 
-    out = Path(path)
+    out = Path(named(path))
     if path == "-":   # stdout: a PNG
         check_format(path, aovs=aovs, floats=floats)
         return path
@@ -226,12 +226,19 @@ def run_render(args):
         info(f"wrote {out} {done}")
 
 
+def named(path: str, example: str = "out.png") -> str:
+    """`path`, unless it is empty: Path("") would be ".", the current folder."""
+    if not str(path).strip():
+        raise SceneError(f"the output file name is empty; give one like {example}", "-o")
+    return path
+
+
 def default_output(requested: str | None, default: str = "out.png") -> str:
     """-o as given (the user asked for that name, so it is replaced); without -o, out.png or,
     when that exists, the next free out-1.png, out-2.png, ...: a bare `sdfray render` never
     replaces an earlier picture."""
     if requested is not None:
-        return requested
+        return named(requested, default)
     first = path = Path(default)
     n = 0
     while path.exists():

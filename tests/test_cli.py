@@ -230,6 +230,9 @@ BAD_INPUT = [
         "sdfray: wrongtype.py: `scene` is an int (42), expected an sdfray.Scene or a shape",
     ),
     ("no message", ["render", "genexit.py"], "sdfray: genexit.py:1: GeneratorExit"),
+    ("empty output name", ["render", "-o", ""], "sdfray: -o: the output file name is empty"),
+    ("empty mesh name", ["mesh", "-o", " "], "sdfray: -o: the output file name is empty; give "
+     "one like mesh.stl"),
     (
         "scene error in the file",
         ["render", "bad_radius.py"],

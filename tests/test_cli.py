@@ -231,8 +231,8 @@ BAD_INPUT = [
     ),
     ("no message", ["render", "genexit.py"], "sdfray: genexit.py:1: GeneratorExit"),
     ("empty output name", ["render", "-o", ""], "sdfray: -o: the output file name is empty"),
-    ("empty mesh name", ["mesh", "-o", " "], "sdfray: -o: the output file name is empty; give "
-     "one like mesh.stl"),
+    ("empty reference name", ["reference", "-o", " "], "sdfray: -o: the output file name is "
+     "empty; give one like reference.png"),
     (
         "scene error in the file",
         ["render", "bad_radius.py"],

@@ -65,6 +65,20 @@ def test_a_sphere_light_over_an_open_plane_is_fully_visible(backend, request):
     assert np.all(ref["ao"][ref["hit"]] == 1.0)   # an unoccluded plane: AO 1
 
 
+@pytest.mark.parametrize("backend", ["gl", "numpy"])
+def test_inside_a_lights_ball_the_two_sided_shadow_is_fully_lit(backend, request):
+    """A point whose distance to the light is under its radius has the light all round: the
+    reference says 1, and so must the approximation (its disc mapping would read 0.5)."""
+    if backend == "gl":
+        request.getfixturevalue("gl")
+    scene = sr.Scene(sr.plane(), camera=sr.Camera(position=(0, 4, 4), target=(0, 0, 0)),
+                     lights=[sr.PointLight(position=(0, 1, 0), radius=1.5)])
+    shadow = scene.render(33, 19, view="shadow", backend=backend)[..., 0].astype(int)
+    assert shadow[9, 16] == 255   # the floor under the light, inside its ball
+    ref = monte_carlo(scene, 33, 19, samples=64, backend=backend)
+    assert ref["shadow"][9, 16] == 1.0
+
+
 @pytest.mark.usefixtures("gl")
 def test_inside_a_closed_box_ao_is_zero_and_the_light_is_hidden():
     # a cavity 4 units wide in a solid block; the light is outside the block

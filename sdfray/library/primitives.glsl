@@ -138,7 +138,8 @@ float sdCappedTorus(vec3 p, vec2 sc, float ra, float rb)
 }
 
 // Edges of a box: b = half extents (outer), e = half thickness of the bars (they are 2e
-// wide, flush with the outer box). Exact.
+// wide, flush with the outer box). Exact outside; inside, where the bars meet at a corner, a
+// bound (the nearest of three boxes' depths, less than the true depth).
 float sdBoxFrame(vec3 p, vec3 b, float e)
 {
     p = abs(p) - b;

@@ -208,7 +208,8 @@ def sdCappedTorus(p, sc, ra, rb):
 
 
 def sdBoxFrame(p, b, e):
-    """Box edges: b = half extents (outer), e = half thickness of the bars. Exact."""
+    """Box edges: b = half extents (outer), e = half thickness of the bars. Exact outside, a
+    bound inside where the bars meet."""
     p, b, e = _f(p), _f(b), F32(e)
     p = np.abs(p) - b
     q = np.abs(p + e) - e

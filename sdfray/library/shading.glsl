@@ -77,8 +77,9 @@ float specularBlinnPhong(vec3 n, vec3 lightDir, vec3 viewDir, float shininess) {
 // The largest shadow step at t: the chapter's fixed clamp (0.1) until growth * t passes it. With
 // a fixed clamp 64 steps travel at most 6.4 units (a long shadow ends short of max t); a step
 // that grows with t keeps the same angular spacing of samples seen from the shaded point
-// (what k*h/t measures) and reaches max t = 20 in about 41 steps. The step is still at most h
-// (clamp), so no surface is stepped over. growth 0 is the chapter's code.
+// (what k*h/t measures) and reaches max t = 20 in about 41 steps. Either clamp caps the step at
+// h, above the minimum step (0.02, the chapter's too: an occluder thinner than that may be
+// stepped over). growth 0 is the chapter's code.
 float shadowMaxStep(float t) {
     return max(u_shadowMaxStep, u_shadowStepGrowth * t);
 }
@@ -323,13 +324,20 @@ float lightK(int i, float dist) {
     return 1.0 / tan(r);
 }
 
+bool insideLight(int i, float dist) {
+    return u_lightPos[i].w > 0.5 && u_lightRadius[i] > 0.0 && dist <= u_lightRadius[i];
+}
+
 float shadowFactor(int i, vec3 p, vec3 n, vec4 light) {
     if (!featureOn(FEATURE_SHADOWS)) return 1.0;
     // start just off the surface: the hit point may lie up to u_hitEps inside it
     vec3 ro = p + n * (u_shadowOffset * u_hitEps);
     if (featureOn(FEATURE_HARD_SHADOWS)) return hardShadow(ro, light.xyz, u_shadowMint, light.w);
-    if (featureOn(FEATURE_IMPROVED_SHADOWS) && featureOn(FEATURE_TWO_SIDED_SHADOWS))
+    if (featureOn(FEATURE_IMPROVED_SHADOWS) && featureOn(FEATURE_TWO_SIDED_SHADOWS)) {
+        // inside a point light's ball the light is all round: no disc to cover
+        if (insideLight(i, light.w)) return 1.0;
         return softShadowTwoSided(ro, light.xyz, u_shadowMint, light.w, lightK(i, light.w));
+    }
     if (featureOn(FEATURE_IMPROVED_SHADOWS))
         return softShadowImproved(ro, light.xyz, u_shadowMint, light.w, u_lightK[i]);
     return softShadow(ro, light.xyz, u_shadowMint, light.w, u_lightK[i]);

@@ -384,6 +384,11 @@ def lightK(g: Globals, i: int, dist) -> np.ndarray:
     return np.broadcast_to(F32(1.0) / np.tan(F32(r)), dist.shape)
 
 
+def insideLight(g: Globals, i: int, dist) -> np.ndarray:
+    r = g.u_lightRadius[i]
+    return (g.u_lightPos[i][3] > 0.5) & (r > 0.0) & (_f(dist) <= r)
+
+
 def shadowFactor(g: Globals, i: int, p, n, light) -> np.ndarray:
     p, n = _f(p), _f(n)
     if not featureOn(g, FEATURE_SHADOWS):
@@ -393,8 +398,10 @@ def shadowFactor(g: Globals, i: int, p, n, light) -> np.ndarray:
     if featureOn(g, FEATURE_HARD_SHADOWS):
         return hardShadow(g, ro, light[..., :3], g.u_shadowMint, light[..., 3])
     if featureOn(g, FEATURE_IMPROVED_SHADOWS) and featureOn(g, FEATURE_TWO_SIDED_SHADOWS):
-        return softShadowTwoSided(g, ro, light[..., :3], g.u_shadowMint, light[..., 3],
-                                  lightK(g, i, light[..., 3]))
+        # inside a point light's ball the light is all round: no disc to cover
+        res = softShadowTwoSided(g, ro, light[..., :3], g.u_shadowMint, light[..., 3],
+                                 lightK(g, i, light[..., 3]))
+        return np.where(insideLight(g, i, light[..., 3]), F32(1.0), res).astype(F32)
     if featureOn(g, FEATURE_IMPROVED_SHADOWS):
         return softShadowImproved(g, ro, light[..., :3], g.u_shadowMint, light[..., 3],
                                   g.u_lightK[i])

@@ -62,6 +62,9 @@ def _toggle_flags() -> dict:
 
 
 TOGGLE_FLAGS = _toggle_flags()
+#: the other way: --improved-shadows, --no-hard-shadows (a scene or preset may have flipped one)
+TOGGLE_BACK_FLAGS = {f"--{'' if f.default else 'no-'}{f.name.replace('_', '-')}":
+                     (f.name, f.default) for f, _ in toggles_of(Shading)}
 
 
 def add_scene_arguments(p: argparse.ArgumentParser) -> None:
@@ -85,10 +88,14 @@ def add_scene_arguments(p: argparse.ArgumentParser) -> None:
                    help="anti-aliasing: N x N samples per pixel on a rotated grid, refined at "
                         "edges only unless --no-aa-edges (sets shading.aa; default 2, 1 = off)")
     labels = {f.name: t.label for f, t in toggles_of(Shading)}
-    for flag, (name, value) in TOGGLE_FLAGS.items():
-        what = f"use {labels[name]}" if value else f"turn {labels[name]} off"
-        p.add_argument(flag, dest=f"toggle_{name}", action="store_const", const=value,
-                       default=None, help=what)
+    features = p.add_argument_group(
+        "features", "each technique on or off, in pairs: the first flips the library's "
+        "default, the second sets it back where a scene or --preset chapter flipped it")
+    for flags in zip(TOGGLE_FLAGS.items(), TOGGLE_BACK_FLAGS.items()):
+        for flag, (name, value) in flags:
+            what = f"use {labels[name]}" if value else f"turn {labels[name]} off"
+            features.add_argument(flag, dest=f"toggle_{name}", action="store_const",
+                                  const=value, default=None, help=what)
     p.add_argument("--load-timeout", type=parse_seconds, default=30.0, metavar="SECONDS",
                    help="give up on a scene file that takes longer to load (an endless loop, "
                         "a wait for input; default: 30)")
@@ -121,10 +128,22 @@ def scene_from_args(args):
         why = unused_setting(scene, path.strip())
         if why:
             print(f"sdfray: note: {path.strip()} changes nothing here ({why})", file=sys.stderr)
-    for _, (name, _value) in TOGGLE_FLAGS.items():
+    given = {}
+    for name, _value in TOGGLE_FLAGS.values():
         v = getattr(args, f"toggle_{name}")
         if v is not None:
+            given[name] = v == getattr(scene.shading, name)   # already so?
             setattr(scene.shading, name, v)
+    for f, toggle in toggles_of(Shading):   # a flag that changes nothing says why
+        if f.name not in given:
+            continue
+        flag = f"--{'' if getattr(scene.shading, f.name) else 'no-'}{f.name.replace('_', '-')}"
+        if given[f.name]:
+            print(f"sdfray: note: {flag}: {toggle.label} is already "
+                  f"{'on' if getattr(scene.shading, f.name) else 'off'} here", file=sys.stderr)
+        elif not toggle.matters(scene.shading):
+            print(f"sdfray: note: {flag} changes nothing here (it needs "
+                  f"{' and '.join(toggle.needs)})", file=sys.stderr)
     return scene
 
 
@@ -456,6 +475,9 @@ def configure_mesh(p):
     for action in p._actions:   # shading means nothing to a mesh; --backend narrows
         if action.dest.startswith("toggle_") or action.dest in ("shading_preset", "aa"):
             action.help = argparse.SUPPRESS   # still taken: a render's flags can be reused
+    for group in p._action_groups:   # and their heading goes with them
+        if group.title == "features":
+            group.title = group.description = None
         if "--backend" in action.option_strings:
             action.choices, action.default = ("auto", "gl", "numpy"), "auto"
             action.help = ("where the distance field is sampled: gl (GPU compute shader), "

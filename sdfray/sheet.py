@@ -289,9 +289,13 @@ def _variant(scene: Scene) -> Scene:
 
 def _view_detail(scene: Scene, view: str, n_materials: int) -> str:
     sh, fog = scene.shading, scene.fog
-    if view == "beauty":
+    if view == "beauty":   # the shorter list, so it fits the tile
         on = [name.replace("_", " ") for name in sh.TOGGLES if getattr(sh, name)]
-        return "on: " + (", ".join(on) if on else "nothing")
+        off = [name.replace("_", " ") for name in sh.TOGGLES if not getattr(sh, name)]
+        if not off:
+            return "every feature on"
+        return "on: " + (", ".join(on) or "nothing") if len(on) <= len(off) else \
+            "all on but " + ", ".join(off)
     if view == "normals":
         return "n·0.5+0.5: R=+x  G=+y  B=+z"
     if view == "diffuse":
@@ -303,14 +307,21 @@ def _view_detail(scene: Scene, view: str, n_materials: int) -> str:
             return "shadows are off (1 everywhere)"
         if sh.hard_shadows:
             return "hard shadows: lit 1, hit 0"
-        ks = sorted(
-            {sh.shadow_k if light.shadow_k is None else light.shadow_k for light in scene.lights}
-        )
-        return "soft, k = " + ", ".join(f"{k:g}" for k in ks) + " (1 = lit)"
+        two_sided = sh.improved_shadows and sh.two_sided_shadows
+        method = ("two-sided penumbra" if two_sided else "improved soft" if sh.improved_shadows
+                  else "k·h/t soft")
+        ks = sorted({f"r {light.radius:g}" if two_sided and light.radius > 0 else
+                     f"k {sh.shadow_k if light.shadow_k is None else light.shadow_k:g}"
+                     for light in scene.lights})   # a sized light's penumbra is its size's
+        return f"{method}, {', '.join(ks)} (1 = lit)"
     if view == "ao":
         if not sh.ao:
             return "AO is off (1 everywhere)"
+        if sh.cone_ao:
+            return (f"cone AO: {sh.ao_directions} cones, reach {sh.ao_radius:g} (1 = open)")
         return f"1 − {sh.ao_strength:g}·occ, {sh.ao_samples} samples (1 = open)"
+    if view in ("shadow-error", "ao-error"):
+        return f"approx − reference: red brighter, blue darker, ±{sh.error_range:g}"
     if view == "fog":
         if not sh.fog:
             return "fog is off (0 everywhere)"

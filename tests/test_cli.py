@@ -170,6 +170,21 @@ def test_toggle_flags_map_to_shading():
     scene = cli.scene_from_args(args)
     assert scene.shading.ao is False and scene.shading.hard_shadows is True
     assert scene.shading.fog is True and scene.shading.shadows is True
+    # each has its way back, for scenes and presets that flipped it
+    args = cli.build_parser().parse_args(["render", "--preset", "chapter",
+                                          "--improved-shadows", "--cone-ao"])
+    scene = cli.scene_from_args(args)
+    assert scene.shading.improved_shadows is True and scene.shading.cone_ao is True
+    assert scene.shading.tetra_normals is False   # the rest of the preset stays
+
+
+def test_a_toggle_flag_that_changes_nothing_says_why(folder, capsys):
+    args = cli.build_parser().parse_args(["render", "--preset", "chapter", "--no-cone-ao",
+                                          "--aa-outliers", "--improved-shadows"])
+    cli.scene_from_args(args)
+    assert capsys.readouterr().err.splitlines() == [
+        "sdfray: note: --no-cone-ao: cone AO is already off here",
+        "sdfray: note: --aa-outliers changes nothing here (it needs aa>1)"]
 
 
 def test_info_prints_the_gl_renderer(capsys, gl):
@@ -281,7 +296,7 @@ BAD_INPUT = [
     (
         "--set too many lights",
         ["render", "--set", "lights[3].position=1,2,3"],
-        "sdfray: lights[3].position: no such setting (there are 2)",
+        "sdfray: lights[3].position: no such light: the scene has 2 (lights[0] to lights[1])",
     ),
     ("bad --size", ["render", "--size", "12"], "argument --size: size must look like 1280x720"),
     ("bad --size letters", ["render", "--size", "axb"], "argument --size: size must look like"),

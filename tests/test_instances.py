@@ -376,7 +376,7 @@ def test_cli_reports_a_bad_array_in_one_line(tmp_path):
                           str(tmp_path / "x.png"), "--backend", "numpy", "--size", "8x8"],
                          capture_output=True, text=True, timeout=120)  # fmt: skip
     assert out.returncode == 2
-    assert out.stderr.count("\n") == 1 and "instances.positions" in out.stderr, out.stderr
+    assert out.stderr.count("\n") == 1 and "spheres.centers" in out.stderr, out.stderr
     assert not (tmp_path / "x.png").exists()
 
 

@@ -152,7 +152,12 @@ def test_the_error_view_is_the_approximation_minus_the_reference():
         assert off.max() <= 1 and (off > 0).mean() < 0.005, (view, off.max(), (off > 0).sum())
         ref = monte_carlo(scene, 48, 27, samples=8, layers=(layer,))
         approx = render_scene(scene, 48, 27, view=layer, dtype="float32")[..., 0]
-        expect = quantize(errorRamp((approx - ref[layer]) / F32(0.5)))
+        expect = errorRamp((approx - ref[layer]) / F32(0.5))
+        if layer == "shadow":   # facing away from the light: dark grey, no shadow to judge
+            facing = render_scene(scene, 48, 27, view="diffuse", dtype="float32")[..., 0] > 0
+            assert (~facing & ref["hit"]).sum() > 10   # some of the ball faces away
+            expect = np.where(facing[..., None], expect, F32(0.3))
+        expect = quantize(expect)
         hit = ref["hit"].copy()
         hit[:, -6:] = False   # the colour bar
         close = np.abs(expect.astype(int) - on_gl.astype(int)).max(axis=-1) <= 1

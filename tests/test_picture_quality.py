@@ -570,7 +570,7 @@ def test_cli_preset_and_aa_flags(capsys, tmp_path):
     code, _, err = run_cli(["render", "--size", "48x27", "-q", "-o", str(out)], capsys)
     assert code == 0, err
     assert psnr(read_png(out), chapter) < 40  # the library's defaults are another picture
-    code, _, err = run_cli(["render", "--aa", "5", "-o", str(out)], capsys)
+    code, _, err = run_cli(["render", "--aa", "9", "-o", str(out)], capsys)
     assert code == 2 and "--aa" in one_line_error(err)
     code, _, err = run_cli(["render", "--preset", "nope", "-o", str(out)], capsys)
     assert code == 2 and "--preset" in one_line_error(err)

@@ -339,7 +339,8 @@ def test_set_paths():
 
 
 BAD_SETS = [
-    ("lights[2].position", "1,2,3", "lights[2].position: no such setting (there are 2)"),
+    ("lights[2].position", "1,2,3",
+     "lights[2].position: no such light: the scene has 2 (lights[0] to lights[1])"),
     ("shading.shadowk", "3", "shading.shadowk: no such setting (known: diffuse,"),
     ("camera.fovv", "3", "camera.fovv: no such setting (known: position, target, up, fov)"),
     ("nothing", "3", "nothing: no such setting (known: camera, lights,"),

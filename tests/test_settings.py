@@ -104,6 +104,10 @@ def test_cli_flags_follow_the_toggles_defaults():
                                               for f, _ in toggles_of(Shading)}
     assert cli.TOGGLE_FLAGS["--no-ao"] == ("ao", False)
     assert cli.TOGGLE_FLAGS["--hard-shadows"] == ("hard_shadows", True)
+    assert set(cli.TOGGLE_BACK_FLAGS.values()) == {(f.name, f.default)
+                                                   for f, _ in toggles_of(Shading)}
+    assert cli.TOGGLE_BACK_FLAGS["--ao"] == ("ao", True)
+    assert cli.TOGGLE_BACK_FLAGS["--no-hard-shadows"] == ("hard_shadows", False)
 
 
 def test_shadow_offset_is_a_setting_and_zero_is_the_chapters_speckled_form():

@@ -234,7 +234,7 @@ def test_parse_sweep_refuses_commas_for_a_vector_setting():
         ("shading.shadow_kk", ["1"], "shading.shadow_kk: no such setting"),
         ("shading.shadow_k", ["2", "x"], "shading.shadow_k: expected a number"),
         ("shading.shadow_k", ["-1"], "must be positive"),
-        ("lights[5].position", ["1,2,3"], "lights[5].position: no such setting"),
+        ("lights[5].position", ["1,2,3"], "lights[5].position: no such light: the scene has"),
         ("params.nope", ["1"], "no Param named 'nope'"),
     ],
 )

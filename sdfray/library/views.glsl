@@ -82,6 +82,14 @@ vec3 sliceView(vec2 fragCoord) {
     return sliceColor(sceneSDF(slicePoint(fragCoord)).x, pixel);
 }
 
+// A surface that faces away from every light has no shadow to judge: the shadow-error view
+// draws it dark grey, as the approximations table leaves it out.
+bool facesALight(vec3 p, vec3 n) {
+    for (int i = 0; i < u_lightCount; i++)
+        if (dot(n, lightDirection(i, p).xyz) > 0.0) return true;
+    return false;
+}
+
 vec3 renderPixel(vec2 fragCoord) {
     if (u_view == VIEW_SLICE) return sliceView(fragCoord);
     bool errorView = u_view == VIEW_SHADOW_ERROR || u_view == VIEW_AO_ERROR;
@@ -112,6 +120,7 @@ vec3 renderPixel(vec2 fragCoord) {
     if (u_view == VIEW_AO) return vec3(L.ao);
     if (errorView) {
         bool ao = u_view == VIEW_AO_ERROR;
+        if (!ao && !facesALight(p, n)) return vec3(0.3);
         vec3 ref = referenceSums(p, n, fragCoord, 0, u_refSamples, ao ? REF_AO : REF_SHADOW);
         float approx = ao ? L.ao : L.shadow;
         return errorRamp((approx - (ao ? ref.y : ref.x) / ref.z) / u_errorRange);

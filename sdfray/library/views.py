@@ -14,13 +14,14 @@ from ..scene.settings import VIEWS
 from .march import cameraRay, march
 from .montecarlo import REF_AO, REF_SHADOW, referenceSums
 from .operators import fract, radians
-from .primitives import _f, _vec, clamp, length, mix
+from .primitives import _f, _vec, clamp, dot, length, mix
 from .shading import (
     applyFog,
     fadeToSky,
     fogAmount,
     gammaCorrect,
     getNormal,
+    lightDirection,
     shadeSurface,
     skyColor,
 )
@@ -67,6 +68,14 @@ def materialColor(id) -> np.ndarray:
         0.0, 1.0,
     )  # fmt: skip
     return mix(_f([1.0, 1.0, 1.0]), k, 0.7)
+
+
+def facesALight(g, p, n) -> np.ndarray:
+    """True where the surface faces at least one light (the shadow-error view greys the rest)."""
+    faces = np.zeros(len(p), bool)
+    for i in range(g.u_lightCount):
+        faces |= dot(n, lightDirection(g, i, p)[:, :3]) > 0.0
+    return faces
 
 
 def errorRamp(x) -> np.ndarray:
@@ -212,7 +221,10 @@ def _pixel(g: Globals, fragCoord) -> np.ndarray:
         ao = g.u_view == VIEW_AO_ERROR
         ref = referenceSums(g, p, n, fragCoord[i], 0, g.u_refSamples, REF_AO if ao else REF_SHADOW)
         approx = L.ao if ao else L.shadow
-        out[i] = errorRamp((approx - (ref[:, 1] if ao else ref[:, 0]) / ref[:, 2]) / g.u_errorRange)
+        color = errorRamp((approx - (ref[:, 1] if ao else ref[:, 0]) / ref[:, 2]) / g.u_errorRange)
+        if not ao:   # if (!ao && !facesALight(p, n)) return vec3(0.3);
+            color = np.where(facesALight(g, p, n)[:, None], color, F32(0.3))
+        out[i] = color
     else:
         color = applyFog(L.color, g.u_fogColor, t, g.u_fogDensity) if fogOn else L.color
         out[i] = gammaCorrect(g, fadeToSky(g, color, rd, t))

@@ -115,8 +115,20 @@ def _walk(scene, parts: list, path: str):
             else:
                 raise KeyError(part)
         except (KeyError, IndexError, TypeError):
+            if isinstance(owner, list) and isinstance(part, int):   # lights[3] of one light
+                raise SceneError(_no_such_item(parts, part, len(owner)), path) from None
             raise SceneError(f"no such setting ({_known(owner)})", path) from None
     return owner, key, obj
+
+
+def _no_such_item(parts: list, index: int, n: int) -> str:
+    """`no such light: the scene has 2 (lights[0] to lights[1])`."""
+    name = str(parts[parts.index(index) - 1]) if parts.index(index) else "item"
+    one = name[:-1] if name.endswith("s") else name
+    if n == 0:
+        return f"no such {one}: the scene has none"
+    have = f"{name}[0]" + (f" to {name}[{n - 1}]" if n > 1 else "")
+    return f"no such {one}: the scene has {n} ({have})"
 
 
 def _field_names(obj) -> list[str]:

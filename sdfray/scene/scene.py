@@ -49,8 +49,9 @@ WHOLE_RANGES = {"aa": (1, 8), "outlier_aa": (1, 8), "outlier_rounds": (1, 8),
 
 @dataclass
 class Shading:
-    """Every constant of the chapter (defaults = the chapter's code) and a toggle per feature.
-    Each field declares its uniform, label, help and slider range once (see settings.py)."""
+    """Every constant of the chapter and a toggle per feature; the defaults are the library's
+    (`Shading.chapter()` is the chapter's code). Each field declares its uniform, label, help
+    and slider range once (see settings.py)."""
 
     # feature toggles: one bit of u_features each, in this order
     diffuse: bool = toggle(True, "diffuse", "Lambert: max(dot(n, l), 0)",

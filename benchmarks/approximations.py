@@ -1,6 +1,7 @@
-"""How good is each approximation? The chapter's soft shadow, the improved soft shadow and the
-hard shadow against the Monte Carlo visibility of a sphere light, and the chapter's 5-sample AO
-and the cone AO against Monte Carlo AO, over a corpus of scenes.
+"""How good is each approximation? The chapter's soft shadow, the improved soft shadow (one- and
+two-sided, the latter also with its k from the light's size) and the hard shadow against the
+Monte Carlo visibility of a sphere light, and the chapter's 5-sample AO and the cone AO against
+Monte Carlo AO, over a corpus of scenes.
 
     python -m benchmarks.approximations                  # the table on stdout
     python -m benchmarks.approximations --report         # and write the results, the error

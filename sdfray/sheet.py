@@ -321,7 +321,7 @@ def _view_detail(scene: Scene, view: str, n_materials: int) -> str:
             return (f"cone AO: {sh.ao_directions} cones, reach {sh.ao_radius:g} (1 = open)")
         return f"1 − {sh.ao_strength:g}·occ, {sh.ao_samples} samples (1 = open)"
     if view in ("shadow-error", "ao-error"):
-        return f"approx − reference: red brighter, blue darker, ±{sh.error_range:g}"
+        return f"red too bright, blue too dark, ±{sh.error_range:g}"
     if view == "fog":
         if not sh.fog:
             return "fog is off (0 everywhere)"

@@ -144,6 +144,7 @@ def scene_from_args(args):
         elif not toggle.matters(scene.shading):
             print(f"sdfray: note: {flag} changes nothing here (it needs "
                   f"{' and '.join(toggle.needs)})", file=sys.stderr)
+    args.scene_loaded = True
     return scene
 
 
@@ -799,7 +800,11 @@ def main(argv=None) -> int:
             e.__suppress_context__ = False
             traceback.print_exception(e)
         elif isinstance(e, SceneError):
-            print(f"sdfray: {e}", file=sys.stderr)
+            # a fault of the whole shape tree ("sdf: ...", found once the scene has loaded, as
+            # it compiles) is the scene file's: name it
+            scene = getattr(args, "scene", None) if getattr(args, "scene_loaded", False) else None
+            whole_tree = scene and (e.where == "sdf" or (e.where or "").startswith("sdf."))
+            print(f"sdfray: {Path(scene).name + ': ' if whole_tree else ''}{e}", file=sys.stderr)
         elif not getattr(e, "reported", False):
             print("sdfray: interrupted", file=sys.stderr)
         return EXIT_USAGE if isinstance(e, SceneError) else 130

@@ -206,6 +206,18 @@ def test_a_tree_nested_too_deep_is_refused_before_any_recursion():
         program.lower(s)
 
 
+def test_the_cli_names_the_scene_file_of_a_tree_too_deep(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "deep.py").write_text(
+        "import sdfray as sr\ns = sr.sphere(0.5)\nfor _ in range(5010):\n"
+        "    s = s.translate(x=1e-5)\nscene = s\n")
+    code, _, err = run_cli(["render", "deep.py", "-o", "x.png", "--size", "8x8"], capsys)
+    assert code == 2
+    assert one_line_error(err).startswith("sdfray: deep.py: sdf: the shape tree nests more")
+    code, _, err = run_cli(["render", "--set", "sdf=1", "-o", "x.png"], capsys)
+    assert one_line_error(err).startswith("sdfray: sdf: no such setting")   # a path, no file
+
+
 def test_a_long_chain_of_hard_unions_is_not_deep():
     shapes = [sr.sphere(0.01 + 1e-5 * i).translate(x=0.02 * i) for i in range(600)]
     s = shapes[0]

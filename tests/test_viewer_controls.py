@@ -265,7 +265,7 @@ def test_render_params_applies_the_saved_file(param_scene_file, tmp_path, capsys
         ('{"schema": "other"}', r"bad.view.json: not an sdfray view file"),
         (
             '{"schema": "sdfray.view", "version": 1, "values": {"lights[3].color": [1,1,1]}}',
-            r"bad.view.json: lights\[3\]\.color: no such setting",
+            r"bad.view.json: lights\[3\]\.color: no such light: the scene has",
         ),
         (
             '{"schema": "sdfray.view", "version": 1, "camera": {"fov": 400}}',

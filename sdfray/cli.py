@@ -54,17 +54,18 @@ def parse_size(text: str) -> tuple[int, int]:
     return w, h
 
 
-def _toggle_flags() -> dict:
-    """flag -> (shading field, value), from the declared toggles: --no-NAME turns off a feature
-    that is on by default, --NAME turns on one that is off by default."""
-    return {f"--{'no-' if f.default else ''}{f.name.replace('_', '-')}": (f.name, not f.default)
-            for f, _ in toggles_of(Shading)}
+def toggle_flag(name: str, on: bool) -> str:
+    """The flag that sets toggle `name` to `on`: --improved-shadows, --no-ao."""
+    return f"--{'' if on else 'no-'}{name.replace('_', '-')}"
 
 
-TOGGLE_FLAGS = _toggle_flags()
+#: flag -> (shading field, value), from the declared toggles: --no-NAME turns off a feature
+#: that is on by default, --NAME turns on one that is off by default
+TOGGLE_FLAGS = {toggle_flag(f.name, not f.default): (f.name, not f.default)
+                for f, _ in toggles_of(Shading)}
 #: the other way: --improved-shadows, --no-hard-shadows (a scene or preset may have flipped one)
-TOGGLE_BACK_FLAGS = {f"--{'' if f.default else 'no-'}{f.name.replace('_', '-')}":
-                     (f.name, f.default) for f, _ in toggles_of(Shading)}
+TOGGLE_BACK_FLAGS = {toggle_flag(f.name, f.default): (f.name, f.default)
+                     for f, _ in toggles_of(Shading)}
 
 
 def add_scene_arguments(p: argparse.ArgumentParser) -> None:
@@ -137,7 +138,7 @@ def scene_from_args(args):
     for f, toggle in toggles_of(Shading):   # a flag that changes nothing says why
         if f.name not in given:
             continue
-        flag = f"--{'' if getattr(scene.shading, f.name) else 'no-'}{f.name.replace('_', '-')}"
+        flag = toggle_flag(f.name, getattr(scene.shading, f.name))
         if given[f.name]:
             print(f"sdfray: note: {flag}: {toggle.label} is already "
                   f"{'on' if getattr(scene.shading, f.name) else 'off'} here", file=sys.stderr)

@@ -243,10 +243,11 @@ def vertex_colors(scene, ids) -> np.ndarray:
 
 
 def linear_u8(srgb) -> np.ndarray:
-    """sRGB uint8 -> linear uint8 (the sRGB curve undone)."""
-    c = np.asarray(srgb, np.float64) / 255.0
-    lin = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
-    return np.rint(lin * 255).astype(np.uint8)
+    """sRGB uint8 -> linear uint8, through a table of the one sRGB curve (scene/color.py)."""
+    from ..scene.color import srgb_to_linear
+
+    table = np.array([round(srgb_to_linear(i / 255) * 255) for i in range(256)], np.uint8)
+    return table[np.asarray(srgb, np.uint8)]
 
 
 def check_mesh(mesh, scene=None, voxel: float = math.nan, distances=None,
